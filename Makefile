@@ -1,0 +1,56 @@
+# g500_onshore: the two commands of the README, and the rest.
+#   make demo   simulated harbour mission through ROS, analysed, with its report
+#   make test   the whole test suite (pytest on the core + rostests on real ROS graphs)
+# Both install what is missing first (Debian packages, the virtual environment, PyPI pins).
+SHELL := /bin/bash
+.DEFAULT_GOAL := help
+
+VENV     := $(CURDIR)/.venv
+PY       := $(VENV)/bin/python
+STAMP    := $(VENV)/.g500-setup
+# Debian's rospy only imports under Debian's /usr/bin/python3: the venv is made from it and
+# comes first on PATH, /usr/bin next (catkin's PYTHON_EXECUTABLE trap).
+export PATH := $(VENV)/bin:/usr/bin:$(PATH)
+export ROS_PACKAGE_PATH := $(CURDIR)
+export ROS_HOME ?= $(CURDIR)/build/ros_home
+export PYTHONDONTWRITEBYTECODE := 1
+export MPLBACKEND := Agg
+
+.PHONY: help setup test test-unit test-ros demo onshore bench clean
+
+help:
+	@echo "make demo    - run the simulated harbour mission through ROS and write its report"
+	@echo "make test    - run the whole test suite"
+	@echo "make bench   - print the performance figures against the spec's bars"
+	@echo "make onshore - start the onshore bridge against \$$ROS_MASTER_URI"
+
+setup: $(STAMP)
+
+$(STAMP): requirements.txt setup.py tools/debian-packages.txt tools/install-debian-packages.sh
+	tools/install-debian-packages.sh
+	[ -x $(PY) ] || /usr/bin/python3 -m venv --system-site-packages $(VENV)
+	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt
+	$(PY) -m pip install -q --disable-pip-version-check --no-build-isolation --no-deps -e .
+	@mkdir -p $(ROS_HOME)
+	touch $@
+
+test: setup
+	$(PY) -m pytest
+
+test-unit: setup
+	$(PY) -m pytest -m "not rostest"
+
+test-ros: setup
+	$(PY) -m pytest -m rostest
+
+demo: setup
+	$(PY) -m g500_onshore.cli demo
+
+onshore: setup
+	roslaunch $(CURDIR)/launch_xml/onshore.launch
+
+bench: setup
+	$(PY) -m g500_onshore.bench
+
+clean:
+	rm -rf build .pytest_cache .hypothesis

@@ -1,0 +1,11 @@
+# ROS topic names (Girona500 defaults, SPEC section 3). Every node takes these as private
+# parameters, so each can be overridden in a launch file or remapped.
+navigation: /girona500/navigator/navigation             # cola2_msgs/NavSts (in, up to 20 Hz)
+thruster_setpoints: /girona500/controller/thruster_setpoints  # cola2_msgs/Setpoints (out, 5 values)
+joy: /girona500/joy                                     # sensor_msgs/Joy (in)
+safety_status: /girona500/safety_supervisor/status      # cola2_msgs/SafetySupervisorStatus (in)
+ground_truth: /girona500/sim/ground_truth               # cola2_msgs/NavSts (simulator's true state)
+mission_progress: /girona500/onshore/mission_progress   # std_msgs/String, one JSON object a cycle
+cross_track_error: /girona500/onshore/cross_track_error # std_msgs/Float64 [m], Eq. 16
+desired_yaw: /girona500/onshore/desired_yaw             # std_msgs/Float64 [rad], Eq. 13
+path: /girona500/onshore/path                           # nav_msgs/Path (latched waypoints)

@@ -1,0 +1,30 @@
+# Girona500 AUV: the rigid-body and actuator facts of the 4-DOF model.
+# Source: Villa et al. 2021 (Appl. Sci. 11, 11891), Table 1 and Eq. 5-8; thruster polynomials
+# from COLA2's Girona500 configuration. Hydrodynamic coefficients live in coefficients_*.yaml.
+mass: 180.00            # m [kg]                     (Table 1)
+volume: 0.1837          # displaced volume nabla [m^3] (Table 1)
+inertia_z: 40.70        # I_z [kg m^2]               (Table 1)
+l_y1: 0.2432            # lateral lever arm, surge port thruster [m]      (Table 1)
+l_y2: 0.2432            # lateral lever arm, surge starboard thruster [m] (Table 1)
+water_density: 1025.0   # rho [kg/m^3] (sea water)
+gravity: 9.81           # g [m/s^2]
+coefficients: coefficients_current.yaml   # Table 2 set (relative to this file)
+
+thrusters:
+  # Order on Girona500: surge port, surge starboard, heave bow, heave stern, sway.
+  names: [surge_port, surge_starboard, heave_bow, heave_stern, sway]
+  # Thrust configuration matrix T of Eq. 6 (rows X, Y, Z, N). Entries are numbers or the
+  # Table 1 lever-arm names (l_y1, -l_y1, l_y2, -l_y2). COLA2's own controller file lists
+  # the yaw row as [-0.2432, +0.2432, ...]; see README "Checking T against a vehicle".
+  configuration_matrix:
+    - [-1.0, -1.0,  0.0,  0.0, 0.0]
+    - [ 0.0,  0.0,  0.0,  0.0, 1.0]
+    - [ 0.0,  0.0, -1.0, -1.0, 0.0]
+    - [l_y1, -l_y2, 0.0,  0.0, 0.0]
+  # |f| [N] -> |setpoint| polynomial s = c0 + c1|f| + ... + c5|f|^5 (COLA2 Girona500).
+  positive:
+    coefficients: [0.0473235, 0.063145, -0.00256629, 5.2432528e-5, -5.0454768e-7, 1.842152e-9]
+    max_force: 95.122
+  negative:
+    coefficients: [0.04997604, 0.05975017, -0.0022952, 4.39588388e-5, -3.9543457e-7, 1.34487e-9]
+    max_force: 104.659

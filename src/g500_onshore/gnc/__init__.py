@@ -1,0 +1,1 @@
+"""gnc layer (see SPEC section 9)."""

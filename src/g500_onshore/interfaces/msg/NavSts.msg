@@ -1,0 +1,10 @@
+Header header
+cola2_msgs/DecimalLatLon global_position
+cola2_msgs/DecimalLatLon origin
+cola2_msgs/NED position
+float32 altitude
+geometry_msgs/Point body_velocity
+cola2_msgs/RPY orientation
+cola2_msgs/RPY orientation_rate
+cola2_msgs/NED position_variance
+cola2_msgs/RPY orientation_variance

@@ -1,0 +1,3 @@
+Header header
+uint32 status_code
+cola2_msgs/RecoveryAction recovery_action

@@ -1,0 +1,1 @@
+"""ros layer (see SPEC section 9)."""

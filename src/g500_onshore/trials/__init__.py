@@ -1,0 +1,1 @@
+"""trials layer (see SPEC section 9)."""

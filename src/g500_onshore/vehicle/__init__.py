@@ -1,0 +1,1 @@
+"""vehicle layer (see SPEC section 9)."""
