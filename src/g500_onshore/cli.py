@@ -145,9 +145,33 @@ def _resolve(spec: str) -> Callable[[argparse.Namespace], int]:
     return getattr(importlib.import_module(mod), fn)
 
 
+#: Options whose value is an "N,E" pair that may start with "-" (``--corner1 -12.5,30``).
+PAIR_OPTIONS = ("--corner1", "--corner2")
+
+
+def join_pair_values(argv: Sequence[str]) -> list[str]:
+    """Rewrite ``--corner1 -12.5,30`` into ``--corner1=-12.5,30`` (argparse would take the
+    value for an option because it starts with "-" and is not a plain negative number)."""
+    out: list[str] = []
+    i = 0
+    while i < len(argv):
+        tok = argv[i]
+        if tok == "--":
+            out.extend(argv[i:])
+            break
+        nxt = argv[i + 1] if i + 1 < len(argv) else None
+        if tok in PAIR_OPTIONS and nxt is not None and nxt.startswith("-") and "," in nxt:
+            out.append(f"{tok}={nxt}")
+            i += 2
+            continue
+        out.append(tok)
+        i += 1
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(join_pair_values(sys.argv[1:] if argv is None else list(argv)))
     try:
         return int(_resolve(COMMANDS[args.command])(args) or 0)
     except (ParameterError, CommandError, FileNotFoundError) as exc:

@@ -503,6 +503,8 @@ class ScenarioParams:
     link: LinkParams = LinkParams()
     max_time: float = 600.0            # [s] of mission time before the run is declared failed
     seed: int = 1
+    #: initial (N, E, D, yaw_deg) of the vehicle; None: at the first waypoint, facing the first leg
+    start: tuple[float, float, float, float] | None = None
 
     @property
     def current_ned(self) -> tuple[float, float, float]:
@@ -515,7 +517,7 @@ BUILTIN_SCENARIOS = ("paper", "harsh")
 
 def parse_scenario(data: Mapping[str, Any], default_name: str = "custom") -> ScenarioParams:
     data = _mapping("scenario", data)
-    known = {"name", "mode", "current", "navigation_noise", "link", "max_time", "seed"}
+    known = {"name", "mode", "current", "navigation_noise", "link", "max_time", "seed", "start"}
     unknown = sorted(set(data) - known)
     if unknown:
         raise ParameterError(f"scenario.{unknown[0]}", f"unknown key; expected one of {', '.join(sorted(known))}")
@@ -547,8 +549,19 @@ def parse_scenario(data: Mapping[str, Any], default_name: str = "custom") -> Sce
     seed = data.get("seed", 1)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise ParameterError("scenario.seed", f"must be a non-negative integer, got {seed!r}")
+    start = None
+    if data.get("start") is not None:
+        st = _mapping("scenario.start", data["start"])
+        for k in st:
+            if k not in ("north", "east", "depth", "yaw_deg"):
+                raise ParameterError(f"scenario.start.{k}", "unknown key; expected north, east, depth, yaw_deg")
+        start = (_number("scenario.start.north", st.get("north", 0.0)),
+                 _number("scenario.start.east", st.get("east", 0.0)),
+                 _number("scenario.start.depth", st.get("depth", 0.0), nonneg=True),
+                 _number("scenario.start.yaw_deg", st.get("yaw_deg", 0.0)))
     return ScenarioParams(
         name=str(data.get("name", default_name)),
+        start=start,
         mode=mode,
         current_speed=_number("scenario.current.speed", cur.get("speed", 0.0), nonneg=True),
         current_direction_deg=_number("scenario.current.direction_deg", cur.get("direction_deg", 0.0)),

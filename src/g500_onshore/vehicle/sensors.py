@@ -1,0 +1,195 @@
+"""Navigation sensor model: what COLA2's navigator publishes (``cola2_msgs/NavSts``).
+
+The real navigator fuses AHRS, depth sensor, DVL, GPS and USBL in an EKF (article Section
+2.1, Figure 1). The product's simulator does not model those sensors one by one: it produces
+the navigator's *output* from the true state, with independent Gaussian errors of the
+standard deviations in :class:`g500_onshore.params.NavigationNoise`, drawn from a seeded
+``numpy.random.Generator`` (deterministic for a given seed and call sequence).
+
+Fields of a :class:`~g500_onshore.samples.NavSample` produced here:
+
+* ``north``, ``east``, ``depth`` [m] (+ noise ``position`` on N and E, ``depth`` on D);
+* ``yaw`` [rad] wrapped to [-π, π) (+ noise ``yaw_deg``), ``roll = pitch = 0``;
+* ``u, v, w`` [m/s]: body velocities *over ground* (the DVL in bottom lock: the model's ν, not
+  the velocity through the water) (+ noise ``velocity``); ``r`` [rad/s] (+ ``yaw_rate_deg``);
+* ``altitude`` = seabed_depth − measured depth, floored at 0 [m] (flat seabed);
+* ``latitude``/``longitude`` [deg] from the measured N, E around the origin, with
+  :func:`ned_to_latlon`; never exactly (0, 0), COLA2's "invalid navigation" mark;
+* ``position_variance`` = (σ_N², σ_E², σ_D²), ``orientation_variance`` = (0, 0, σ_ψ²) [rad²].
+
+Geodesy: a local tangent-plane (flat-earth) approximation using the WGS84 meridian and
+prime-vertical radii of curvature at the origin latitude. Within a few km of the origin its
+error is far below the navigation's (≈ 1 mm at 1 km near 42° N is the neglected curvature
+term); it is exactly invertible (:func:`latlon_to_ned`).
+"""
+from __future__ import annotations
+
+import math
+from typing import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..params import NavigationNoise, ParameterError
+from ..samples import NavSample, wrap_angle
+
+__all__ = ["NavigationSensor", "ned_to_latlon", "latlon_to_ned", "earth_radii",
+           "DEFAULT_ORIGIN", "WGS84_A", "WGS84_F"]
+
+#: Origin used by default: the harbour of Sant Feliu de Guíxols (Girona, Spain) [deg].
+DEFAULT_ORIGIN = (41.7775, 3.0345)
+#: WGS84 semi-major axis [m] and flattening.
+WGS84_A = 6378137.0
+WGS84_F = 1.0 / 298.257223563
+_E2 = WGS84_F * (2.0 - WGS84_F)
+
+
+def earth_radii(latitude_deg: float) -> tuple[float, float]:
+    """WGS84 (meridian R_M, prime-vertical R_N) radii of curvature [m] at a latitude [deg]."""
+    s = math.sin(math.radians(latitude_deg))
+    k = 1.0 - _E2 * s * s
+    return WGS84_A * (1.0 - _E2) / (k * math.sqrt(k)), WGS84_A / math.sqrt(k)
+
+
+def _check_origin(origin: Sequence[float]) -> tuple[float, float]:
+    if len(origin) != 2:
+        raise ValueError(f"origin must be (latitude, longitude) [deg], got {origin!r}")
+    lat, lon = float(origin[0]), float(origin[1])
+    if not (math.isfinite(lat) and -89.0 <= lat <= 89.0):
+        raise ValueError(f"origin latitude must be finite and within +-89 deg, got {lat!r}")
+    if not (math.isfinite(lon) and -180.0 <= lon <= 180.0):
+        raise ValueError(f"origin longitude must be finite and within +-180 deg, got {lon!r}")
+    return lat, lon
+
+
+def ned_to_latlon(north: float, east: float, origin: Sequence[float] = DEFAULT_ORIGIN) -> tuple[float, float]:
+    """NED offsets [m] from ``origin`` (lat, lon) [deg] -> (latitude, longitude) [deg]."""
+    lat0, lon0 = _check_origin(origin)
+    rm, rn = earth_radii(lat0)
+    lat = lat0 + math.degrees(float(north) / rm)
+    lon = lon0 + math.degrees(float(east) / (rn * math.cos(math.radians(lat0))))
+    return lat, lon
+
+
+def latlon_to_ned(latitude: float, longitude: float,
+                  origin: Sequence[float] = DEFAULT_ORIGIN) -> tuple[float, float]:
+    """(latitude, longitude) [deg] -> (north, east) [m] from ``origin``; inverse of ned_to_latlon."""
+    lat0, lon0 = _check_origin(origin)
+    rm, rn = earth_radii(lat0)
+    dlon = (float(longitude) - lon0 + 180.0) % 360.0 - 180.0
+    return (math.radians(float(latitude) - lat0) * rm,
+            math.radians(dlon) * rn * math.cos(math.radians(lat0)))
+
+
+class NavigationSensor:
+    """COLA2 navigator output from the simulator's true state (see the module docstring).
+
+    ``noise``: standard deviations; ``seed``: for the Gaussian errors (required, so every
+    run says which stream it used); ``origin_latitude``/``origin_longitude`` [deg]: the NED
+    origin (default: Sant Feliu de Guíxols harbour); ``seabed_depth`` [m] for the altitude;
+    ``frame_id`` for the samples' header.
+    """
+
+    def __init__(self, noise: NavigationNoise = NavigationNoise(), *, seed: int,
+                 origin_latitude: float = DEFAULT_ORIGIN[0], origin_longitude: float = DEFAULT_ORIGIN[1],
+                 seabed_depth: float = 20.0, frame_id: str = "girona500/base_link") -> None:
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise ParameterError("sensor.seed", f"must be a non-negative integer, got {seed!r}")
+        for name in ("position", "depth", "yaw_deg", "velocity", "yaw_rate_deg"):
+            v = getattr(noise, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0.0):
+                raise ParameterError(f"navigation_noise.{name}", f"must be finite and >= 0, got {v!r}")
+        try:
+            lat0, lon0 = _check_origin((origin_latitude, origin_longitude))
+        except ValueError as exc:
+            raise ParameterError("sensor.origin", str(exc)) from None
+        if lat0 == 0.0 and lon0 == 0.0:
+            raise ParameterError("sensor.origin", "(0, 0) is COLA2's invalid-navigation mark")
+        if not (math.isfinite(seabed_depth) and seabed_depth > 0.0):
+            raise ParameterError("sensor.seabed_depth", f"must be finite and > 0, got {seabed_depth!r}")
+        self.noise = noise
+        self.seed = int(seed)
+        self.origin = (lat0, lon0)
+        self.seabed_depth = float(seabed_depth)
+        self.frame_id = frame_id
+        self._rng = np.random.default_rng(self.seed)
+        rm, rn = earth_radii(lat0)
+        self._deg_per_m_n = math.degrees(1.0 / rm)
+        self._deg_per_m_e = math.degrees(1.0 / (rn * math.cos(math.radians(lat0))))
+        self._sigma = (float(noise.position), float(noise.position), float(noise.depth),
+                       math.radians(noise.yaw_deg), float(noise.velocity), float(noise.velocity),
+                       float(noise.velocity), math.radians(noise.yaw_rate_deg))
+        self._noisy = any(s > 0.0 for s in self._sigma)
+        sp, sd, sy = self._sigma[0], self._sigma[2], self._sigma[3]
+        self._pos_var = (sp * sp, sp * sp, sd * sd)
+        self._ori_var = (0.0, 0.0, sy * sy)
+
+    @staticmethod
+    def _state(x: ArrayLike | Sequence[float]) -> list[float]:
+        if isinstance(x, np.ndarray):
+            if x.shape != (8,):
+                raise ValueError(f"x must have shape (8,), got {x.shape}")
+            xs = x.tolist()
+        else:
+            if isinstance(x, (str, bytes)):
+                raise ValueError(f"x must be 8 numbers [N, E, D, psi, u, v, w, r], got {x!r}")
+            try:
+                xs = [float(v) for v in x]  # type: ignore[union-attr]
+            except (TypeError, ValueError) as exc:
+                raise ValueError(f"x must be 8 numbers [N, E, D, psi, u, v, w, r], got {x!r}") from exc
+            if len(xs) != 8:
+                raise ValueError(f"x must have 8 elements [N, E, D, psi, u, v, w, r], got {len(xs)}")
+        if not all(math.isfinite(v) for v in xs):
+            raise ValueError(f"x must be finite, got {xs}")
+        return xs
+
+    def _sample(self, t: float, xs: Sequence[float], pos_var: tuple[float, float, float],
+                ori_var: tuple[float, float, float]) -> NavSample:
+        n, e, d, psi, u, v, w, r = xs
+        lat = self.origin[0] + n * self._deg_per_m_n
+        lon = self.origin[1] + e * self._deg_per_m_e
+        if lat == 0.0 and lon == 0.0:   # never COLA2's invalid mark for valid navigation
+            lon = 1e-12
+        return NavSample(
+            stamp=t, north=n, east=e, depth=d, yaw=wrap_angle(psi), u=u, v=v, w=w, r=r,
+            altitude=max(0.0, self.seabed_depth - d), latitude=lat, longitude=lon,
+            origin_latitude=self.origin[0], origin_longitude=self.origin[1],
+            position_variance=pos_var, orientation_variance=ori_var, frame_id=self.frame_id,
+        )
+
+    def measure(self, t: float, x: ArrayLike | Sequence[float]) -> NavSample:
+        """A noisy navigation sample at time t [s] (``stamp``) for true state x (8)."""
+        t = float(t)
+        if not math.isfinite(t):
+            raise ValueError(f"t must be finite, got {t!r}")
+        xs = self._state(x)
+        if self._noisy:
+            z = self._rng.standard_normal(8).tolist()
+            xs = [xi + si * zi for xi, si, zi in zip(xs, self._sigma, z)]
+        return self._sample(t, xs, self._pos_var, self._ori_var)
+
+    def truth(self, t: float, x: ArrayLike | Sequence[float]) -> NavSample:
+        """The noise-free sample (same fields, zero variances) for true state x at time t."""
+        t = float(t)
+        if not math.isfinite(t):
+            raise ValueError(f"t must be finite, got {t!r}")
+        return self._sample(t, self._state(x), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+
+
+def benchmarks() -> list[dict]:
+    """Cost of one noisy navigation sample.
+
+    Bar reasoning: the headless closed loop at >= 1000x real time spends <= 1 ms per simulated
+    second; 20 samples a second at <= 10 us each keep the sensor within 20 % of it.
+    """
+    import time
+
+    sensor = NavigationSensor(NavigationNoise(0.1, 0.05, 0.5, 0.02, 0.1), seed=1)
+    x = np.array([10.0, 5.0, 4.0, 0.3, 0.5, 0.1, 0.0, 0.02])
+    n = 20000
+    t0 = time.perf_counter()
+    for k in range(n):
+        sensor.measure(k * 0.05, x)
+    us = (time.perf_counter() - t0) / n * 1e6
+    return [{"name": "sensors NavigationSensor.measure()", "value": us, "unit": "us/call",
+             "bar": 10.0, "holds": us <= 10.0}]
