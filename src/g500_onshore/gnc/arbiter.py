@@ -1,0 +1,561 @@
+"""Priority arbiter of the onshore bridge: operator joystick > safety > autonomy.
+
+SPEC section 6 and the article's Section 4.1 ("the highest priority in the control level is
+the manual joystick controller operated onshore, providing the necessary safety features by
+stopping the AUV movement at the user's convenience"). One call per control cycle,
+:meth:`PriorityArbiter.step`, with the cycle's time and the latest inputs, returns a
+:class:`Decision`: which source drives, the five thruster setpoints (always finite, in
+[-1, 1]), the COLA2 ``frame_id`` to publish them with and, whenever thrust is withheld, a
+human-readable reason.
+
+Sources, in priority order:
+
+``"stop"``
+    The operator pressed the stop button (button 1 by default): zero thrust, latched until
+    the operator takes control (button 0) or ``resume()`` is called.
+``"joystick"``
+    The operator took control (button 0, edge-triggered: a button held down does not
+    re-trigger). The axes drive through the injected allocator (body wrench -> setpoints).
+    If no valid joystick message arrives for ``joystick.timeout`` the output is zero
+    ("joystick lost") while the joystick keeps control. Safety does not block the operator.
+``"safety"``
+    No joystick in control and one of: navigation older than ``nav_timeout`` or unhealthy,
+    link lost, safety supervisor status with ``recovery_action >= abort_level`` (latched
+    until ``resume()``), supervisor status lost (``safety_timeout``, optional), navigation
+    unusable for longer than ``nav_latch_after`` (latched until ``resume()``), malformed
+    autonomy command. Zero thrust.
+``"autonomy"``
+    The mission is running (``start()``/``resume()``), nothing above is active and the
+    autonomy command is valid.
+``"idle"``
+    Otherwise (no mission started, paused, aborted, completed, no command): zero thrust.
+
+Autonomy never resumes by itself after an override, a stop, a supervisor abort or a latched
+navigation loss: only :meth:`PriorityArbiter.resume` hands control back. Short navigation
+dropouts (below ``nav_latch_after``) and link losses are not latched: autonomy continues
+when fresh navigation returns, so that WiFi jitter does not end a mission.
+
+Frame ids (COLA2's setpoint selector ranks "radio_open_loop" > "open_loop" > "safety" >
+anything else): joystick teleoperation and the stop button use "open_loop" (operator
+commands are open-loop teleoperation and must outrank any controller); autonomy and idle use
+the controller frame ("girona500/base_link"); the bridge's own safety zero also uses the
+controller frame by default, so that it never outranks the vehicle's own COLA2 safety
+layer (e.g. an emergency surfacing) or radio teleoperation. All configurable
+(``config/bridge.yaml``, ``arbiter.frame_ids``).
+
+Malformed joystick messages (too few axes/buttons, non-finite or |axis| > 1, bad stamp)
+are ignored -- counted, with the last warning kept -- and never raise; they do not refresh
+the joystick timeout, so a stream of garbage ends in "joystick lost".
+
+Nothing here reads a clock: times are passed in.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Callable, NamedTuple, Sequence
+
+from g500_onshore.gnc.settings import ArbiterSettings
+from g500_onshore.samples import Command, JoySample, SafetySample
+
+__all__ = ["SOURCES", "MODES", "NavStatus", "AutonomyCommand", "Decision", "PriorityArbiter",
+           "Allocator", "joystick_wrench"]
+
+SOURCES = ("joystick", "stop", "safety", "autonomy", "idle")
+MODES = ("idle", "running", "paused", "aborted", "completed")
+_RECOVERY_NAMES = {0: "NONE", 1: "INFORMATIVE", 2: "ABORT", 3: "ABORT_AND_SURFACE", 4: "EMERGENCY_SURFACE",
+                   5: "DROP_WEIGHT"}
+
+#: body wrench [X, Y, Z, N] -> thruster setpoints (e.g. ``ThrusterModel(params).allocate(w).setpoints``)
+Allocator = Callable[[tuple[float, float, float, float]], Sequence[float]]
+
+_isfinite = math.isfinite
+
+
+class NavStatus(NamedTuple):
+    """Navigation health as the arbiter needs it. A
+    :class:`g500_onshore.gnc.navigation.Estimate` has the same attributes and may be passed
+    instead."""
+
+    healthy: bool
+    age: float
+    status: str = ""
+
+
+@dataclass(frozen=True)
+class AutonomyCommand:
+    """What autonomy asks for: thruster ``setpoints`` (5 values) or a body ``wrench``
+    [X, Y, Z, N] to allocate. A plain sequence of 5 (setpoints) or 4 (wrench) numbers is
+    accepted by :meth:`PriorityArbiter.step` too."""
+
+    setpoints: Sequence[float] | None = None
+    wrench: Sequence[float] | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class Decision:
+    """The arbiter's output for one cycle.
+
+    ``reason`` is empty when the source drives normally and explains every withheld thrust.
+    ``owner`` is who holds control ("joystick" after a take-over, else "autonomy"); ``mode``
+    the mission mode; ``safety_reason`` the active safety condition, if any (also reported
+    while the joystick drives); ``saturated``: a setpoint had to be clipped to [-1, 1].
+    """
+
+    stamp: float
+    source: str
+    setpoints: tuple[float, ...]
+    frame_id: str
+    reason: str = ""
+    wrench: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+    saturated: bool = False
+    owner: str = "autonomy"
+    mode: str = "idle"
+    safety_reason: str = ""
+
+    @property
+    def thrust_withheld(self) -> bool:
+        return bool(self.reason)
+
+    def command(self) -> Command:
+        """The :class:`~g500_onshore.samples.Command` to publish."""
+        return Command(stamp=self.stamp, setpoints=self.setpoints, frame_id=self.frame_id, source=self.source,
+                       saturated=self.saturated, reason=self.reason, wrench=self.wrench,
+                       extra={"owner": self.owner, "mode": self.mode, "safety": self.safety_reason})
+
+
+def _deadband(a: float, db: float) -> float:
+    m = abs(a)
+    if m <= db:
+        return 0.0
+    return math.copysign((m - db) / (1.0 - db), a)
+
+
+def joystick_wrench(axes: Sequence[float], settings: Any) -> tuple[float, float, float, float]:
+    """Body wrench [X, Y, Z, N] from Joy axes (``settings``: a JoystickSettings).
+
+    Each of surge/sway/heave/yaw: sign * max_wrench * deadband(axes[index]). The caller has
+    checked the axes (finite, |a| <= 1, enough of them).
+    """
+    db = settings.deadband
+    sg = settings.signs
+    mw = settings.max_wrench
+    ix = settings.axes
+    # "+ 0.0" turns -0.0 into 0.0
+    return (sg[0] * mw[0] * _deadband(axes[ix[0]], db) + 0.0, sg[1] * mw[1] * _deadband(axes[ix[1]], db) + 0.0,
+            sg[2] * mw[2] * _deadband(axes[ix[2]], db) + 0.0, sg[3] * mw[3] * _deadband(axes[ix[3]], db) + 0.0)
+
+
+@dataclass
+class _JoyState:
+    last_stamp: float = -math.inf       # stamp of the newest message looked at (valid or not)
+    valid_stamp: float | None = None    # stamp of the newest valid message
+    wrench: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+    take_control_prev: bool | None = None   # None: never seen (unknown)
+    stop_prev: bool | None = None
+    stop_held: bool = False
+    malformed: int = 0
+    last_warning: str = ""
+    events: list[str] = field(default_factory=list)
+
+
+class PriorityArbiter:
+    """joystick > safety > autonomy, with the mission services (module docstring)."""
+
+    def __init__(self, settings: ArbiterSettings | None = None, allocate: Allocator | None = None,
+                 n_thrusters: int = 5) -> None:
+        self.settings = settings if settings is not None else ArbiterSettings()
+        if n_thrusters < 1:
+            raise ValueError(f"n_thrusters must be >= 1, got {n_thrusters}")
+        self._allocate = allocate
+        self._n = n_thrusters
+        self._zero = (0.0,) * n_thrusters
+        self._frames = dict(self.settings.frame_ids)
+        for k in SOURCES:
+            self._frames.setdefault(k, "girona500/base_link")
+        self.reset()
+
+    # ------------------------------------------------------------------ state
+
+    def reset(self) -> None:
+        """Back to the initial state: autonomy owns control, no mission, no latches."""
+        self._owner = "autonomy"
+        self._mode = "idle"
+        self._stop = False
+        self._abort_latch = ""          # supervisor abort reason, latched until resume()
+        self._nav_latch = ""            # navigation lost for too long, latched until resume()
+        self._nav_bad_since: float | None = None
+        self._joy = _JoyState()
+        self._last_joy_obj: Any = None
+        self._safety: SafetySample | None = None
+        self._safety_seen_at: float | None = None
+        self._safety_requests_abort = False
+        self._autonomy_malformed = 0
+        self._allocation_failures = 0
+        self._last_now = -math.inf
+        self.last_decision: Decision | None = None
+
+    @property
+    def owner(self) -> str:
+        return self._owner
+
+    @property
+    def mode(self) -> str:
+        return self._mode
+
+    @property
+    def stop_latched(self) -> bool:
+        return self._stop
+
+    @property
+    def malformed_joystick(self) -> int:
+        """How many joystick messages were ignored as malformed."""
+        return self._joy.malformed
+
+    @property
+    def last_warning(self) -> str:
+        return self._joy.last_warning
+
+    def status(self) -> dict[str, Any]:
+        """State for diagnostics."""
+        j = self._joy
+        return {
+            "owner": self._owner, "mode": self._mode, "stop_latched": self._stop,
+            "supervisor_abort_latched": self._abort_latch, "navigation_latched": self._nav_latch,
+            "joystick_malformed": j.malformed, "joystick_last_warning": j.last_warning,
+            "joystick_last_valid": j.valid_stamp, "autonomy_malformed": self._autonomy_malformed,
+            "allocation_failures": self._allocation_failures,
+            "last_source": None if self.last_decision is None else self.last_decision.source,
+            "last_reason": None if self.last_decision is None else self.last_decision.reason,
+        }
+
+    # ------------------------------------------------------------------ services
+
+    def start(self) -> tuple[bool, str]:
+        """Start the mission (from idle, aborted or completed). Never overrides the operator
+        or a latch: those need ``resume()`` first."""
+        if self._mode == "running":
+            return False, "mission already running"
+        if self._mode == "paused":
+            return False, "mission paused: call resume to continue"
+        blocker = self._blocker()
+        if blocker:
+            return False, f"cannot start: {blocker}; call resume first"
+        self._mode = "running"
+        return True, "mission started"
+
+    def pause(self) -> tuple[bool, str]:
+        """Pause a running mission (zero thrust from autonomy) until ``resume()``."""
+        if self._mode != "running":
+            return False, f"no running mission to pause (mode {self._mode})"
+        self._mode = "paused"
+        return True, "mission paused"
+
+    def resume(self) -> tuple[bool, str]:
+        """Hand control back to autonomy: clears the joystick override, the stop latch, the
+        supervisor-abort and navigation latches, and continues a paused mission. Refused while
+        the safety supervisor still asks for an abort."""
+        if self._safety_requests_abort:
+            return False, "safety supervisor still requests an abort: " + self._supervisor_text(self._safety)
+        cleared = []
+        if self._owner == "joystick":
+            cleared.append("joystick override")
+        if self._stop:
+            cleared.append("stop")
+        if self._abort_latch:
+            cleared.append("supervisor abort")
+        if self._nav_latch:
+            cleared.append("navigation loss")
+        self._owner = "autonomy"
+        self._stop = False
+        self._abort_latch = ""
+        self._nav_latch = ""
+        self._nav_bad_since = None
+        what = ("cleared " + ", ".join(cleared) + "; ") if cleared else ""
+        if self._mode == "paused":
+            self._mode = "running"
+            return True, what + "mission resumed"
+        if self._mode == "running":
+            return True, what + "autonomy in control"
+        return True, what + f"autonomy in control, no mission running (mode {self._mode}): call start"
+
+    def abort(self) -> tuple[bool, str]:
+        """Abort the mission: zero autonomous thrust; ``start()`` begins a new one."""
+        if self._mode == "aborted":
+            return True, "mission already aborted"
+        prev = self._mode
+        self._mode = "aborted"
+        return True, f"mission aborted (was {prev}): no autonomous thrust"
+
+    def _blocker(self) -> str:
+        if self._owner == "joystick":
+            return "joystick holds control"
+        if self._stop:
+            return "stop latched"
+        if self._abort_latch:
+            return f"supervisor abort latched ({self._abort_latch})"
+        if self._nav_latch:
+            return f"navigation loss latched ({self._nav_latch})"
+        return ""
+
+    # ------------------------------------------------------------------ inputs
+
+    def _warn_joy(self, text: str) -> None:
+        j = self._joy
+        j.malformed += 1
+        j.last_warning = "joystick message ignored: " + text
+
+    def _process_joy(self, joy: Any) -> None:
+        js = self.settings.joystick
+        j = self._joy
+        if joy is self._last_joy_obj:
+            return                      # the same message object again
+        self._last_joy_obj = joy
+        try:
+            stamp = float(joy.stamp)
+            axes = joy.axes
+            buttons = joy.buttons
+        except (AttributeError, TypeError, ValueError):
+            self._warn_joy("not a joystick sample")
+            return
+        if stamp == j.last_stamp:
+            return                      # the same message again: nothing new
+        if not _isfinite(stamp):
+            self._warn_joy(f"non-finite stamp {stamp!r}")
+            return
+        if stamp < j.last_stamp:
+            self._warn_joy(f"stamp {stamp:.3f} older than the previous {j.last_stamp:.3f}")
+            return
+        j.last_stamp = stamp
+        try:
+            n_axes, n_buttons = len(axes), len(buttons)
+        except TypeError:
+            self._warn_joy("axes/buttons are not sequences")
+            return
+        if n_axes < js.min_axes or n_buttons < js.min_buttons:
+            self._warn_joy(f"{n_axes} axes / {n_buttons} buttons, need at least {js.min_axes} / {js.min_buttons}")
+            return
+        try:
+            vals = [float(a) for a in axes]
+            pressed = [bool(b) for b in buttons]
+        except (TypeError, ValueError):
+            self._warn_joy("axes or buttons are not numbers")
+            return
+        for i, a in enumerate(vals):
+            if not _isfinite(a):
+                self._warn_joy(f"axis {i} is {a!r}")
+                return
+            if abs(a) > 1.0:
+                self._warn_joy(f"axis {i} = {a:g} outside [-1, 1]")
+                return
+        j.valid_stamp = stamp
+        j.wrench = joystick_wrench(vals, js)
+        tc = pressed[js.button_take_control]
+        st = pressed[js.button_stop]
+        # Edges: stop counts a first-ever message with the button down as a press (stopping is
+        # always safe); take-control needs to have seen the button released first.
+        stop_edge = st and j.stop_prev is not True
+        tc_edge = tc and j.take_control_prev is False
+        j.stop_prev, j.take_control_prev, j.stop_held = st, tc, st
+        if stop_edge:
+            self._stop = True
+        elif tc_edge:
+            self._owner = "joystick"
+            self._stop = False
+
+    @staticmethod
+    def _supervisor_text(smp: SafetySample | None) -> str:
+        if smp is None:
+            return "no status"
+        try:
+            code = int(smp.recovery_action)
+        except (TypeError, ValueError, OverflowError):
+            code = -1
+        name = _RECOVERY_NAMES.get(code, str(smp.recovery_action))
+        txt = f"recovery action {name}"
+        err = str(smp.error_string or "").strip()
+        return txt + (f" ({err})" if err else "")
+
+    def _process_safety(self, now: float, smp: Any) -> None:
+        if smp is None:
+            return
+        if smp is not self._safety:
+            self._safety = smp
+            self._safety_seen_at = now
+            try:
+                code = int(smp.recovery_action)
+                ok = True
+            except (AttributeError, TypeError, ValueError, OverflowError):
+                code, ok = 0, False
+            if not ok:
+                # a status we cannot read: treated as an abort request (conservative)
+                self._safety_requests_abort = True
+                self._abort_latch = "unreadable safety supervisor status"
+            else:
+                self._safety_requests_abort = code >= self.settings.abort_level
+                if self._safety_requests_abort:
+                    self._abort_latch = "safety supervisor: " + self._supervisor_text(smp)
+
+    def _safety_check(self, now: float, nav: Any, link_ok: bool) -> str:
+        """The active safety condition ('' if none)."""
+        s = self.settings
+        nav_reason = ""
+        if nav is None:
+            nav_reason = "no navigation"
+        else:
+            try:
+                age = float(nav.age)
+                healthy = bool(nav.healthy)
+            except (AttributeError, TypeError, ValueError):
+                age, healthy = math.inf, False
+            if not (age <= s.nav_timeout):
+                nav_reason = f"navigation stale ({age:.2f} s > {s.nav_timeout:g} s)"
+            elif not healthy:
+                nav_reason = f"navigation unhealthy ({getattr(nav, 'status', '') or 'no detail'})"
+        if not link_ok and not nav_reason:
+            nav_reason = "link lost"
+        elif not link_ok:
+            nav_reason = "link lost; " + nav_reason
+        if nav_reason:
+            if self._nav_bad_since is None:
+                self._nav_bad_since = now
+            if (s.nav_latch_after is not None and self._mode == "running" and not self._nav_latch
+                    and now - self._nav_bad_since > s.nav_latch_after):
+                self._nav_latch = f"{nav_reason} for more than {s.nav_latch_after:g} s"
+        else:
+            self._nav_bad_since = None
+        if self._abort_latch:
+            return self._abort_latch + ("" if self._safety_requests_abort else " (latched: call resume)")
+        if self._nav_latch:
+            return f"navigation loss latched ({self._nav_latch}): call resume"
+        if nav_reason:
+            return nav_reason
+        if s.safety_timeout is not None and self._safety_seen_at is not None:
+            if now - self._safety_seen_at > s.safety_timeout:
+                return f"safety supervisor status lost (> {s.safety_timeout:g} s)"
+        return ""
+
+    # ------------------------------------------------------------------ output
+
+    def _clip(self, values: Sequence[float]) -> tuple[tuple[float, ...], bool, str]:
+        """Setpoints from an allocator/autonomy: (clipped values, saturated, error)."""
+        try:
+            vals = [float(v) for v in values]
+        except (TypeError, ValueError):
+            return self._zero, False, "setpoints are not numbers"
+        if len(vals) != self._n:
+            return self._zero, False, f"{len(vals)} setpoints, expected {self._n}"
+        sat = False
+        out = []
+        for v in vals:
+            if not _isfinite(v):
+                return self._zero, False, f"non-finite setpoint {v!r}"
+            if v > 1.0:
+                v, sat = 1.0, True
+            elif v < -1.0:
+                v, sat = -1.0, True
+            out.append(v)
+        return tuple(out), sat, ""
+
+    def _allocate_wrench(self, wrench: tuple[float, ...]) -> tuple[tuple[float, ...], bool, str]:
+        if self._allocate is None:
+            return self._zero, False, "no thrust allocator configured"
+        if all(w == 0.0 for w in wrench):
+            return self._zero, False, ""
+        try:
+            sp = self._allocate(tuple(wrench))
+        except Exception as exc:  # noqa: BLE001 - an allocator failure must never escape a cycle
+            self._allocation_failures += 1
+            return self._zero, False, f"thrust allocation failed: {type(exc).__name__}: {exc}"
+        sp, sat, err = self._clip(sp)
+        if err:
+            self._allocation_failures += 1
+            return self._zero, False, "thrust allocation: " + err
+        return sp, sat, ""
+
+    def _decision(self, now: float, source: str, reason: str, safety: str, setpoints: tuple[float, ...] | None = None,
+                  wrench: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0), saturated: bool = False) -> Decision:
+        d = Decision(stamp=now, source=source, setpoints=self._zero if setpoints is None else setpoints,
+                     frame_id=self._frames[source], reason=reason, wrench=wrench, saturated=saturated,
+                     owner=self._owner, mode=self._mode, safety_reason=safety)
+        self.last_decision = d
+        return d
+
+    def _autonomy(self, now: float, cmd: Any, safety: str) -> Decision:
+        if cmd is None:
+            return self._decision(now, "idle", "no autonomy command", safety)
+        if isinstance(cmd, AutonomyCommand):
+            sp, wr = cmd.setpoints, cmd.wrench
+        else:
+            try:
+                n = len(cmd)
+            except TypeError:
+                n = -1
+            sp, wr = (cmd, None) if n == self._n else ((None, cmd) if n == 4 else (None, None))
+            if sp is None and wr is None:
+                self._autonomy_malformed += 1
+                return self._decision(now, "safety", f"autonomy command malformed ({n} values)", safety)
+        if sp is not None:
+            out, sat, err = self._clip(sp)
+            if err:
+                self._autonomy_malformed += 1
+                return self._decision(now, "safety", "autonomy command rejected: " + err, safety)
+            return self._decision(now, "autonomy", "", safety, out, saturated=sat)
+        try:
+            w = tuple(float(x) for x in wr)
+        except (TypeError, ValueError):
+            w = ()
+        if len(w) != 4 or not all(map(_isfinite, w)):
+            self._autonomy_malformed += 1
+            return self._decision(now, "safety", "autonomy wrench malformed", safety)
+        out, sat, err = self._allocate_wrench(w)
+        if err:
+            return self._decision(now, "safety", err, safety)
+        return self._decision(now, "autonomy", "", safety, out, w, sat)
+
+    def step(self, now: float, *, joy: JoySample | None = None, safety: SafetySample | None = None,
+             nav: Any = None, autonomy: AutonomyCommand | Sequence[float] | None = None,
+             link_ok: bool = True, mission_state: str = "active") -> Decision:
+        """Arbitrate one control cycle.
+
+        ``joy`` / ``safety``: the latest messages (the same one may be passed again; buttons
+        act on new messages only). ``nav``: a :class:`NavStatus` or navigation ``Estimate``
+        (None: no navigation). ``autonomy``: the controller's command. ``link_ok``: False when
+        the bridge knows the link to the vehicle is down. ``mission_state``: "active", or
+        "completed"/"failed" when guidance has finished (autonomy then goes idle).
+        """
+        try:
+            now = float(now)
+        except (TypeError, ValueError):
+            now = math.nan
+        if not _isfinite(now):
+            return self._decision(self._last_now if _isfinite(self._last_now) else 0.0, "safety"
+                                  if self._owner != "joystick" else "joystick", "invalid cycle time", "invalid cycle time")
+        self._last_now = now
+        if joy is not None:
+            self._process_joy(joy)
+        self._process_safety(now, safety)
+        if mission_state in ("completed", "failed") and self._mode == "running":
+            self._mode = "completed"
+        safety_reason = self._safety_check(now, nav, link_ok)
+
+        if self._stop:
+            return self._decision(now, "stop", "operator stop (latched: take control or call resume)", safety_reason)
+        if self._owner == "joystick":
+            j = self._joy
+            js = self.settings.joystick
+            if j.valid_stamp is None or now - j.valid_stamp > js.timeout:
+                age = math.inf if j.valid_stamp is None else now - j.valid_stamp
+                return self._decision(now, "joystick", f"joystick lost (no valid message for {age:.2f} s)",
+                                      safety_reason)
+            sp, sat, err = self._allocate_wrench(j.wrench)
+            return self._decision(now, "joystick", err, safety_reason, sp, j.wrench if not err else (0.0,) * 4, sat)
+        if safety_reason:
+            return self._decision(now, "safety", "safety: " + safety_reason, safety_reason)
+        if self._mode != "running":
+            text = {"idle": "no mission started", "paused": "mission paused", "aborted": "mission aborted",
+                    "completed": "mission completed"}[self._mode]
+            return self._decision(now, "idle", text, safety_reason)
+        if mission_state not in ("active", "completed", "failed"):
+            return self._decision(now, "idle", f"unknown mission state {mission_state!r}", safety_reason)
+        return self._autonomy(now, autonomy, safety_reason)

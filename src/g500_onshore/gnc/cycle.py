@@ -1,0 +1,236 @@
+"""The control cycle: the spine shared by the onshore bridge and the headless simulator.
+
+    navigation message -> filter -> guidance -> control -> allocation -> arbiter -> setpoints
+
+``ControlCycle`` is pure: inputs arrive through ``on_navigation``, ``on_joystick`` and
+``on_safety`` with the time they arrived, and ``step(now)`` runs one cycle at ``now`` and
+returns the command to send with the mission progress. It never reads a clock and never
+sleeps; the ROS node calls it from its timer, the simulator from its loop.
+
+Per cycle (Section 3.4, Fig. 9 of the article):
+
+1. the EKF (``navigation.py``) predicts the vehicle state to ``now`` from the newest accepted
+   ``header.stamp`` (the WiFi link delays navigation by 100-200 ms);
+2. guidance (``guidance.py``, Eq. 13-17) gives the active leg, the LOS heading psi_d and the
+   cross-track error e, and switches waypoints (sphere of acceptance + yaw threshold);
+3. control (``control.py``, Table 3) turns the errors into a body wrench [X, Y, Z, N];
+4. allocation (``vehicle/thrusters.py``, Eq. 5-6) gives the five setpoints, with saturation
+   reported (mode "priority": heave and yaw kept whole, surge and sway scaled together so
+   that the horizontal force keeps its direction);
+5. the arbiter (``arbiter.py``) decides who drives: operator joystick > safety > autonomy.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+from ..params import ControllerParams, MissionSpec, VehicleParams
+from ..samples import Command, JoySample, NavSample, SafetySample
+from ..vehicle.thrusters import ThrusterModel
+from .arbiter import Decision, PriorityArbiter
+from .control import ControlInput, Controller
+from .coverage import mission_tolerances, mission_waypoints
+from .guidance import GuidanceOutput, PathGuidance
+from .navigation import Estimate, NavigationFilter, Verdict
+from .settings import BridgeSettings
+
+__all__ = ["ControlCycle", "CycleResult", "SATURATION_MODE"]
+
+#: Allocation saturation mode used by the cycle (see ``vehicle/thrusters.py``).
+SATURATION_MODE = "priority"
+N_THRUSTERS = 5
+
+
+@dataclass
+class CycleResult:
+    """One cycle's outputs: the command to publish and what to tell the operator."""
+
+    command: Command
+    progress: dict[str, Any]
+    cross_track: float
+    psi_d: float
+    guidance: GuidanceOutput | None
+    estimate: Estimate | None
+    decision: Decision | None = None
+
+
+class ControlCycle:
+    """The onshore GNC of one mission; see the module docstring for the pipeline.
+
+    ``autostart``: the mission starts at the first ``step`` with a healthy estimate (else it
+    waits for the start service). ``frame_id`` of autonomy setpoints and everything about
+    priorities come from the arbiter's settings (``config/bridge.yaml``).
+    """
+
+    def __init__(self, *, vehicle: VehicleParams, controller: ControllerParams, mission: MissionSpec,
+                 settings: BridgeSettings, autostart: bool = True) -> None:
+        self.vehicle = vehicle
+        self.controller_params = controller
+        self.mission = mission
+        self.settings = settings
+        self.waypoints = mission_waypoints(mission)
+        radii, tolerances = mission_tolerances(mission)
+        los = controller.los
+        if controller.mode == "pathframe":
+            from ..params import PidGains
+
+            x = controller.extra
+            los = PidGains(float(x.get("los_kp", los.kp)), float(x.get("los_ki", los.ki)), 0.0,
+                           los.integral_limit)
+        self.guidance = PathGuidance(self.waypoints, los, radii, tolerances)
+        self.filter = NavigationFilter(settings.navigation)
+        self.control = Controller(controller, vehicle)
+        self.thrusters = ThrusterModel(vehicle.thrusters, saturation=SATURATION_MODE)
+        self.arbiter = PriorityArbiter(settings.arbiter, self._allocate_setpoints, N_THRUSTERS)
+        self._joy: JoySample | None = None
+        self._safety: SafetySample | None = None
+        self.autostart = autostart
+        self._last_verdict: Verdict | None = None
+        self._last_nav_arrival = -math.inf
+        self._resume_pending = False
+        self._last: tuple[Estimate | None, Decision | None] = (None, None)
+        if autostart:
+            self.arbiter.start()
+
+    # ------------------------------------------------------------------ inputs
+    def on_navigation(self, sample: NavSample, now: float) -> Verdict:
+        """A navigation message arrived at ``now``: gate it and fuse it at its own stamp."""
+        v = self.filter.update(sample, now)
+        self._last_verdict = v
+        if v.accepted:
+            self._last_nav_arrival = now
+        return v
+
+    def on_joystick(self, joy: JoySample, now: float) -> None:
+        """A joystick message arrived (``joy.stamp`` = arrival time). Buttons act at once, so
+        that a press between two cycles is not lost; the axes drive from the next cycle."""
+        self.arbiter._process_joy(joy)  # TODO public feed_joystick
+        self._joy = joy
+
+    def on_safety(self, status: SafetySample, now: float) -> None:
+        self._safety = status
+
+    # ------------------------------------------------------------------ services
+    def start(self, now: float) -> tuple[bool, str]:
+        return self.arbiter.start()
+
+    def pause(self, now: float) -> tuple[bool, str]:
+        return self.arbiter.pause()
+
+    def resume(self, now: float) -> tuple[bool, str]:
+        ok, msg = self.arbiter.resume()
+        if ok:
+            self._resume_pending = True   # the resumed leg starts where the vehicle is
+        return ok, msg
+
+    def abort(self, now: float) -> tuple[bool, str]:
+        return self.arbiter.abort()
+
+    def snapshot(self) -> dict[str, Any]:
+        """Mission progress to persist (survives a bridge restart)."""
+        return {"guidance": self.guidance.snapshot(), "waypoints": [list(w) for w in self.waypoints]}
+
+    def restore(self, state: dict[str, Any]) -> None:
+        """Restore persisted progress; autonomy stays off until the resume service."""
+        self.guidance.restore(state["guidance"])
+        self.arbiter.pause()
+
+    def filter_health(self) -> dict[str, Any]:
+        return self.filter.health()
+
+    def zero_command(self, now: float, reason: str = "shutdown") -> Command:
+        frame = self.settings.arbiter.frame_ids.get("safety", "girona500/base_link")
+        return Command(now, (0.0,) * N_THRUSTERS, frame, "stop", False, reason)
+
+    # ------------------------------------------------------------------ the cycle
+    def _allocate_setpoints(self, wrench: tuple[float, float, float, float]) -> tuple[float, ...]:
+        return tuple(self.thrusters.allocate(wrench).setpoints.tolist())
+
+    @property
+    def autonomy_in_control(self) -> bool:
+        """True when the arbiter would let autonomy drive (before the safety checks)."""
+        a = self.arbiter
+        return a.mode == "running" and a.owner == "autonomy" and not a.stop_latched
+
+    def step(self, now: float) -> CycleResult:
+        """Run one control cycle at ``now`` (see the module docstring)."""
+        est = self.filter.estimate(now)
+        nav_ok = est is not None and est.healthy
+        nav_reason = "no navigation yet" if est is None else ("" if est.healthy else est.status)
+        g: GuidanceOutput | None = None
+        auto: tuple[float, ...] | None = None
+        saturated = False
+        wrench = (0.0, 0.0, 0.0, 0.0)
+        mission_state = "active"
+        if nav_ok and self.autonomy_in_control:
+            if not self.guidance.started or self._resume_pending:
+                if not self.guidance.started:
+                    self.guidance.start(est.position, now)
+                else:
+                    self.guidance.skip_to(self.guidance.active_waypoint)
+                self._resume_pending = False
+                self.control.reset()
+            g = self.guidance.update(now, est.north, est.east, est.depth, est.yaw)
+            if g.phase != "done":
+                vn, ve, vd = est.velocity_ned
+                out = self.control.update(ControlInput(
+                    now, est.north, est.east, est.depth, est.yaw, vn, ve, vd, est.r,
+                    g.start, g.target, g.psi_d, g.phase != "tracking"))
+                wrench = out.wrench
+                alloc = self.thrusters.allocate(wrench)
+                saturated = alloc.saturated
+                self.control.saturated = saturated
+                auto = tuple(alloc.setpoints.tolist())
+            else:
+                mission_state = "completed"
+        elif nav_ok and self.guidance.started:
+            # keep reporting progress while autonomy is held off
+            g = self.guidance.update(now, est.north, est.east, est.depth, est.yaw)
+        elif self.guidance.started and self.guidance.phase == "done":
+            mission_state = "completed"
+        decision = self.arbiter.step(now, joy=self._joy, safety=self._safety, nav=est, autonomy=auto,
+                                     mission_state=mission_state)
+        cmd = decision.command()
+        if decision.source == "autonomy" and saturated:
+            cmd = replace(cmd, saturated=True)
+        xte = g.cross_track if g is not None else math.nan
+        psi_d = g.psi_d if g is not None else math.nan
+        progress = {
+            "t": now,
+            "segment": g.segment if g else -1,
+            "start": list(g.start) if g else None,
+            "target": list(g.target) if g else None,
+            "active_waypoint": g.active_waypoint if g else self.guidance.active_waypoint,
+            "n_waypoints": len(self.waypoints),
+            "phase": g.phase if g else self.guidance.phase,
+            "mode": self._mode_label(decision),
+            "reason": decision.reason,
+            "cross_track": xte,
+            "psi_d": psi_d,
+            "saturated": cmd.saturated,
+        }
+        self._last = (est, decision)
+        return CycleResult(cmd, progress, xte, psi_d, g, est, decision)
+
+    @staticmethod
+    def _mode_label(d: Decision) -> str:
+        """The progress "mode": who drives, or why nobody does."""
+        if d.source in ("autonomy", "joystick", "stop", "safety"):
+            return d.source
+        return {"paused": "paused", "aborted": "aborted", "completed": "done"}.get(d.mode, "idle")
+
+    def diagnostics(self) -> list[tuple[str, int, str, dict[str, str]]]:
+        """(name, level 0/1/2, message, values) of the filter and the arbiter after the last
+        cycle, for ``/diagnostics`` (built on demand: the node publishes them at 1 Hz)."""
+        est, decision = self._last
+        h = self.filter.health()
+        nav_level = 0 if (est is not None and est.healthy) else 2
+        nav_msg = "ok" if nav_level == 0 else ("no navigation" if est is None else est.status)
+        return [
+            ("g500_onshore: navigation filter", nav_level, nav_msg,
+             {k: str(v) for k, v in h.items()}),
+            ("g500_onshore: arbiter", 0 if decision is None or decision.source in ("autonomy", "joystick") else 1,
+             "no cycle yet" if decision is None else (decision.reason or decision.source),
+             {k: str(v) for k, v in self.arbiter.status().items()}),
+        ]

@@ -1,0 +1,271 @@
+"""Trial report: the article's figures (Section 4) and a self-contained ``report.html``.
+
+Figures (matplotlib, Agg backend, 1000 x 600 px PNG each):
+
+* ``fig_ned.png`` — Fig. 11/15: North, East, Down and yaw against time, with the references
+  (the active leg's target waypoint; psi_d of Eq. 13);
+* ``fig_errors.png`` — Fig. 12/16: cross-track error e(t) (Eq. 16) and yaw error, with the
+  waypoint arrivals marked by their number;
+* ``fig_track.png`` — Fig. 14: 3-D and 2-D track against the coverage path and rectangle;
+* ``fig_setpoints.png`` — the five thruster setpoints, joystick overrides shaded.
+
+:func:`write_report` writes them, ``metrics.json`` and ``report.html`` (figures embedded as
+base64 PNG, the indicator table beside the article's Table 4).
+"""
+from __future__ import annotations
+
+import base64
+import html
+import json
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = ["write_report", "FIG_SIZE_PX", "render_figures"]
+
+FIG_SIZE_PX = (1000, 600)
+_DPI = 100
+_THRUSTERS = ("surge port", "surge starboard", "heave bow", "heave stern", "sway")
+
+
+def _plt() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _new(plt: Any, rows: int, **kw: Any) -> tuple[Any, Any]:
+    return plt.subplots(rows, 1, figsize=(FIG_SIZE_PX[0] / _DPI, FIG_SIZE_PX[1] / _DPI), dpi=_DPI,
+                        sharex=True, **kw)
+
+
+def _shade(ax: Any, intervals: list[list[float]]) -> None:
+    for i, (a, b) in enumerate(intervals):
+        ax.axvspan(a, b, color="orange", alpha=0.2, label="joystick" if i == 0 else None)
+
+
+def _fig_ned(plt: Any, r: dict, path: Path) -> None:
+    s = r["series"]
+    fig, (a, b) = _new(plt, 2)
+    t = s["t"]
+    for key, col, lab in (("north", "C0", "N"), ("east", "C1", "E"), ("depth", "C2", "D")):
+        a.plot(t, s[key], color=col, lw=1.2, label=f"{lab} (navigation)")
+    if "truth" in s:
+        tr = s["truth"]
+        for key, col in (("north", "C0"), ("east", "C1"), ("depth", "C2")):
+            a.plot(tr["t"], tr[key], color=col, lw=0.8, ls=":", alpha=0.8)
+    for k, (col, lab) in enumerate((("C0", "N ref"), ("C1", "E ref"), ("C2", "D ref"))):
+        a.plot(t, s["ref"][:, k], color=col, lw=0.9, ls="--", label=lab)
+    a.set_ylabel("position [m]")
+    a.legend(ncol=3, fontsize=7, loc="best")
+    a.grid(alpha=0.3)
+    _shade(a, r["joystick_intervals"])
+    b.plot(t, np.degrees(s["yaw"]), lw=1.2, label="yaw")
+    b.plot(t, np.degrees(s["psi_d"]), lw=0.9, ls="--", label="desired yaw psi_d")
+    b.set_ylabel("yaw [deg]")
+    b.set_xlabel("time [s]")
+    b.legend(fontsize=7)
+    b.grid(alpha=0.3)
+    a.set_title("Fig. 11/15 - tracking in NED: (a) North, East, Down, (b) yaw")
+    fig.tight_layout()
+    fig.savefig(path, dpi=_DPI)
+    plt.close(fig)
+
+
+def _mark_waypoints(ax: Any, events: list[dict]) -> None:
+    ymax = ax.get_ylim()[1]
+    for ev in events:
+        ax.axvline(ev["arrival"], color="k", lw=0.6, ls=":")
+        ax.text(ev["arrival"], ymax, str(ev["waypoint"]), fontsize=7, ha="center", va="bottom")
+
+
+def _fig_errors(plt: Any, r: dict, path: Path) -> None:
+    s = r["series"]
+    fig, (a, b) = _new(plt, 2)
+    t = s["t"]
+    e = np.where(s["counted"], s["e"], np.nan)
+    a.plot(t, s["e"], color="0.7", lw=0.6, label="e(t), not counted (turning, override, ...)")
+    a.plot(t, e, color="C0", lw=1.0, label="e(t), navigation (counted)")
+    if "truth" in s:
+        tr = s["truth"]
+        a.plot(tr["t"], np.where(tr["counted"], tr["e"], np.nan), color="C3", lw=0.8, label="e(t), true position")
+    a.axhline(0.0, color="k", lw=0.5)
+    a.set_ylabel("cross-track error [m]")
+    a.legend(fontsize=7, loc="best")
+    a.grid(alpha=0.3)
+    _mark_waypoints(a, r["waypoint_events"])
+    b.plot(t, np.degrees(s["yaw_err"]), color="C1", lw=0.9)
+    b.set_ylabel("yaw error [deg]")
+    b.set_xlabel("time [s]")
+    b.grid(alpha=0.3)
+    _shade(a, r["joystick_intervals"])
+    _mark_waypoints(b, r["waypoint_events"])
+    a.set_title("Fig. 12/16 - (a) cross-track error (Eq. 16), (b) yaw error; waypoints by number", pad=14)
+    fig.tight_layout()
+    fig.savefig(path, dpi=_DPI)
+    plt.close(fig)
+
+
+def _fig_track(plt: Any, r: dict, path: Path) -> None:
+    s = r["series"]
+    fig = plt.figure(figsize=(FIG_SIZE_PX[0] / _DPI, FIG_SIZE_PX[1] / _DPI), dpi=_DPI)
+    a = fig.add_subplot(1, 2, 1, projection="3d")
+    b = fig.add_subplot(1, 2, 2)
+    act = s.get("truth", s)
+    wps = s.get("waypoints")
+    if wps is not None and len(wps):
+        a.plot(wps[:, 1], wps[:, 0], wps[:, 2], "r-", lw=1.2, label="coverage path")
+        b.plot(wps[:, 1], wps[:, 0], "r-", lw=1.2, label="coverage path")
+        for k, w in enumerate(wps):
+            b.annotate(str(k), (w[1], w[0]), fontsize=7, color="r", xytext=(3, 3), textcoords="offset points")
+    a.plot(act["east"], act["north"], act["depth"], "b-", lw=0.9, label="AUV")
+    b.plot(act["east"], act["north"], "b-", lw=0.9, label="AUV (true)" if "truth" in s else "AUV")
+    rect = s.get("rectangle")
+    if rect is not None:
+        rr = np.vstack([rect, rect[:1]])
+        b.plot(rr[:, 1], rr[:, 0], "g--", lw=0.8, label="coverage area")
+    a.invert_zaxis()
+    a.set_xlabel("E [m]")
+    a.set_ylabel("N [m]")
+    a.set_zlabel("D [m]")
+    b.set_xlabel("E [m]")
+    b.set_ylabel("N [m]")
+    b.set_aspect("equal", adjustable="datalim")
+    b.grid(alpha=0.3)
+    b.legend(fontsize=7)
+    a.set_title("Fig. 14 (a) 3-D")
+    b.set_title("(b) 2-D")
+    fig.tight_layout()
+    fig.savefig(path, dpi=_DPI)
+    plt.close(fig)
+
+
+def _fig_setpoints(plt: Any, r: dict, path: Path) -> None:
+    s = r["series"]
+    fig, a = _new(plt, 1)
+    sp = s.get("setpoints")
+    if sp is not None:
+        for k in range(sp["values"].shape[1]):
+            a.plot(sp["t"], sp["values"][:, k], lw=0.8, label=_THRUSTERS[k] if k < len(_THRUSTERS) else f"#{k}")
+        a.legend(fontsize=7, ncol=5)
+    else:
+        a.text(0.5, 0.5, "no thruster setpoints in the bag", ha="center", transform=a.transAxes)
+    _shade(a, r["joystick_intervals"])
+    a.set_ylim(-1.05, 1.05)
+    a.set_ylabel("setpoint [-1, 1]")
+    a.set_xlabel("time [s]")
+    a.grid(alpha=0.3)
+    a.set_title("Thruster setpoints (COLA2 order)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=_DPI)
+    plt.close(fig)
+
+
+def render_figures(result: dict[str, Any], out_dir: str | os.PathLike[str]) -> dict[str, Path]:
+    """Write the four PNG figures into ``out_dir``; returns name -> path."""
+    plt = _plt()
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    files = {"ned": out / "fig_ned.png", "errors": out / "fig_errors.png", "track": out / "fig_track.png",
+             "setpoints": out / "fig_setpoints.png"}
+    _fig_ned(plt, result, files["ned"])
+    _fig_errors(plt, result, files["errors"])
+    _fig_track(plt, result, files["track"])
+    _fig_setpoints(plt, result, files["setpoints"])
+    return files
+
+
+def _fmt(x: Any, nd: int = 4) -> str:
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "n/a"
+    if isinstance(x, bool):
+        return "yes" if x else "no"
+    if isinstance(x, float):
+        return f"{x:.{nd}f}"
+    return html.escape(str(x))
+
+
+def _html(result: dict[str, Any], figs: dict[str, Path]) -> str:
+    m = {k: v for k, v in result.items() if k != "series"}
+    a = m["article_table4"]
+    truth = m["basis"] == "ground_truth"
+    rows = []
+    head = "true position (simulator ground truth)" if truth else "navigation"
+    rows.append(f"<tr><td>this trial, on the {head}</td><td>{_fmt(m['rmse'])}</td><td>{_fmt(m['mae'])}</td>"
+                f"<td>{_fmt(m['sd'])}</td><td>{_fmt(m['max_abs'])}</td><td>{m['samples']}</td></tr>")
+    if truth:
+        rows.append(f"<tr><td>this trial, on the navigation</td><td>{_fmt(m['nav_rmse'])}</td>"
+                    f"<td>{_fmt(m['nav_mae'])}</td><td>{_fmt(m['nav_sd'])}</td><td>{_fmt(m['nav_max_abs'])}</td>"
+                    f"<td>{m['nav_samples']}</td></tr>")
+    rows.append(f"<tr><td>article Table 4, Girona500 at sea</td><td>{a['rmse']}</td><td>{a['mae']}</td>"
+                f"<td>{a['sd']}</td><td>-</td><td>-</td></tr>")
+    other = [
+        ("legs from", m["leg_source"]), ("turning phase counted", m["include_turning"]),
+        ("mission completed", m["completed"]), ("mission time [s]", m["mission_time"]),
+        ("waypoints reached", f"{m['waypoints_reached']} of {m['n_waypoints']}"),
+        ("time spent turning [s]", m["turn_time_total"]),
+        ("yaw error RMS / max [deg]", f"{_fmt(m['yaw_rmse_deg'], 2)} / {_fmt(m['yaw_max_abs_deg'], 2)}"),
+        ("depth error RMS / max after reaching depth [m]", f"{_fmt(m['depth_rmse'], 3)} / {_fmt(m['depth_max_abs'], 3)}"),
+        ("coverage completeness [%]", m["coverage_completeness"]),
+        ("thruster saturation share", m["saturation_share"]),
+        ("navigation rate [Hz]", m["nav_rate_hz"]), ("navigation max gap [s]", m["nav_max_gap"]),
+        (f"navigation gaps > {m['nav_gap_threshold']} s", m["nav_gaps_over"]),
+        ("navigation out-of-order stamps", m["nav_out_of_order"]),
+        ("joystick overrides [s from start]", ", ".join(f"{x:.1f}-{y:.1f}" for x, y in m["joystick_intervals"]) or "none"),
+    ]
+    orows = "".join(f"<tr><td>{html.escape(k)}</td><td>{_fmt(v, 3)}</td></tr>" for k, v in other)
+    ev = "".join(f"<tr><td>{e['waypoint']}</td><td>{_fmt(e['arrival'], 1)}</td><td>{_fmt(e['turn_time'], 1)}</td></tr>"
+                 for e in m["waypoint_events"])
+    warn = "".join(f"<li>{html.escape(w)}</li>" for w in m["warnings"]) or "<li>none</li>"
+    imgs = "".join(
+        f'<figure><img alt="{k}" src="data:image/png;base64,{base64.b64encode(p.read_bytes()).decode()}">'
+        f"</figure>" for k, p in figs.items())
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>g500 trial report - {html.escape(Path(m['bag']).name)}</title>
+<style>body{{font-family:sans-serif;margin:2em;max-width:1100px}}table{{border-collapse:collapse;margin:1em 0}}
+td,th{{border:1px solid #bbb;padding:3px 8px;text-align:right}}td:first-child{{text-align:left}}
+img{{max-width:100%}}</style></head><body>
+<h1>Trial report</h1>
+<p>Bag <code>{html.escape(m['bag'])}</code>: {m['messages']} messages, {m['duration']:.1f} s, navigation on
+<code>{html.escape(m['navigation_topic'])}</code>.</p>
+<h2>Cross-track error indicators (Table 4, Eq. 16) [m]</h2>
+<p>Headline figures are on the <b>{head}</b>. Counted: navigation samples under autonomy in the tracking
+phase{' and the turning phase' if m['include_turning'] else ' (turning at waypoints excluded)'}; SD is the
+population standard deviation.</p>
+<table><tr><th></th><th>RMSE</th><th>MAE</th><th>SD</th><th>max |e|</th><th>samples</th></tr>{''.join(rows)}</table>
+<h2>Mission</h2><table>{orows}</table>
+<h2>Waypoints</h2><table><tr><th>waypoint</th><th>arrival [s]</th><th>turn time [s]</th></tr>{ev}</table>
+<h2>Warnings</h2><ul>{warn}</ul>
+<h2>Figures</h2>{imgs}
+</body></html>
+"""
+
+
+def write_report(result: dict[str, Any], out_dir: str | os.PathLike[str]) -> Path:
+    """Write figures, ``metrics.json`` and ``report.html`` into ``out_dir``; return the HTML's path."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    figs = render_figures(result, out)
+    m = {k: v for k, v in result.items() if k != "series"}
+    (out / "metrics.json").write_text(json.dumps(_clean(m), indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    p = out / "report.html"
+    p.write_text(_html(result, figs), encoding="utf-8")
+    return p
+
+
+def _clean(x: Any) -> Any:
+    if isinstance(x, float):
+        return x if math.isfinite(x) else None
+    if isinstance(x, dict):
+        return {str(k): _clean(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_clean(v) for v in x]
+    if isinstance(x, np.generic):
+        return _clean(x.item())
+    return x

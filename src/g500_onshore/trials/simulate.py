@@ -1,0 +1,260 @@
+"""Headless closed loop: the simulated Girona500 and the onshore control cycle, no ROS.
+
+The loop runs exactly the pipeline the bridge runs (``gnc/cycle.py``): navigation message ->
+filter -> guidance -> control -> allocation -> setpoints, with the WiFi buoy link model in
+both directions and the vehicle's COLA2 setpoint watchdog. Time is simulated:
+
+* the plant (``vehicle/model.py``, Eq. 3-11) steps at ``dt`` = 0.05 s;
+* the navigator publishes at 20 Hz (``vehicle/sensors.py``), up the link to shore;
+* the bridge runs its cycle at the controller rate (10 Hz), setpoints go down the link;
+* the vehicle applies the newest setpoints younger than 0.3 s (``vehicle/cola2.py``).
+
+Indicators (Table 4) are computed on the TRUE position at every navigation instant while
+the autonomy tracks a leg (what the sensor actually covered), with the navigation-based
+figures beside them (``nav_rmse``, ...).
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..gnc.coverage import mission_waypoints
+from ..gnc.cycle import ControlCycle
+from ..gnc.settings import BridgeSettings, load_bridge
+from ..params import (ControllerParams, MissionSpec, ParameterError, ScenarioParams, VehicleParams,
+                      load_controller, load_coefficients, load_mission, load_scenario, load_vehicle)
+from ..vehicle.cola2 import SetpointWatchdog
+from ..vehicle.link import LinkModel
+from ..vehicle.model import DEFAULT_DT, Girona500Model
+from ..vehicle.sensors import NavigationSensor
+from ..vehicle.thrusters import ThrusterModel
+from .indicators import depth_indicators, table4
+
+__all__ = ["SimulationResult", "simulate_mission", "cli_simulate", "benchmarks"]
+
+NAV_RATE_HZ = 20.0
+
+
+@dataclass
+class SimulationResult:
+    """Summary and time series of one headless run."""
+
+    summary: dict[str, Any]
+    series: dict[str, np.ndarray] = field(default_factory=dict)
+
+
+def _initial_state(scenario: ScenarioParams, waypoints: list[tuple[float, float, float]]) -> list[float]:
+    if scenario.start is not None:
+        n, e, d, yaw_deg = scenario.start
+        return [n, e, d, math.radians(yaw_deg), 0.0, 0.0, 0.0, 0.0]
+    (n0, e0, d0), (n1, e1, _) = waypoints[0], waypoints[1]
+    return [n0, e0, d0, math.atan2(e1 - e0, n1 - n0), 0.0, 0.0, 0.0, 0.0]
+
+
+def simulate_mission(
+    mission: MissionSpec,
+    scenario: ScenarioParams,
+    *,
+    vehicle: VehicleParams | None = None,
+    plant: VehicleParams | None = None,
+    controller: ControllerParams | None = None,
+    bridge: BridgeSettings | None = None,
+    recorder: Any | None = None,
+    keep_series: bool = False,
+) -> SimulationResult:
+    """Fly ``mission`` in ``scenario``; return the summary (and series if asked).
+
+    ``vehicle`` is the model the controller believes (its feed-forward), ``plant`` the
+    simulated vehicle (default: the same). ``recorder`` (a :class:`trials.bags.BagWriter`)
+    receives what a ``rosbag record`` on shore would: navigation as received, setpoints as
+    sent, mission progress, and the true state on the ground-truth topic.
+    """
+    vehicle = vehicle or load_vehicle()
+    plant = plant or vehicle
+    mode = scenario.mode
+    controller = controller or load_controller(mode=mode)
+    if mode is not None and controller.mode != mode:
+        controller = replace(controller, mode=mode)
+    bridge = bridge or load_bridge()
+    waypoints = mission_waypoints(mission)
+    if len(waypoints) < 2:
+        raise ParameterError("mission.waypoints", "a simulated mission needs at least 2 waypoints")
+
+    model = Girona500Model(plant, scenario.current_ned)
+    thrusters = ThrusterModel(plant.thrusters)
+    sensor = NavigationSensor(scenario.navigation_noise, seed=scenario.seed)
+    uplink = LinkModel(scenario.link, seed=scenario.seed * 7919 + 1)
+    downlink = LinkModel(scenario.link, seed=scenario.seed * 7919 + 2)
+    watchdog = SetpointWatchdog()
+    cycle = ControlCycle(vehicle=vehicle, controller=controller, mission=mission, settings=bridge,
+                         autostart=True)
+
+    dt = DEFAULT_DT
+    nav_every = max(1, round(1.0 / (NAV_RATE_HZ * dt)))
+    ctrl_every = max(1, round(1.0 / (controller.rate_hz * dt)))
+    x = tuple(_initial_state(scenario, waypoints))
+    max_steps = int(math.ceil(scenario.max_time / dt))
+    step_tuple = model.step_tuple
+    wrench_of = thrusters.wrench_tuple_from_setpoints
+
+    # Indicator samples: (t, e_true, e_nav, depth_true, depth_ref) at navigation instants.
+    e_true: list[float] = []
+    e_nav: list[float] = []
+    depth_t: list[float] = []
+    depth_err: list[float] = []
+    sat_cycles = 0
+    cycles = 0
+    series: dict[str, list] = {k: [] for k in ("t", "north", "east", "depth", "yaw", "e", "psi_d", "segment")}
+    done_at: float | None = None
+    last = None
+    wall0 = time.perf_counter()
+    leg: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None
+    tracking = False
+    if recorder is not None:
+        recorder.path(0.0, waypoints)
+    sp_last: tuple[float, ...] | None = None
+    tau: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+
+    for k in range(max_steps + 1):
+        t = k * dt
+        # --- vehicle side: navigator publishes, thrusters act ---------------------------
+        if k % nav_every == 0:
+            meas = sensor.measure(t, x)
+            uplink.send(t, meas)
+            if recorder is not None:
+                recorder.ground_truth(t, sensor.truth(t, x))
+            if leg is not None and tracking:
+                (n0, e0, d0), (n1, e1, d1) = leg
+                chi = math.atan2(e1 - e0, n1 - n0)
+                s, c = math.sin(chi), math.cos(chi)
+                e_true.append(-(x[0] - n0) * s + (x[1] - e0) * c)            # Eq. 16, true position
+                e_nav.append(-(meas.north - n0) * s + (meas.east - e0) * c)  # Eq. 16, navigation
+                depth_t.append(t)
+                depth_err.append(x[2] - d1)
+        for item in downlink.receive(t):
+            watchdog.accept(t, item)
+        # --- shore side: the bridge's control cycle ---------------------------------------
+        for sample in uplink.receive(t):
+            cycle.on_navigation(sample, t)
+            if recorder is not None:
+                recorder.nav(t, sample)
+        if k % ctrl_every == 0:
+            last = cycle.step(t)
+            cycles += 1
+            cmd = last.command
+            sat_cycles += bool(cmd.saturated)
+            downlink.send(t, cmd.setpoints)
+            if recorder is not None:
+                recorder.setpoints(t, cmd)
+                recorder.progress(t, last.progress)
+                recorder.float64("cross_track_error", t, last.cross_track)
+                recorder.float64("desired_yaw", t, last.psi_d)
+            g = last.guidance
+            tracking = g is not None and last.progress.get("mode") == "autonomy" and g.phase != "done"
+            leg = (g.start, g.target) if g is not None else None
+            if keep_series:
+                series["t"].append(t)
+                series["north"].append(x[0]); series["east"].append(x[1]); series["depth"].append(x[2])
+                series["yaw"].append(x[3]); series["e"].append(last.cross_track)
+                series["psi_d"].append(last.psi_d); series["segment"].append(g.segment if g else -1)
+            if g is not None and g.phase == "done" and done_at is None:
+                done_at = t
+                break
+        # --- plant ------------------------------------------------------------------------
+        sp = watchdog.current(t)
+        if sp is not sp_last:          # setpoints change at 10 Hz at most: allocate once
+            sp_last, tau = sp, wrench_of(sp)
+        x = step_tuple(x, tau, dt)
+    wall = time.perf_counter() - wall0
+
+    sim_time = done_at if done_at is not None else max_steps * dt
+    summary: dict[str, Any] = {
+        "scenario": scenario.name,
+        "mode": controller.mode,
+        "completed": done_at is not None,
+        "mission_time": sim_time,
+        "waypoints": len(waypoints),
+        "final_waypoint": last.guidance.active_waypoint if last and last.guidance else 0,
+    }
+    summary.update(table4(np.asarray(e_true)))
+    summary.update({f"nav_{k}": v for k, v in table4(np.asarray(e_nav)).items()})
+    summary.update(depth_indicators(np.asarray(depth_t), np.asarray(depth_err)))
+    summary["saturation_share"] = sat_cycles / cycles if cycles else 0.0
+    summary["link"] = {"uplink": uplink.stats(), "downlink": downlink.stats()}
+    summary["filter"] = cycle.filter_health()
+    summary["wall_time"] = wall
+    summary["real_time_factor"] = sim_time / wall if wall > 0 else math.inf
+    return SimulationResult(summary, {k: np.asarray(v) for k, v in series.items()} if keep_series else {})
+
+
+def cli_simulate(args: Any) -> int:
+    """``g500 simulate``: headless closed loop; prints a summary (or one JSON object)."""
+    from ..cli import emit_json
+
+    mission = load_mission(args.mission)
+    scenario = load_scenario(args.scenario)
+    if args.mode:
+        scenario = replace(scenario, mode=args.mode)
+    if args.seed is not None:
+        scenario = replace(scenario, seed=int(args.seed))
+    vehicle = load_vehicle()
+    plant = vehicle.with_coefficients(load_coefficients(args.coefficients)) if args.coefficients else vehicle
+    if args.bag:
+        from .bags import BagWriter
+
+        with BagWriter(args.bag, overwrite=True) as rec:
+            res = simulate_mission(mission, scenario, vehicle=vehicle, plant=plant, recorder=rec)
+    else:
+        res = simulate_mission(mission, scenario, vehicle=vehicle, plant=plant)
+    s = res.summary
+    if args.bag:
+        s["bag"] = str(Path(args.bag))
+    if args.json:
+        emit_json(s)
+    else:
+        print(f"scenario {s['scenario']} (mode {s['mode']}): "
+              f"{'completed' if s['completed'] else 'NOT completed'} in {s['mission_time']:.1f} s, "
+              f"waypoint {s['final_waypoint'] + 1}/{s['waypoints']}")
+        print(f"  cross-track (true position): RMSE {s['rmse']:.4f} m  MAE {s['mae']:.4f} m  "
+              f"SD {s['sd']:.4f} m  max {s['max_abs']:.4f} m  ({s['samples']} samples)")
+        print(f"  cross-track (navigation):    RMSE {s['nav_rmse']:.4f} m  MAE {s['nav_mae']:.4f} m  "
+              f"SD {s['nav_sd']:.4f} m")
+        dr = s.get("depth_rmse")
+        print(f"  depth RMS error after reaching depth: {dr:.3f} m" if dr is not None and math.isfinite(dr)
+              else "  depth: mission depth never reached")
+        print(f"  {s['real_time_factor']:.0f}x real time ({s['wall_time']:.2f} s wall)")
+        if args.bag:
+            print(f"  bag: {args.bag}")
+    return 0 if s["completed"] else 1
+
+
+def benchmarks() -> list[dict[str, Any]]:
+    """Headless default mission: real-time factor and the Table 4 bars (SPEC section 8)."""
+    out = []
+    mission = load_mission()
+    for name, mode, bar_rmse in (("paper", "paper", 0.03), ("harsh", "pathframe", 0.10), ("harsh", "paper", None)):
+        sc = replace(load_scenario(name), mode=mode)
+        s = simulate_mission(mission, sc).summary
+        tag = f"{name}/{mode}"
+        if bar_rmse is not None:
+            out.append({"name": f"headless {tag}: cross-track RMSE (true)", "value": s["rmse"], "unit": "m",
+                        "bar": f"<= {bar_rmse}", "holds": bool(s["completed"] and s["rmse"] <= bar_rmse)})
+        else:
+            out.append({"name": f"headless {tag}: cross-track RMSE (true, for comparison)", "value": s["rmse"],
+                        "unit": "m", "bar": "report", "holds": True})
+        if name == "harsh":
+            out.append({"name": f"headless {tag}: mission time", "value": s["mission_time"], "unit": "s",
+                        "bar": "<= 300" if mode == "pathframe" else "report",
+                        "holds": bool(s["completed"] and s["mission_time"] <= 300) if mode == "pathframe" else True})
+            out.append({"name": f"headless {tag}: depth RMS after reaching depth", "value": s["depth_rmse"],
+                        "unit": "m", "bar": "<= 0.2" if mode == "pathframe" else "report",
+                        "holds": bool(s["depth_rmse"] <= 0.2) if mode == "pathframe" else True})
+        if tag == "paper/paper":
+            out.append({"name": "headless default mission: real-time factor", "value": s["real_time_factor"],
+                        "unit": "x", "bar": ">= 1000", "holds": bool(s["real_time_factor"] >= 1000)})
+    return out
