@@ -23,6 +23,7 @@ AREAS = (
     "g500_onshore.gnc.cycle_bench",
     "g500_onshore.trials.simulate",
     "g500_onshore.trials.bags",
+    "g500_onshore.trials.analysis",
     "g500_onshore.trials.estimation",
     "g500_onshore.ros.latency_bench",
 )

@@ -78,7 +78,7 @@ COMMANDS: dict[str, str] = {
     "analyse": "g500_onshore.trials.analysis:cli_analyse",
     "ident-data": "g500_onshore.trials.estimation:cli_ident_data",
     "identify": "g500_onshore.trials.estimation:cli_identify",
-    "demo": "g500_onshore.trials.demo:cli_demo",
+    "demo": "g500_onshore.ros.demo:cli_demo",
 }
 
 
@@ -116,6 +116,8 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--mission", metavar="FILE", help="mission YAML, used when the bag has no mission progress")
     a.add_argument("--out", metavar="DIR", help="write report.html, figures and metrics.json here")
     a.add_argument("--navigation-topic", default=None, help="NavSts topic (default from config/topics.yaml)")
+    a.add_argument("--recover", action="store_true",
+                   help="analyse what can be recovered from a truncated bag (the report says so)")
     a.add_argument("--json", action="store_true", help="print the indicators as one JSON object")
 
     d = sub.add_parser("ident-data", help="fly the identification runs in simulation, one bag each",

@@ -59,7 +59,7 @@ from g500_onshore.gnc.settings import ArbiterSettings
 from g500_onshore.samples import Command, JoySample, SafetySample
 
 __all__ = ["SOURCES", "MODES", "NavStatus", "AutonomyCommand", "Decision", "PriorityArbiter",
-           "Allocator", "joystick_wrench"]
+           "Allocator", "joystick_wrench", "benchmarks"]
 
 SOURCES = ("joystick", "stop", "safety", "autonomy", "idle")
 MODES = ("idle", "running", "paused", "aborted", "completed")
@@ -299,6 +299,16 @@ class PriorityArbiter:
         return ""
 
     # ------------------------------------------------------------------ inputs
+
+    def feed_joystick(self, joy: JoySample) -> None:
+        """Process a joystick message as it arrives (between cycles), so that no button press
+        is lost when several messages come within one cycle. Never raises; malformed messages
+        are counted (:attr:`malformed_joystick`, :attr:`last_warning`)."""
+        self._process_joy(joy)
+
+    def feed_safety(self, now: float, status: SafetySample) -> None:
+        """Process a safety supervisor status as it arrives (``now``: arrival time)."""
+        self._process_safety(now, status)
 
     def _warn_joy(self, text: str) -> None:
         j = self._joy
@@ -559,3 +569,31 @@ class PriorityArbiter:
         if mission_state not in ("active", "completed", "failed"):
             return self._decision(now, "idle", f"unknown mission state {mission_state!r}", safety_reason)
         return self._autonomy(now, autonomy, safety_reason)
+
+
+def benchmarks() -> list[dict]:
+    """Time one arbiter cycle (running mission, fresh navigation, autonomy setpoints, a new
+    joystick message every other cycle). Bar: p99 <= 100 us, a small share of the 1 ms
+    control-cycle bar of SPEC section 8."""
+    import time
+
+    import numpy as np
+
+    a = PriorityArbiter(ArbiterSettings(), lambda w: (0.0,) * 5)
+    a.start()
+    nav = NavStatus(True, 0.1, "ok")
+    cmd = (0.1, 0.1, -0.2, -0.2, 0.0)
+    pc = time.perf_counter_ns
+    times = []
+    for k in range(5000):
+        now = 0.1 * k
+        joy = JoySample(now, (0.0,) * 6, (0, 0)) if k % 2 == 0 else None
+        t0 = pc()
+        a.step(now, joy=joy, nav=nav, autonomy=cmd)
+        times.append(pc() - t0)
+    us = np.asarray(times, float) / 1e3
+    mean, p99 = float(us.mean()), float(np.percentile(us, 99))
+    return [
+        {"name": "arbiter.step mean", "value": round(mean, 2), "unit": "us", "bar": "reference", "holds": True},
+        {"name": "arbiter.step p99", "value": round(p99, 2), "unit": "us", "bar": "<= 100", "holds": p99 <= 100.0},
+    ]

@@ -31,7 +31,7 @@ from ..vehicle.thrusters import ThrusterModel
 from .arbiter import Decision, PriorityArbiter
 from .control import ControlInput, Controller
 from .coverage import mission_tolerances, mission_waypoints
-from .guidance import GuidanceOutput, PathGuidance
+from .guidance import GuidanceOutput, PathGuidance, along_track, cross_track_error
 from .navigation import Estimate, NavigationFilter, Verdict
 from .settings import BridgeSettings
 
@@ -83,12 +83,12 @@ class ControlCycle:
         self.control = Controller(controller, vehicle)
         self.thrusters = ThrusterModel(vehicle.thrusters, saturation=SATURATION_MODE)
         self.arbiter = PriorityArbiter(settings.arbiter, self._allocate_setpoints, N_THRUSTERS)
-        self._joy: JoySample | None = None
-        self._safety: SafetySample | None = None
         self.autostart = autostart
         self._last_verdict: Verdict | None = None
         self._last_nav_arrival = -math.inf
         self._resume_pending = False
+        self._needs_start = True
+        self._last_g: GuidanceOutput | None = None
         self._last: tuple[Estimate | None, Decision | None] = (None, None)
         if autostart:
             self.arbiter.start()
@@ -105,15 +105,20 @@ class ControlCycle:
     def on_joystick(self, joy: JoySample, now: float) -> None:
         """A joystick message arrived (``joy.stamp`` = arrival time). Buttons act at once, so
         that a press between two cycles is not lost; the axes drive from the next cycle."""
-        self.arbiter._process_joy(joy)  # TODO public feed_joystick
-        self._joy = joy
+        self.arbiter.feed_joystick(joy)
 
     def on_safety(self, status: SafetySample, now: float) -> None:
-        self._safety = status
+        """A safety supervisor status arrived at ``now``."""
+        self.arbiter.feed_safety(now, status)
 
     # ------------------------------------------------------------------ services
     def start(self, now: float) -> tuple[bool, str]:
-        return self.arbiter.start()
+        """Start the mission; after an abort or a completed mission it starts afresh."""
+        fresh = self.arbiter.mode in ("aborted", "completed")
+        ok, msg = self.arbiter.start()
+        if ok and fresh:
+            self._needs_start = True
+        return ok, msg
 
     def pause(self, now: float) -> tuple[bool, str]:
         return self.arbiter.pause()
@@ -134,7 +139,10 @@ class ControlCycle:
     def restore(self, state: dict[str, Any]) -> None:
         """Restore persisted progress; autonomy stays off until the resume service."""
         self.guidance.restore(state["guidance"])
-        self.arbiter.pause()
+        self._needs_start = False
+        self._resume_pending = True
+        if self.arbiter.mode == "running":
+            self.arbiter.pause()
 
     def filter_health(self) -> dict[str, Any]:
         return self.filter.health()
@@ -145,7 +153,7 @@ class ControlCycle:
 
     # ------------------------------------------------------------------ the cycle
     def _allocate_setpoints(self, wrench: tuple[float, float, float, float]) -> tuple[float, ...]:
-        return tuple(self.thrusters.allocate(wrench).setpoints.tolist())
+        return self.thrusters.allocate_setpoints(wrench)[0]
 
     @property
     def autonomy_in_control(self) -> bool:
@@ -164,11 +172,14 @@ class ControlCycle:
         wrench = (0.0, 0.0, 0.0, 0.0)
         mission_state = "active"
         if nav_ok and self.autonomy_in_control:
-            if not self.guidance.started or self._resume_pending:
-                if not self.guidance.started:
-                    self.guidance.start(est.position, now)
-                else:
-                    self.guidance.skip_to(self.guidance.active_waypoint)
+            if self._needs_start:
+                # a new mission: the first leg runs from where the vehicle is
+                self.guidance.start(est.position, now)
+                self._needs_start = self._resume_pending = False
+                self.control.reset()
+            elif self._resume_pending:
+                # back after any interruption: a fresh leg from here to the active waypoint
+                self.guidance.skip_to(self.guidance.active_waypoint)
                 self._resume_pending = False
                 self.control.reset()
             g = self.guidance.update(now, est.north, est.east, est.depth, est.yaw)
@@ -178,19 +189,27 @@ class ControlCycle:
                     now, est.north, est.east, est.depth, est.yaw, vn, ve, vd, est.r,
                     g.start, g.target, g.psi_d, g.phase != "tracking"))
                 wrench = out.wrench
-                alloc = self.thrusters.allocate(wrench)
-                saturated = alloc.saturated
+                auto, saturated = self.thrusters.allocate_setpoints(wrench)
                 self.control.saturated = saturated
-                auto = tuple(alloc.setpoints.tolist())
             else:
                 mission_state = "completed"
-        elif nav_ok and self.guidance.started:
-            # keep reporting progress while autonomy is held off
-            g = self.guidance.update(now, est.north, est.east, est.depth, est.yaw)
         elif self.guidance.started and self.guidance.phase == "done":
             mission_state = "completed"
-        decision = self.arbiter.step(now, joy=self._joy, safety=self._safety, nav=est, autonomy=auto,
+        decision = self.arbiter.step(now, nav=est, autonomy=auto,
                                      mission_state=mission_state)
+        if auto is not None and decision.source != "autonomy":
+            # thrust withheld (safety, joystick): no integrator wind-up, and when autonomy
+            # drives again its leg restarts from where the vehicle is then
+            self.control.reset()
+            self._resume_pending = True
+        if g is None and nav_ok and self._last_g is not None:
+            # autonomy held off: keep reporting the cross-track error of the last leg
+            lg = self._last_g
+            g = replace(lg, cross_track=cross_track_error(est.north, est.east, lg.start[:2], lg.target[:2]),
+                        along_track=along_track(est.north, est.east, lg.start[:2], lg.target[:2]),
+                        switched=False)
+        elif g is not None:
+            self._last_g = g
         cmd = decision.command()
         if decision.source == "autonomy" and saturated:
             cmd = replace(cmd, saturated=True)
@@ -207,6 +226,7 @@ class ControlCycle:
             "mode": self._mode_label(decision),
             "reason": decision.reason,
             "cross_track": xte,
+            "along_track": g.along_track if g else math.nan,
             "psi_d": psi_d,
             "saturated": cmd.saturated,
         }

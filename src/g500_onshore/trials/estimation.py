@@ -39,6 +39,7 @@ from typing import Any, Iterable, Mapping, Sequence
 import numpy as np
 from scipy.optimize import least_squares
 
+from ..vehicle.cola2 import SETPOINT_TIMEOUT
 from ..params import CONFIG_DIR, HydroCoefficients, VehicleParams, load_coefficients, load_vehicle
 
 __all__ = [
@@ -91,8 +92,8 @@ DOFS: dict[str, DofSpec] = {
 
 #: se/|value| above this marks a coefficient "poorly determined".
 POOR_RELATIVE_SE = 0.25
-#: Setpoints older than this [s] are treated as stopped thrusters (COLA2 thruster timeout).
-SETPOINT_TIMEOUT = 1.0
+# Setpoints older than SETPOINT_TIMEOUT (COLA2's 0.3 s) are treated as stopped thrusters,
+# as the vehicle's controller does (vehicle/cola2.py).
 
 
 def rigid_inertia(vehicle: VehicleParams, dof: str) -> float:

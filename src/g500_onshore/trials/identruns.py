@@ -70,6 +70,9 @@ class IdentRun:
     name: str
     dofs: tuple[str, ...]
     segments: tuple[Segment, ...]
+    #: depth [m] the run starts at: the heave run's buoyant coasts and up-steps climb ~110 m
+    #: in all, so it starts deep enough to stay below the surface (which bounds the model)
+    start_depth: float = 10.0
 
     @property
     def duration(self) -> float:
@@ -127,7 +130,7 @@ def ident_runs(vehicle: VehicleParams | None = None, hold: float = 30.0, coast: 
     zig += [seg(coast, label="coast")]
     return [IdentRun("ident_surge", ("X",), tuple(surge)),
             IdentRun("ident_sway", ("Y",), tuple(sway)),
-            IdentRun("ident_heave", ("Z",), tuple(heave)),
+            IdentRun("ident_heave", ("Z",), tuple(heave), start_depth=150.0),
             IdentRun("ident_zigzag", ("X", "N"), tuple(zig))]
 
 
@@ -143,9 +146,13 @@ class FlownRun:
 
 
 def fly_run(run: IdentRun, vehicle: VehicleParams, noise: NavigationNoise, seed: int,
-            start: Sequence[float] = (0.0, 0.0, 10.0, 0.0, 0.0, 0.0, 0.0, 0.0), t0: float = 0.0,
+            start: Sequence[float] | None = None, t0: float = 0.0,
             dt: float = 0.05) -> FlownRun:
-    """Fly ``run`` open loop: setpoints at 10 Hz (zero-order hold), navigation at 20 Hz."""
+    """Fly ``run`` open loop: setpoints at 10 Hz (zero-order hold), navigation at 20 Hz.
+
+    ``start``: the initial state x (default: at rest at the run's ``start_depth``)."""
+    if start is None:
+        start = (0.0, 0.0, run.start_depth, 0.0, 0.0, 0.0, 0.0, 0.0)
     from ..samples import Command
     from ..vehicle.model import Girona500Model
     from ..vehicle.sensors import NavigationSensor

@@ -24,6 +24,9 @@ article's C(ν) = 0 the current's ∂/∂t(R(ψ)ᵀ V_c) coupling (a Coriolis-li
 as well; the steady states are exact (zero thrust in a current: ν_r → 0, the vehicle drifts
 with the water). With W − B ≈ −81.35 N in sea water (g_z = +81.35 N), the idle vehicle rises.
 
+The sea surface bounds the depth: a step that would end above it ends at D = 0 with w >= 0
+(the 81 N buoyant vehicle floats at the surface; ``surface=False`` disables this).
+
 Kinematics η̇ = J(ψ) ν (yaw-only rotation)::
 
     Ṅ = u cos ψ − v sin ψ,  Ė = u sin ψ + v cos ψ,  Ḋ = w,  ψ̇ = r
@@ -99,7 +102,11 @@ class Girona500Model:
     (Eq. 8).
     """
 
-    def __init__(self, params: VehicleParams, current_ned: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
+    def __init__(self, params: VehicleParams, current_ned: Sequence[float] = (0.0, 0.0, 0.0),
+                 *, surface: bool = True) -> None:
+        #: ``surface``: the sea surface bounds the depth (D >= 0, the vehicle floats there);
+        #: False lets the equations run above it (for checks of the dynamics alone).
+        self.surface = bool(surface)
         self.params = params
         c = params.coefficients
         self._check_coefficients(c)
@@ -260,6 +267,9 @@ class Girona500Model:
         )
         if not math.isfinite(out[0] + out[1] + out[2] + out[3] + out[4] + out[5] + out[6] + out[7]):
             raise ValueError(f"non-finite state after step (x={list(x)}, tau={list(tau)}, dt={dt})")
+        if out[2] < 0.0 and self.surface:
+            # The sea surface: a buoyant vehicle floats there (D = 0, no upward heave).
+            out = (out[0], out[1], 0.0, out[3], out[4], out[5], max(out[6], 0.0), out[7])
         return out
 
     def step(self, x: ArrayLike, tau: ArrayLike, dt: float = DEFAULT_DT) -> np.ndarray:

@@ -292,6 +292,31 @@ class ThrusterModel:
             wl = wrench.tolist()
         else:
             wl = _as_vector("wrench", wrench, 4).tolist()
+        f, sp, saturated, scale, pscale = self._allocate(wl, mode)
+        ach = [sum(t * fi for t, fi in zip(row, f)) for row in self._T_rows]
+        return Allocation(
+            forces=np.array(f),
+            setpoints=np.array(sp),
+            saturated=saturated,
+            scale=float(scale),
+            wrench_requested=np.array(wl),
+            wrench_achieved=np.array(ach),
+            priority_scale=float(pscale),
+            mode=mode,
+        )
+
+    def allocate_setpoints(self, wrench: Sequence[float]) -> tuple[tuple[float, ...], bool]:
+        """Fast path of :meth:`allocate` for the control cycle: (setpoints, saturated).
+
+        ``wrench``: 4 floats [X, Y, Z, N] (a non-finite one raises ValueError); the model's
+        saturation mode applies. No arrays are built (~5 us).
+        """
+        X, Y, Z, N = wrench
+        _, sp, saturated, _, _ = self._allocate([float(X), float(Y), float(Z), float(N)], self.saturation)
+        return tuple(sp), saturated
+
+    def _allocate(self, wl: list[float], mode: str) -> tuple[list[float], list[float], bool, float, float]:
+        """pinv(T) tau and saturation on plain floats: (forces, setpoints, saturated, scale, pscale)."""
         X, Y, Z, N = wl
         if not math.isfinite(X + Y + Z + N):
             raise ValueError(f"wrench must be finite, got {wl}")
@@ -300,7 +325,11 @@ class ThrusterModel:
         hi, lo = self.max_positive, -self.max_negative
         scale = 1.0
         pscale = 1.0
-        saturated = any(fi > hi or fi < lo for fi in f)
+        saturated = False
+        for fi in f:
+            if fi > hi or fi < lo:
+                saturated = True
+                break
         if saturated:
             if mode == "scale":
                 scale = self._uniform_scale(f)
@@ -323,18 +352,7 @@ class ThrusterModel:
             # Guard round-off at the limits (a few ulp at most).
             f = [hi if fi > hi else lo if fi < lo else fi for fi in f]
         f2s = self._f2s
-        sp = [f2s(fi) for fi in f]
-        ach = [sum(t * fi for t, fi in zip(row, f)) for row in self._T_rows]
-        return Allocation(
-            forces=np.array(f),
-            setpoints=np.array(sp),
-            saturated=saturated,
-            scale=float(scale),
-            wrench_requested=np.array(wl),
-            wrench_achieved=np.array(ach),
-            priority_scale=float(pscale),
-            mode=mode,
-        )
+        return f, [f2s(fi) for fi in f], saturated, scale, pscale
 
     def max_wrench(self, direction: Sequence[float]) -> np.ndarray:
         """The largest wrench along ``direction`` that the thrusters deliver (mode "scale")."""

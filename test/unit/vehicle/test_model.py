@@ -28,7 +28,7 @@ def root_of_damping(coeffs: HydroCoefficients, dof: str, force: float) -> float:
 
 def test_terms_match_equations_4_and_8(vehicle_params):
     c = vehicle_params.coefficients
-    m = Girona500Model(vehicle_params)
+    m = Girona500Model(vehicle_params, surface=False)
     assert m.mass_terms == pytest.approx((M - c.X_udot, M - c.Y_vdot, M - c.Z_wdot, IZ - c.N_rdot))
     assert m.restoring[2] == pytest.approx(NET_BUOYANCY)
     assert m.g_z == pytest.approx(81.349, abs=1e-3)
@@ -40,7 +40,7 @@ def test_terms_match_equations_4_and_8(vehicle_params):
 
 
 def test_kinematics_yaw_rotation(default_params):
-    m = Girona500Model(default_params)
+    m = Girona500Model(default_params, surface=False)
     x = np.array([0, 0, 0, math.pi / 2, 1.0, 0.5, 0.2, 0.1])
     d = m.derivatives(x, np.zeros(4))
     # psi = 90 deg (heading East): surge goes East, sway (to starboard) goes South.
@@ -53,7 +53,7 @@ def test_kinematics_yaw_rotation(default_params):
 @pytest.mark.parametrize("dof,force", [("u", 150.0), ("u", -120.0), ("v", 60.0), ("v", -90.0),
                                        ("r", 25.0), ("r", -10.0)])
 def test_steady_speed_under_constant_thrust(vehicle_params, dof, force):
-    model = Girona500Model(vehicle_params)
+    model = Girona500Model(vehicle_params, surface=False)
     expected = root_of_damping(vehicle_params.coefficients, dof, force)
     assert model.steady_state_speed(dof, force) == pytest.approx(expected, rel=1e-9)
     tau = [0.0, 0.0, NET_BUOYANCY, 0.0]            # hold depth: cancel buoyancy exactly
@@ -65,7 +65,7 @@ def test_steady_speed_under_constant_thrust(vehicle_params, dof, force):
 
 @pytest.mark.parametrize("force", [200.0, -200.0, 60.0])
 def test_steady_heave_includes_buoyancy(vehicle_params, force):
-    model = Girona500Model(vehicle_params)
+    model = Girona500Model(vehicle_params, surface=False)
     expected = root_of_damping(vehicle_params.coefficients, "w", force - NET_BUOYANCY)
     assert model.steady_state_speed("w", force) == pytest.approx(expected, rel=1e-9)
     x = model.advance(np.zeros(8), [0.0, 0.0, force, 0.0], 300.0)
@@ -75,7 +75,7 @@ def test_steady_heave_includes_buoyancy(vehicle_params, force):
 def test_steady_speed_from_thruster_setpoints(vehicle_params):
     """Full forward setpoint on both surge thrusters: speed = root at X = 2 * 104.659 N."""
     tm = ThrusterModel(vehicle_params.thrusters)
-    model = Girona500Model(vehicle_params)
+    model = Girona500Model(vehicle_params, surface=False)
     tau = tm.wrench_from_setpoints([-1.0, -1.0, 0.0, 0.0, 0.0])
     assert tau == pytest.approx([2 * 104.659, 0, 0, 0])
     x = model.advance(np.zeros(8), tau + np.array([0, 0, NET_BUOYANCY, 0]), 200.0)
@@ -83,7 +83,7 @@ def test_steady_speed_from_thruster_setpoints(vehicle_params):
 
 
 def test_zero_thrust_rises_at_terminal_speed(vehicle_params):
-    model = Girona500Model(vehicle_params)
+    model = Girona500Model(vehicle_params, surface=False)
     c = vehicle_params.coefficients
     lin, quad = -c.Z_w, -c.Z_ww
     terminal = (-lin + math.sqrt(lin * lin + 4 * quad * NET_BUOYANCY)) / (2 * quad)
@@ -97,7 +97,7 @@ def test_zero_thrust_rises_at_terminal_speed(vehicle_params):
 @pytest.mark.parametrize("psi0", [0.0, 0.7, -2.5])
 def test_current_carries_the_vehicle(vehicle_params, psi0):
     vc = (0.2 * math.cos(math.radians(60)), 0.2 * math.sin(math.radians(60)), 0.05)
-    model = Girona500Model(vehicle_params, vc)
+    model = Girona500Model(vehicle_params, vc, surface=False)
     x0 = np.array([0, 0, 5.0, psi0, 0, 0, 0, 0])
     x = model.advance(x0, np.zeros(4), 1500.0)
     c, s = math.cos(x[3]), math.sin(x[3])
@@ -114,7 +114,7 @@ def test_current_carries_the_vehicle(vehicle_params, psi0):
 
 
 def test_current_setter_and_relative_damping(default_params):
-    model = Girona500Model(default_params)
+    model = Girona500Model(default_params, surface=False)
     model.current_ned = (0.3, 0.0, 0.0)
     # Vehicle at rest heading North in a 0.3 m/s northward current: dragged forward.
     d = model.derivatives(np.zeros(8), np.array([0, 0, NET_BUOYANCY, 0]))
@@ -126,7 +126,7 @@ def test_current_setter_and_relative_damping(default_params):
 
 def test_step_is_classical_rk4(default_params):
     """The hand-inlined step equals a generic RK4 written on derivatives()."""
-    model = Girona500Model(default_params, (0.1, -0.05, 0.02))
+    model = Girona500Model(default_params, (0.1, -0.05, 0.02), surface=False)
     rng = np.random.default_rng(3)
     for _ in range(20):
         x = rng.normal(size=8)
@@ -148,7 +148,7 @@ def test_integrator_converges(vehicle_params):
 
 
 def test_simulate_shapes_and_inputs(default_params):
-    model = Girona500Model(default_params)
+    model = Girona500Model(default_params, surface=False)
     seen = []
 
     def tau_fn(t, x):
@@ -174,7 +174,7 @@ def test_simulate_shapes_and_inputs(default_params):
     ("abcdefgh", np.zeros(4)),
 ])
 def test_bad_inputs_raise(default_params, x, tau):
-    model = Girona500Model(default_params)
+    model = Girona500Model(default_params, surface=False)
     with pytest.raises(ValueError):
         model.step(x, tau, 0.05)
     with pytest.raises(ValueError):
@@ -182,7 +182,7 @@ def test_bad_inputs_raise(default_params, x, tau):
 
 
 def test_bad_dt_and_dof(default_params):
-    model = Girona500Model(default_params)
+    model = Girona500Model(default_params, surface=False)
     for dt in (0.0, -0.1, math.nan):
         with pytest.raises(ValueError, match="dt"):
             model.step(np.zeros(8), np.zeros(4), dt)
@@ -205,6 +205,16 @@ def test_positive_damping_coefficient_rejected(default_params):
 
 
 def test_yaw_is_not_wrapped_in_the_state(default_params):
-    model = Girona500Model(default_params)
+    model = Girona500Model(default_params, surface=False)
     x = model.advance(np.zeros(8), [0, 0, NET_BUOYANCY, 30.0], 120.0)
     assert x[3] > 2 * math.pi                        # continuous yaw angle, turned > 1 revolution
+
+
+def test_the_surface_bounds_the_depth(default_params) -> None:
+    """Idle and buoyant, the vehicle rises and then floats at D = 0 (never above)."""
+    model = Girona500Model(default_params)
+    x = model.advance([0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], 60.0)
+    assert x[2] == 0.0 and x[6] == 0.0
+    # pushing down from the surface still dives
+    x = model.advance(x, [0.0, 0.0, 150.0, 0.0], 10.0)
+    assert x[2] > 0.5

@@ -159,3 +159,19 @@ def test_rank_deficient_matrix_rejected():
     bad = replace(th, matrix=((-1.0, -1.0, 0, 0, 0), (0, 0, 0, 0, 0), (0, 0, -1, -1, 0), (L, -L, 0, 0, 0)))
     with pytest.raises(ParameterError, match="configuration_matrix"):
         ThrusterModel(bad)
+
+
+def test_fast_allocation_path_equals_allocate() -> None:
+    """allocate_setpoints (the control cycle's path) gives exactly allocate's setpoints."""
+    from g500_onshore.params import load_vehicle
+    from g500_onshore.vehicle.thrusters import ThrusterModel
+
+    rng = np.random.default_rng(3)
+    for mode in ("scale", "priority"):
+        tm = ThrusterModel(load_vehicle().thrusters, saturation=mode)
+        for w in rng.normal(0.0, [150.0, 80.0, 150.0, 40.0], size=(200, 4)):
+            a = tm.allocate(w)
+            sp, sat = tm.allocate_setpoints(tuple(w))
+            assert sp == tuple(a.setpoints.tolist()) and sat == a.saturated
+    with pytest.raises(ValueError):
+        tm.allocate_setpoints((float("nan"), 0.0, 0.0, 0.0))

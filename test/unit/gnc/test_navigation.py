@@ -1,0 +1,322 @@
+"""Navigation filter: gates, timing, yaw wrap, persistent jumps, frozen streams, back-ends."""
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from g500_onshore.gnc import navigation as nav
+from g500_onshore.gnc.navigation import BACKENDS, NavigationFilter, Reason
+from g500_onshore.gnc.settings import NavFilterSettings, load_bridge, parse_bridge
+from g500_onshore.params import ParameterError
+from g500_onshore.samples import NavSample
+
+LAT, LON = 41.98, 3.21   # any valid position (lat = lon = 0 is COLA2's "invalid")
+
+
+def sample(t, n=0.0, e=0.0, d=4.0, yaw=0.0, u=0.0, v=0.0, w=0.0, r=0.0, **kw):
+    kw.setdefault("latitude", LAT)
+    kw.setdefault("longitude", LON)
+    return NavSample(stamp=t, north=n, east=e, depth=d, yaw=yaw, u=u, v=v, w=w, r=r, **kw)
+
+
+def track(t0, t1, rate=20.0, speed=1.0, yaw=math.pi / 2, n0=0.0, e0=0.0, noise=0.0, seed=3):
+    """Straight track at ``speed`` on heading ``yaw`` (sample noise optional, seeded)."""
+    rng = np.random.default_rng(seed)
+    out = []
+    k = 0
+    while t0 + k / rate <= t1 + 1e-9:
+        t = t0 + k / rate
+        dn, de = rng.normal(0.0, noise, 2) if noise else (0.0, 0.0)
+        out.append(sample(t, n0 + speed * math.cos(yaw) * (t - t0) + dn, e0 + speed * math.sin(yaw) * (t - t0) + de,
+                          yaw=yaw, u=speed))
+        k += 1
+    return out
+
+
+def feed(f, samples, delay=0.0):
+    return [f.update(s, s.stamp + delay) for s in samples]
+
+
+# ------------------------------------------------------------------ settings
+
+def test_default_settings_load_and_gate_threshold():
+    b = load_bridge()
+    assert b.navigation.max_age == 1.0
+    assert b.navigation.gate_threshold == pytest.approx(25.90, abs=0.01)   # chi2(3) at 0.99999
+    assert b.arbiter.joystick.timeout == 0.5 and b.arbiter.nav_timeout == 1.0
+
+
+@pytest.mark.parametrize("key,value,name", [
+    ("navigation_filter.max_age", -1.0, "bridge.navigation_filter.max_age"),
+    ("navigation_filter.sigma_floor.north", 0.0, "bridge.navigation_filter.sigma_floor.north"),
+    ("navigation_filter.reinit_after", 0, "bridge.navigation_filter.reinit_after"),
+    ("navigation_filter.backend", "cuda", "bridge.navigation_filter.backend"),
+    ("navigation_filter.bogus", 1, "bridge.navigation_filter.bogus"),
+    ("timeouts.joystick", "soon", "bridge.timeouts.joystick"),
+    ("joystick.axes.surge", 0, "bridge.joystick.axes"),
+    ("joystick.buttons.stop", 0, "bridge.joystick.buttons.stop"),
+    ("arbiter.abort_level", 9, "bridge.arbiter.abort_level"),
+])
+def test_bad_parameter_is_named(key, value, name):
+    data = {}
+    with pytest.raises(ParameterError) as exc:
+        parse_bridge(data, {key: value})
+    assert exc.value.name == name
+
+
+def test_overrides_apply():
+    b = load_bridge(overrides={"timeouts.joystick": 1.5, "navigation_filter.frozen_after": None})
+    assert b.arbiter.joystick.timeout == 1.5
+    assert b.navigation.frozen_after is None
+
+
+# ------------------------------------------------------------------ basics
+
+def test_no_estimate_before_first_fix_then_initialised():
+    f = NavigationFilter()
+    assert f.estimate(0.0) is None
+    v = f.update(sample(1.0, 3.0, 4.0), 1.0)
+    assert v.accepted and v.reason == Reason.INITIALISED
+    est = f.estimate(1.0)
+    assert est.position == pytest.approx((3.0, 4.0, 4.0))
+    assert est.healthy and est.age == 0.0
+
+
+@pytest.mark.parametrize("field", ["stamp", "north", "east", "depth", "yaw", "u", "v", "w", "r", "latitude"])
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
+def test_gate_non_finite(field, bad):
+    f = NavigationFilter()
+    f.update(sample(0.0), 0.0)
+    v = f.update(replace(sample(0.05), **{field: bad}), 0.05)
+    assert not v.accepted and v.reason == Reason.NON_FINITE
+    assert f.health()["rejected"]["non-finite"] == 1
+
+
+def test_gate_invalid_latlon_and_switch():
+    f = NavigationFilter()
+    v = f.update(sample(0.0, latitude=0.0, longitude=0.0), 0.0)
+    assert v.reason == Reason.INVALID and not f.initialised
+    f2 = NavigationFilter(NavFilterSettings(reject_zero_latlon=False))
+    assert f2.update(sample(0.0, latitude=0.0, longitude=0.0), 0.0).accepted
+
+
+def test_gate_stale_future_duplicate_out_of_order():
+    f = NavigationFilter()
+    assert f.update(sample(10.0), 10.0).accepted
+    assert f.update(sample(8.5), 10.0).reason == Reason.STALE             # 1.5 s old > 1.0
+    assert f.update(sample(10.5), 10.1).reason == Reason.FUTURE           # 0.4 s ahead > 0.25
+    assert f.update(sample(10.0), 10.1).reason == Reason.DUPLICATE
+    assert f.update(sample(10.1), 10.15).accepted
+    assert f.update(sample(10.05), 10.2).reason == Reason.OUT_OF_ORDER
+    h = f.health()
+    assert h["rejected"]["stale"] == h["rejected"]["future stamp"] == 1
+    assert h["rejected"]["duplicate"] == h["rejected"]["out-of-order"] == 1
+    assert h["accepted"] == 2 and h["last_stamp"] == 10.1
+
+
+def test_small_future_stamp_within_tolerance_is_accepted():
+    f = NavigationFilter()
+    f.update(sample(0.0), 0.0)
+    assert f.update(sample(0.2), 0.05).accepted          # 0.15 s ahead (vehicle clock offset)
+
+
+def test_single_outlier_rejected_without_reinit():
+    f = NavigationFilter()
+    feed(f, track(0.0, 5.0))
+    spike = sample(5.05, 50.0, 5.05, yaw=math.pi / 2, u=1.0)
+    v = f.update(spike, 5.05)
+    assert not v.accepted and v.reason == Reason.OUTLIER and v.d2 > 1e3
+    verdicts = feed(f, track(5.1, 7.0, n0=0.0, e0=5.1))
+    assert all(x.accepted and x.reason == Reason.ACCEPTED for x in verdicts)
+    assert f.health()["reinit_jump"] == 0
+    assert f.estimate(7.0).east == pytest.approx(7.0, abs=0.05)
+
+
+def test_persistent_50m_jump_is_reaccepted_after_n_consistent_outliers():
+    s = NavFilterSettings(reinit_after=5)
+    f = NavigationFilter(s)
+    feed(f, track(0.0, 5.0))
+    jumped = track(5.05, 7.0, n0=50.0, e0=5.05)          # a navigation reset: +50 m North, stays
+    verdicts = feed(f, jumped)
+    assert [v.reason for v in verdicts[:4]] == [Reason.OUTLIER] * 4
+    assert verdicts[4].accepted and verdicts[4].reason == Reason.REINIT_JUMP
+    assert all(v.reason == Reason.ACCEPTED for v in verdicts[5:])
+    est = f.estimate(7.0)
+    assert est.north == pytest.approx(50.0, abs=0.05) and est.east == pytest.approx(7.0, abs=0.05)
+    assert est.healthy
+    assert f.health()["reinit_jump"] == 1
+
+
+def test_inconsistent_outliers_do_not_reinitialise():
+    f = NavigationFilter()
+    feed(f, track(0.0, 5.0))
+    rng = np.random.default_rng(7)
+    for k in range(10):                                   # wild, mutually inconsistent spikes
+        t = 5.05 + 0.05 * k
+        v = f.update(sample(t, *rng.uniform(30, 100, 2), yaw=math.pi / 2, u=1.0), t)
+        assert v.reason == Reason.OUTLIER
+    assert f.health()["reinit_jump"] == 0
+
+
+def test_reinit_after_long_gap():
+    f = NavigationFilter()
+    feed(f, track(0.0, 1.0))
+    v = f.update(sample(20.0, 100.0, 100.0), 20.0)        # 19 s later, far away
+    assert v.accepted and v.reason == Reason.REINIT_GAP
+
+
+# ------------------------------------------------------------------ timing
+
+def test_delayed_sample_fused_at_its_stamp_and_predicted_to_control_time():
+    f = NavigationFilter()
+    delay = 0.3                                           # WiFi delay: arrives 0.3 s after its stamp
+    feed(f, track(0.0, 10.0), delay=delay)                # 1 m/s East
+    assert f.last_stamp == pytest.approx(10.0)            # the filter sits at header.stamp ...
+    now = 10.0 + delay
+    est = f.estimate(now)                                 # ... and predicts to the control instant
+    assert est.east == pytest.approx(10.0 + delay, abs=0.01)
+    assert est.north == pytest.approx(0.0, abs=0.01)
+    assert est.velocity_ned == pytest.approx((0.0, 1.0, 0.0), abs=0.01)
+    assert est.age == pytest.approx(delay)
+    assert est.healthy
+    # uncertainty grows with the prediction horizon
+    assert f.estimate(now + 0.5).covariance[0] > est.covariance[0]
+
+
+def test_estimate_does_not_modify_the_filter():
+    f1, f2 = NavigationFilter(), NavigationFilter()
+    samples = track(0.0, 3.0, noise=0.1)
+    for s in samples:
+        f1.update(s, s.stamp + 0.1)
+        f1.estimate(s.stamp + 0.7)
+        f2.update(s, s.stamp + 0.1)
+    assert f1.estimate(3.2) == f2.estimate(3.2)
+
+
+def test_stale_estimate_unhealthy():
+    f = NavigationFilter()
+    feed(f, track(0.0, 1.0))
+    assert f.estimate(1.5).healthy
+    est = f.estimate(2.5)
+    assert not est.healthy and est.status.startswith("stale")
+
+
+def test_smoothing_reduces_position_noise():
+    f = NavigationFilter()
+    samples = track(0.0, 30.0, noise=0.1, seed=11)
+    err_raw, err_f = [], []
+    for s in samples:
+        f.update(s, s.stamp)
+        if s.stamp > 5.0:
+            est = f.estimate(s.stamp)
+            err_raw.append(s.north)
+            err_f.append(est.north)
+    assert np.std(err_f) < 0.6 * np.std(err_raw)
+
+
+# ------------------------------------------------------------------ yaw wrap
+
+def test_yaw_wrap_across_pi_gives_small_innovation():
+    f = NavigationFilter()
+    r = 0.2
+    last = None
+    for k in range(60):                                   # yaw 3.0 -> 3.0 + 0.6 (through +pi)
+        t = 0.05 * k
+        yaw = math.remainder(3.0 + r * t, 2 * math.pi)
+        v = f.update(sample(t, yaw=yaw, r=r), t)
+        assert v.accepted, (k, v)
+        last = f.health()["innovation"]["last_yaw"]
+        if k:
+            assert abs(last) < 0.05
+    est = f.estimate(3.0)
+    assert -math.pi <= est.yaw < math.pi
+    assert math.remainder(est.yaw - (3.0 + r * 3.0), 2 * math.pi) == pytest.approx(0.0, abs=0.01)
+    assert last is not None
+
+
+# ------------------------------------------------------------------ frozen stream
+
+def test_frozen_stream_flagged_then_recovers():
+    s = NavFilterSettings(frozen_after=1.0)
+    f = NavigationFilter(s)
+    frozen = [sample(0.05 * k, 5.0, 5.0, yaw=0.3) for k in range(60)]   # same content, 3 s
+    verdicts = feed(f, frozen)
+    reasons = [v.reason for v in verdicts]
+    assert Reason.FROZEN in reasons
+    first = reasons.index(Reason.FROZEN)
+    assert 0.05 * first == pytest.approx(1.05, abs=0.06)   # after frozen_after
+    assert all(r == Reason.FROZEN for r in reasons[first:])
+    est = f.estimate(3.0)
+    assert not est.healthy and est.status == "frozen stream"
+    v = f.update(sample(3.05, 5.0, 5.01, yaw=0.3), 3.05)   # content changes again
+    assert v.accepted and f.estimate(3.05).healthy
+
+
+def test_frozen_check_can_be_disabled():
+    f = NavigationFilter(NavFilterSettings(frozen_after=None))
+    assert all(v.accepted for v in feed(f, [sample(0.05 * k) for k in range(100)]))
+
+
+# ------------------------------------------------------------------ noise and back-ends
+
+def test_reported_variance_used_and_nan_variance_ignored():
+    f = NavigationFilter()
+    f.update(sample(0.0, position_variance=(4.0, 4.0, 1.0)), 0.0)
+    assert f.covariance[0, 0] == pytest.approx(4.0)        # reported 4 m^2 > floor 0.01
+    g = NavigationFilter()
+    g.update(sample(0.0, position_variance=(1e-9, math.nan, 0.0)), 0.0)
+    assert g.covariance[0, 0] == pytest.approx(0.01) and g.covariance[1, 1] == pytest.approx(0.01)
+    assert g.health()["variance_ignored"] == 1
+
+
+def test_jacobian_matches_finite_differences():
+    x = [1.0, 2.0, 3.0, 0.7, 0.8, -0.3, 0.1, 0.2]
+    dt = 0.3
+    F = np.eye(8)
+    nav._fill_jacobian(F, x, dt)
+    num = np.zeros((8, 8))
+    for j in range(8):
+        h = 1e-6
+        xp, xm = list(x), list(x)
+        xp[j] += h
+        xm[j] -= h
+        num[:, j] = (np.array(nav._propagate(xp, dt)[0]) - np.array(nav._propagate(xm, dt)[0])) / (2 * h)
+    assert np.allclose(F, num, atol=1e-7)
+
+
+@pytest.mark.parametrize("backend", [b for b in BACKENDS if b != "numpy"])
+def test_backends_agree(backend):
+    ref, other = NavigationFilter(backend="numpy"), NavigationFilter(backend=backend)
+    rng = np.random.default_rng(5)
+    for k in range(200):
+        t = 0.05 * k
+        s = sample(t, t * 0.4 + rng.normal(0, 0.1), 0.1 * t + rng.normal(0, 0.1), yaw=math.remainder(3.0 + 0.1 * t, 2 * math.pi),
+                   u=0.4, r=0.1)
+        assert ref.update(s, t + 0.1).reason == other.update(s, t + 0.1).reason
+    a, b = ref.estimate(10.2), other.estimate(10.2)
+    assert np.allclose(a[1:9], b[1:9], atol=1e-9)
+    assert np.allclose(a.covariance, b.covariance, rtol=1e-7, atol=1e-12)
+
+
+def test_unknown_backend_rejected():
+    with pytest.raises(ValueError, match="backend"):
+        NavigationFilter(backend="magic")
+
+
+def test_health_counts_every_reason():
+    f = NavigationFilter()
+    h = f.health()
+    assert set(h["rejected"]) == {"non-finite", "invalid (lat=lon=0)", "stale", "duplicate", "out-of-order",
+                                  "future stamp", "outlier", "frozen stream"}
+    f.update(sample(0.0), 0.0)
+    f.reset()
+    assert not f.initialised and f.health()["accepted"] == 0
+
+
+def test_benchmarks_shape():
+    rows = nav.benchmarks()
+    assert {"name", "value", "unit", "bar", "holds"} <= set(rows[0])
+    assert any(r["name"].endswith("p99") for r in rows)
