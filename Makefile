@@ -43,8 +43,11 @@ test-unit: setup
 test-ros: setup
 	$(PY) -m pytest -m rostest
 
+SCENARIO ?= harsh
+TIME_FACTOR ?= 10
+
 demo: setup
-	$(PY) -m g500_onshore.cli demo
+	$(PY) -m g500_onshore.cli demo --scenario $(SCENARIO) --time-factor $(TIME_FACTOR)
 
 onshore: setup
 	roslaunch $(CURDIR)/launch_xml/onshore.launch

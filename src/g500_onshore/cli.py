@@ -136,7 +136,8 @@ def build_parser() -> argparse.ArgumentParser:
     i.add_argument("--json", action="store_true")
 
     m = sub.add_parser("demo", help="the harbour mission through ROS, analysed (what `make demo` runs)")
-    m.add_argument("--scenario", default="paper", metavar="NAME|FILE")
+    m.add_argument("--scenario", default="harsh", metavar="NAME|FILE",
+                   help="built-in scenario (paper, harsh) or a scenario YAML (default harsh)")
     m.add_argument("--out", metavar="DIR", help="run folder (default runs/<timestamp>)")
     m.add_argument("--time-factor", type=float, default=10.0, help="simulated seconds per wall second")
     return p

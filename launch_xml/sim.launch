@@ -1,0 +1,54 @@
+<launch>
+  <!-- Simulated Girona500 + WiFi link emulator + onshore bridge, in simulated time.
+       roslaunch g500_onshore sim.launch scenario:=harsh time_factor:=10 -->
+  <arg name="scenario" default="paper" doc="paper | harsh | a scenario YAML: current, navigation noise, link, control mode"/>
+  <arg name="mission" default="$(find g500_onshore)/config/mission_harbour.yaml" doc="mission YAML"/>
+  <arg name="mode" default="" doc="control mode override (empty: the scenario's, else controller.yaml's)"/>
+  <arg name="time_factor" default="10.0" doc="simulated seconds per wall second"/>
+  <arg name="use_sim_time" default="true" doc="the sim vehicle publishes /clock; every node runs on it"/>
+  <arg name="link" default="true" doc="route navigation and setpoints through the link emulator"/>
+  <arg name="initial_state" default="" doc="[N, E, D, psi] at t = 0 (empty: the scenario's start, else the mission's first waypoint facing the first leg)"/>
+  <arg name="seed" default="1"/>
+  <arg name="autostart" default="true"/>
+  <arg name="exit_when_done" default="false" doc="the bridge ends the launch once the mission is done"/>
+  <arg name="max_mission_time" default="0" doc="bridge ends the launch after this much time (0: never)"/>
+  <arg name="state_file" default="" doc="bridge state file ('' = no persistence: every run starts afresh)"/>
+  <arg name="bridge_output" default="screen"/>
+
+  <!-- shore-side topic names when the link emulator sits in between -->
+  <arg name="shore_nav" value="/shore/girona500/navigator/navigation"/>
+  <arg name="shore_sp" value="/shore/girona500/controller/thruster_setpoints"/>
+
+  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
+
+  <node pkg="g500_onshore" type="sim_vehicle_node" name="sim_vehicle" output="log" required="true">
+    <rosparam command="load" file="$(find g500_onshore)/config/topics.yaml" ns="topics"/>
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="time_factor" value="$(arg time_factor)"/>
+    <param name="publish_clock" value="$(arg use_sim_time)"/>
+    <param name="initial_state" value="$(arg initial_state)"/>
+    <param name="mission_file" value="$(arg mission)"/>
+  </node>
+
+  <node if="$(arg link)" pkg="g500_onshore" type="link_emulator_node" name="link_emulator" output="log">
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="seed" value="$(arg seed)"/>
+  </node>
+
+  <node pkg="g500_onshore" type="onshore_node" name="onshore" output="$(arg bridge_output)" required="true">
+    <rosparam command="load" file="$(find g500_onshore)/config/controller.yaml" ns="controller"/>
+    <rosparam command="load" file="$(find g500_onshore)/config/topics.yaml" ns="topics"/>
+    <rosparam command="load" file="$(arg mission)" ns="mission"/>
+    <param name="bridge_file" value="$(find g500_onshore)/config/bridge.yaml"/>
+    <param if="$(arg link)" name="topics/navigation" value="$(arg shore_nav)"/>
+    <param if="$(arg link)" name="topics/thruster_setpoints" value="$(arg shore_sp)"/>
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="mode" value="$(arg mode)"/>
+    <param name="autostart" value="$(arg autostart)"/>
+    <param name="state_file" value="$(arg state_file)"/>
+    <param name="restore_state" value="false"/>
+    <param name="exit_when_done" value="$(arg exit_when_done)"/>
+    <param name="max_mission_time" value="$(arg max_mission_time)"/>
+  </node>
+</launch>

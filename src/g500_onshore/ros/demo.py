@@ -1,0 +1,181 @@
+"""``make demo`` / ``g500 demo``: the harbour mission through ROS, recorded, analysed.
+
+1. starts ``launch_xml/demo.launch`` (simulated Girona500 + WiFi link emulator + onshore
+   bridge + ``rosbag record``) with its own ROS master on a free port, in simulated time
+   ``time_factor`` times faster than the wall clock;
+2. follows ``mission_progress`` and shows waypoint k/n, elapsed mission time and an ETA;
+3. the bridge ends the launch when the mission is done (or after ``max_mission_time``);
+   rosbag closes the bag cleanly on the launch's shutdown;
+4. analyses the bag (``trials/analysis.py``) and writes the report into the run folder
+   ``runs/<timestamp>/``, then prints the Table 4 indicators beside the article's.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+from datetime import datetime
+from pathlib import Path
+from typing import Any
+
+from ..params import CONFIG_DIR, load_mission
+from ..trials.indicators import ARTICLE_TABLE4
+
+__all__ = ["run_demo", "cli_demo"]
+
+PACKAGE_DIR = CONFIG_DIR.parent
+LAUNCH = PACKAGE_DIR / "launch_xml" / "demo.launch"
+
+
+def _free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class _Monitor:
+    """Subscribes to the bridge's progress and prints one line per change (or per 10 s)."""
+
+    def __init__(self) -> None:
+        self.last: dict[str, Any] = {}
+        self.t0: float | None = None
+        self._printed = (None, None)
+        self._last_print = -math.inf
+
+    @staticmethod
+    def _fraction(p: dict[str, Any], k: int, n: int) -> float:
+        """Share of the mission flown: legs behind plus the along-track part of this one."""
+        if p.get("phase") == "done":
+            return 1.0
+        if n < 2 or k < 1:
+            return 0.0
+        start, target, along = p.get("start"), p.get("target"), p.get("along_track")
+        part = 0.0
+        if start and target and isinstance(along, (int, float)) and math.isfinite(along):
+            leg = math.dist(start[:2], target[:2])
+            part = min(1.0, max(0.0, along / leg)) if leg > 0 else 1.0
+        return min(1.0, (k - 1 + part) / (n - 1))
+
+    def on_progress(self, text: str) -> None:
+        try:
+            p = json.loads(text)
+        except ValueError:
+            return
+        t = float(p.get("t", 0.0))
+        if self.t0 is None and p.get("mode") == "autonomy":
+            self.t0 = t
+        self.last = p
+        k, n = int(p.get("active_waypoint") or 0), int(p.get("n_waypoints") or 0)
+        mode, phase = str(p.get("mode") or "-"), str(p.get("phase") or "-")
+        elapsed = t - self.t0 if self.t0 is not None else 0.0
+        frac = self._fraction(p, k, n)
+        eta = (elapsed / frac - elapsed) if frac > 0.05 else math.nan
+        key = (k, mode if phase != "done" else "done")
+        now = time.monotonic()
+        if key != self._printed or now - self._last_print > 10.0:
+            self._printed, self._last_print = key, now
+            eta_s = f"ETA {eta:5.0f} s" if math.isfinite(eta) else "ETA   --"
+            reason = f" ({p.get('reason')})" if p.get("reason") else ""
+            print(f"  waypoint {min(k + 1, n)}/{n}  {phase:8s} mode {mode:9s} "
+                  f"elapsed {elapsed:6.1f} s  {eta_s}  e = {float(p.get('cross_track') or math.nan):+.3f} m{reason}",
+                  flush=True)
+
+
+def run_demo(scenario: str = "paper", out: str | None = None, time_factor: float = 10.0,
+             wall_timeout: float = 900.0) -> int:
+    """Run the demo; returns the exit status (0: mission completed and analysed)."""
+    import rospy
+    from std_msgs.msg import String
+
+    from ..gnc.coverage import mission_waypoints
+    from ..trials.analysis import analyse_trial, metrics
+    from ..trials.bags import read_trial
+    from ..trials.report import write_report
+
+    run_dir = Path(out) if out else Path("runs") / datetime.now().strftime("%Y%m%d-%H%M%S")
+    run_dir.mkdir(parents=True, exist_ok=True)
+    bag = (run_dir / "demo.bag").resolve()
+    mission_file = CONFIG_DIR / "mission_harbour.yaml"
+    mission = load_mission(mission_file)
+    wps = mission_waypoints(mission)
+    total = sum(math.dist(wps[i][:2], wps[i + 1][:2]) for i in range(len(wps) - 1))
+
+    port = _free_port()
+    env = dict(os.environ)
+    env["ROS_MASTER_URI"] = f"http://127.0.0.1:{port}"
+    env.setdefault("ROS_IP", "127.0.0.1")
+    env["ROS_HOME"] = str((run_dir / "ros_home").resolve())
+    log = open(run_dir / "roslaunch.log", "w")
+    cmd = ["roslaunch", "-p", str(port), str(LAUNCH),
+           f"bag:={bag}", f"scenario:={scenario}", f"time_factor:={time_factor}",
+           f"mission:={mission_file}"]
+    print(f"g500 demo: scenario {scenario}, {len(wps)} waypoints ({total:.1f} m), "
+          f"{time_factor:g}x simulated time; run folder {run_dir}", flush=True)
+    proc = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    mon = _Monitor()
+    os.environ["ROS_MASTER_URI"] = env["ROS_MASTER_URI"]
+    os.environ["ROS_HOME"] = env["ROS_HOME"]
+    t_wall = time.monotonic()
+    try:
+        # wait for the master, then follow the progress topic
+        import rosgraph
+
+        while not rosgraph.is_master_online() and proc.poll() is None:
+            if time.monotonic() - t_wall > 30:
+                raise RuntimeError("the ROS master did not come up within 30 s (see roslaunch.log)")
+            time.sleep(0.2)
+        if proc.poll() is None:
+            rospy.init_node("g500_demo_monitor", anonymous=True, disable_signals=True)
+            rospy.Subscriber("/girona500/onshore/mission_progress", String, lambda m: mon.on_progress(m.data),
+                             queue_size=50)
+        while proc.poll() is None:
+            if time.monotonic() - t_wall > wall_timeout:
+                print(f"g500 demo: wall-clock limit {wall_timeout:.0f} s reached; stopping", flush=True)
+                break
+            time.sleep(0.2)
+    except KeyboardInterrupt:
+        print("g500 demo: interrupted; stopping the launch", flush=True)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGINT)
+            try:
+                proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait()
+        log.close()
+        if rospy.core.is_initialized():
+            rospy.signal_shutdown("demo finished")
+    wall = time.monotonic() - t_wall
+    if not bag.exists():
+        active = Path(str(bag) + ".active")
+        if active.exists():
+            print(f"g500 demo: the recorder did not close the bag; analysing what {active.name} holds", flush=True)
+            bag = active
+        else:
+            print(f"g500 demo: error: no bag was recorded (see {run_dir / 'roslaunch.log'})", file=sys.stderr)
+            return 2
+    data = read_trial(bag, recover=True)
+    result = analyse_trial(data, mission)
+    report = write_report(result, run_dir)
+    m = metrics(result)
+    (run_dir / "metrics.json").write_text(json.dumps(m, indent=1, default=str) + "\n")
+    print(f"\nmission {'completed' if m.get('completed') else 'NOT completed'} in {m.get('mission_time', math.nan):.1f} s "
+          f"of simulated time ({wall:.0f} s wall); bag {bag}")
+    print(f"Table 4 (cross-track error e(t), {m.get('basis')}, {m.get('samples')} samples):")
+    print(f"  {'':6s}{'this run':>12s}{'article (sea)':>16s}")
+    for k in ("rmse", "mae", "sd"):
+        print(f"  {k.upper():6s}{m.get(k, math.nan):12.4f}{ARTICLE_TABLE4[k]:16.4f}")
+    print(f"  max |e| {m.get('max_abs', math.nan):.4f} m; navigation-based RMSE {m.get('nav_rmse', math.nan):.4f} m")
+    print(f"report: {report.resolve()}")
+    return 0 if m.get("completed") else 1
+
+
+def cli_demo(args: Any) -> int:
+    return run_demo(args.scenario, args.out, args.time_factor)

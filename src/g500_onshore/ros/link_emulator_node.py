@@ -1,0 +1,179 @@
+"""WiFi gateway-buoy link emulator: relays topics through :class:`~g500_onshore.vehicle.link.LinkModel`.
+
+Each relay subscribes one topic as ``rospy.AnyMsg`` (no deserialisation) and republishes the
+raw bytes on another topic with the same type, md5sum and definition (taken from the first
+message's connection header), after the link model's delay and jitter, minus its random loss
+and outages. Stamps are untouched, so the receiver sees the delay as it would over the buoy.
+In-order delivery (one TCP stream) is the link model's default.
+
+Parameters (private):
+
+* ``scenario`` (paper/harsh/file) and ``link`` (``{delay, jitter, loss, outages}`` overriding the
+  scenario's link section), ``seed`` (relay i uses seed + i);
+* ``relays``: a list of ``{name, from, to}`` (optionally with its own ``delay``, ``jitter``,
+  ``loss``, ``outages``, ``reorder``). Default: navigation vehicle -> shore
+  (``/girona500/navigator/navigation`` -> ``/shore/girona500/navigator/navigation``) and
+  setpoints shore -> vehicle (``/shore/girona500/controller/thruster_setpoints`` ->
+  ``/girona500/controller/thruster_setpoints``);
+* ``poll_period`` (0.01 s of ROS time): how often arrivals are delivered.
+
+Outage times are ROS times (simulated seconds under ``/use_sim_time``).
+"""
+from __future__ import annotations
+
+import sys
+import threading
+from typing import Any, Mapping
+
+from .. import params as P
+from ..vehicle.link import LinkModel
+from . import params as RP
+
+__all__ = ["LinkEmulatorNode", "Relay", "DEFAULT_RELAYS", "relay_class", "main"]
+
+NODE_NAME = "link_emulator"
+SHORE_PREFIX = "/shore"
+
+DEFAULT_RELAYS = (
+    {"name": "navigation", "from": "/girona500/navigator/navigation",
+     "to": SHORE_PREFIX + "/girona500/navigator/navigation"},
+    {"name": "setpoints", "from": SHORE_PREFIX + "/girona500/controller/thruster_setpoints",
+     "to": "/girona500/controller/thruster_setpoints"},
+)
+
+
+def relay_class(header: Mapping[str, str]) -> type:
+    """A ``rospy.AnyMsg`` subclass carrying the type, md5sum and definition of a connection.
+
+    Publishing a received AnyMsg with it forwards the raw bytes under the original type.
+    """
+    import rospy
+
+    typ, md5 = header.get("type"), header.get("md5sum")
+    if not typ or not md5 or typ == "*" or md5 == "*":
+        raise ValueError(f"connection header without a concrete type/md5sum: {dict(header)!r}")
+    name = "Relayed_" + typ.replace("/", "_")
+    return type(name, (rospy.AnyMsg,), {"_type": typ, "_md5sum": md5,
+                                        "_full_text": header.get("message_definition", ""),
+                                        "_has_header": False})
+
+
+class Relay:
+    """One direction of one topic through one link model."""
+
+    def __init__(self, node: "LinkEmulatorNode", name: str, src: str, dst: str, link: LinkModel) -> None:
+        import rospy
+
+        self.rospy = rospy
+        self.node, self.name, self.src, self.dst, self.link = node, name, src, dst, link
+        self.pub: Any = None
+        self.type = ""
+        self._lock = threading.Lock()
+        self.sub = rospy.Subscriber(src, rospy.AnyMsg, self._on_message, queue_size=100, tcp_nodelay=True)
+
+    def _on_message(self, msg: Any) -> None:
+        try:
+            if self.pub is None:
+                header = getattr(msg, "_connection_header", None) or {}
+                cls = relay_class(header)
+                latch = header.get("latching", "0") == "1"
+                self.pub = self.rospy.Publisher(self.dst, cls, queue_size=100, latch=latch, tcp_nodelay=True)
+                self.type = cls._type
+                self.rospy.loginfo(f"link_emulator: relaying {self.src} -> {self.dst} ({self.type})")
+            with self._lock:
+                self.link.send(self.node.now(), msg)
+        except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
+            self.rospy.logwarn_throttle(5.0, f"link_emulator: {self.name}: message dropped: {exc!r}")
+
+    def deliver(self, t: float) -> int:
+        """Publish every message arrived by time t; returns how many."""
+        with self._lock:
+            items = self.link.receive(t)
+        for m in items:
+            try:
+                self.pub.publish(m)
+            except Exception as exc:  # noqa: BLE001 - e.g. publish during shutdown
+                self.rospy.logwarn_throttle(5.0, f"link_emulator: {self.name}: publish failed: {exc!r}")
+        return len(items)
+
+    def stats(self) -> dict[str, int]:
+        with self._lock:
+            return self.link.stats()
+
+
+def _link_params(base: P.LinkParams, over: Mapping[str, Any], name: str) -> P.LinkParams:
+    data: dict[str, Any] = {"delay": base.delay, "jitter": base.jitter, "loss": base.loss,
+                            "outages": [list(o) for o in base.outages]}
+    for k in ("delay", "jitter", "loss", "outages"):
+        if k in over:
+            data[k] = over[k]
+    try:
+        return P.parse_scenario({"link": data}).link
+    except P.ParameterError as exc:
+        sub = exc.name.split("scenario.link.", 1)[-1]
+        raise P.ParameterError(f"{name}.{sub}", str(exc).split(": ", 1)[-1]) from None
+
+
+class LinkEmulatorNode:
+    def __init__(self) -> None:
+        import rospy
+
+        self.rospy = rospy
+        get = rospy.get_param
+        scenario = RP.load_scenario_params(get)
+        self.poll_period = RP.get_number(get, "poll_period", 0.01, positive=True, hi=1.0)
+        relays = get("~relays", [dict(r) for r in DEFAULT_RELAYS])
+        if not isinstance(relays, (list, tuple)) or not relays:
+            raise P.ParameterError("relays", f"must be a non-empty list of {{name, from, to}}, got {relays!r}")
+        self.relays: list[Relay] = []
+        for i, r in enumerate(relays):
+            pname = f"relays[{i}]"
+            if not isinstance(r, Mapping):
+                raise P.ParameterError(pname, f"must be a mapping {{name, from, to}}, got {r!r}")
+            for k in ("from", "to"):
+                if not isinstance(r.get(k), str) or not r[k].strip():
+                    raise P.ParameterError(f"{pname}.{k}", "must be a topic name")
+            if rospy.resolve_name(r["from"]) == rospy.resolve_name(r["to"]):
+                raise P.ParameterError(f"{pname}.to", "must differ from 'from' (the relay would feed itself)")
+            lp = _link_params(scenario.link, r, pname)
+            reorder = r.get("reorder", False)
+            if not isinstance(reorder, bool):
+                raise P.ParameterError(f"{pname}.reorder", f"must be true or false, got {reorder!r}")
+            model = LinkModel(lp, seed=scenario.seed + i, reorder=reorder)
+            name = str(r.get("name", f"relay{i}"))
+            self.relays.append(Relay(self, name, r["from"], r["to"], model))
+            rospy.loginfo(f"link_emulator: {name}: {r['from']} -> {r['to']}: delay {lp.delay:g} s, "
+                          f"jitter {lp.jitter:g} s, loss {lp.loss:g}, outages {list(lp.outages)}")
+        self._last_report = None
+        self.timer = rospy.Timer(rospy.Duration(self.poll_period), self._poll)
+
+    def now(self) -> float:
+        return self.rospy.get_time()
+
+    def _poll(self, _event: Any) -> None:
+        try:
+            t = self.now()
+            for r in self.relays:
+                if r.pub is not None:
+                    r.deliver(t)
+            if self._last_report is None:
+                self._last_report = t
+            elif t - self._last_report >= 30.0:
+                self._last_report = t
+                self.rospy.loginfo("link_emulator: " + "; ".join(f"{r.name}: {r.stats()}" for r in self.relays))
+        except Exception as exc:  # noqa: BLE001 - a timer callback must not die
+            self.rospy.logwarn_throttle(5.0, f"link_emulator: poll failed: {exc!r}")
+
+
+def main(argv: list[str] | None = None) -> None:
+    import rospy
+
+    rospy.init_node(NODE_NAME, argv=argv if argv is not None else sys.argv)
+    try:
+        LinkEmulatorNode()
+    except (P.ParameterError, ValueError) as exc:
+        msg = RP.parameter_message(exc, rospy.get_name()) if isinstance(exc, P.ParameterError) else str(exc)
+        rospy.logfatal(f"link_emulator: {msg}")
+        sys.stderr.write(f"link_emulator: {msg}\n")
+        sys.exit(2)
+    rospy.spin()

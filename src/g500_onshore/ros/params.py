@@ -1,0 +1,308 @@
+"""Reading the nodes' parameters from the ROS parameter server into the core's dataclasses.
+
+The launch files ``rosparam load`` the YAML files of ``config/`` into each node's private
+namespace (``~controller``, ``~bridge``, ``~topics``, ``~mission``, ``~vehicle``), so every
+value can be overridden with a ``<param>`` or ``<rosparam>`` in a launch file. The loaders of
+:mod:`g500_onshore.params` and :mod:`g500_onshore.gnc.settings` check the values and raise a
+:class:`~g500_onshore.params.ParameterError` with a dotted name (``controller.pid.north.kp``);
+:func:`ros_name` turns that into the ROS parameter a user sets (``/onshore/controller/pid/north/kp``)
+so that a node can stop at start with a message naming it.
+
+The functions take a ``get(name, default)`` callable (``rospy.get_param``) so that they can be
+tested without a ROS master; rospy is only imported by :func:`rospy_getter`.
+"""
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+from typing import Any, Callable, Mapping, Sequence
+
+from .. import params as P
+
+__all__ = [
+    "Getter",
+    "MISSING",
+    "rospy_getter",
+    "ros_name",
+    "parameter_message",
+    "section",
+    "get_bool",
+    "get_number",
+    "get_int",
+    "get_str",
+    "topic_names",
+    "load_vehicle_params",
+    "load_controller_params",
+    "load_mission_params",
+    "load_scenario_params",
+    "load_bridge_settings",
+    "file_section",
+    "deep_merge",
+    "default_state_file",
+    "TOPIC_DEFAULTS",
+]
+
+Getter = Callable[[str, Any], Any]
+
+
+class _Missing:
+    def __repr__(self) -> str:
+        return "MISSING"
+
+
+MISSING: Any = _Missing()
+
+#: Girona500 default topic names (SPEC section 3); ``config/topics.yaml`` holds the same.
+TOPIC_DEFAULTS: dict[str, str] = {
+    "navigation": "/girona500/navigator/navigation",
+    "thruster_setpoints": "/girona500/controller/thruster_setpoints",
+    "joy": "/girona500/joy",
+    "safety_status": "/girona500/safety_supervisor/status",
+    "ground_truth": "/girona500/sim/ground_truth",
+    "mission_progress": "/girona500/onshore/mission_progress",
+    "cross_track_error": "/girona500/onshore/cross_track_error",
+    "desired_yaw": "/girona500/onshore/desired_yaw",
+    "path": "/girona500/onshore/path",
+}
+
+
+#: Topics that may be switched off with an empty name.
+OPTIONAL_TOPICS = frozenset({"safety_status"})
+
+
+def rospy_getter() -> Getter:
+    """``rospy.get_param`` (imported here so that the rest of the module needs no ROS)."""
+    import rospy
+
+    return rospy.get_param
+
+
+def ros_name(dotted: str, node_name: str = "~") -> str:
+    """A core parameter name (``controller.pid.north.kp``, ``mission.waypoints[2]``) -> the ROS
+    parameter under the node's private namespace (``/onshore/controller/pid/north/kp``).
+
+    Index suffixes stay as they are (``/onshore/mission/waypoints[2]``): a ROS list item has no
+    parameter name of its own.
+    """
+    base = node_name.rstrip("/") if node_name not in ("", "~") else "~"
+    return f"{base}/{dotted.replace('.', '/')}"
+
+
+def parameter_message(exc: P.ParameterError, node_name: str = "~") -> str:
+    """The one-line start-up error of a node: the ROS parameter, the core name, what is wrong."""
+    text = str(exc)
+    prefix = f"parameter '{exc.name}': "
+    what = text[len(prefix):] if text.startswith(prefix) else text
+    return f"bad parameter {ros_name(exc.name, node_name)} ({exc.name}): {what}"
+
+
+def section(get: Getter, name: str, default: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """The private parameter ``~name`` as a dict (missing: ``default`` or ``{}``)."""
+    value = get(f"~{name}", MISSING)
+    if value is MISSING or value is None:
+        return dict(default or {})
+    if not isinstance(value, Mapping):
+        raise P.ParameterError(name, f"must be a mapping (a YAML dictionary), got {value!r}")
+    return dict(value)
+
+
+def get_number(get: Getter, name: str, default: float, *, positive: bool = False, nonneg: bool = False,
+               lo: float | None = None, hi: float | None = None) -> float:
+    """``~name`` as a finite float, checked (ParameterError naming ``name``)."""
+    value = get(f"~{name}", default)
+    return P._number(name, value, positive=positive, nonneg=nonneg, lo=lo, hi=hi)
+
+
+def get_int(get: Getter, name: str, default: int, *, lo: int | None = None) -> int:
+    value = get(f"~{name}", default)
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise P.ParameterError(name, f"must be an integer, got {value!r}")
+    if lo is not None and value < lo:
+        raise P.ParameterError(name, f"must be >= {lo}, got {value!r}")
+    return int(value)
+
+
+def get_bool(get: Getter, name: str, default: bool) -> bool:
+    value = get(f"~{name}", default)
+    if isinstance(value, bool):
+        return value
+    if isinstance(value, str) and value.strip().lower() in ("true", "false", "1", "0", "yes", "no"):
+        return value.strip().lower() in ("true", "1", "yes")
+    if isinstance(value, int) and value in (0, 1):
+        return bool(value)
+    raise P.ParameterError(name, f"must be true or false, got {value!r}")
+
+
+def get_str(get: Getter, name: str, default: str, *, allow_empty: bool = True) -> str:
+    value = get(f"~{name}", default)
+    if not isinstance(value, str):
+        raise P.ParameterError(name, f"must be a string, got {value!r}")
+    if not allow_empty and not value.strip():
+        raise P.ParameterError(name, "must not be empty")
+    return value
+
+
+def topic_names(get: Getter, keys: Sequence[str] | None = None) -> dict[str, str]:
+    """Topic names from ``~topics`` (loaded from ``config/topics.yaml``), Girona500 defaults."""
+    given = section(get, "topics")
+    out = dict(TOPIC_DEFAULTS)
+    for k, v in given.items():
+        if k in OPTIONAL_TOPICS and v in ("", None):
+            out[str(k)] = ""           # not used (e.g. no safety supervisor)
+            continue
+        if not isinstance(v, str) or not v.strip():
+            raise P.ParameterError(f"topics.{k}", f"must be a non-empty topic name, got {v!r}")
+        out[str(k)] = v.strip()
+    if keys is not None:
+        missing = [k for k in keys if k not in out]
+        if missing:
+            raise P.ParameterError(f"topics.{missing[0]}", "missing")
+        return {k: out[k] for k in keys}
+    return out
+
+
+def load_vehicle_params(get: Getter) -> P.VehicleParams:
+    """``~vehicle`` (overrides of ``config/vehicle.yaml``) and ``~coefficients`` (a Table 2 file:
+    a path, or a name in ``config/`` such as ``coefficients_previous.yaml``)."""
+    overrides = section(get, "vehicle")
+    coeff = get("~coefficients", MISSING)
+    if coeff is MISSING or coeff in (None, ""):
+        coeff = None
+    elif isinstance(coeff, Mapping):
+        coeff = P.HydroCoefficients.from_mapping(coeff)
+    elif not isinstance(coeff, str):
+        raise P.ParameterError("coefficients", f"must be a file name or a mapping, got {coeff!r}")
+    else:
+        cpath = P.config_path(coeff)
+        if not cpath.is_file():
+            raise P.ParameterError("coefficients", f"no such file: {coeff}")
+        coeff = str(cpath)
+    return P.load_vehicle(coefficients=coeff, overrides=overrides or None)
+
+
+def deep_merge(base: Mapping[str, Any], over: Mapping[str, Any]) -> dict[str, Any]:
+    """``over`` merged into a copy of ``base``, mapping by mapping (lists and scalars replace)."""
+    out = dict(base)
+    for k, v in over.items():
+        if isinstance(v, Mapping) and isinstance(out.get(k), Mapping):
+            out[k] = deep_merge(out[k], v)
+        else:
+            out[k] = v
+    return out
+
+
+def file_section(get: Getter, name: str, default_file: str) -> tuple[dict[str, Any], str]:
+    """A configuration section: the YAML file ``~<name>_file`` (default ``config/<default_file>``)
+    with the parameter-server mapping ``~<name>`` merged over it, key by key.
+
+    So a launch file may ``rosparam load`` the whole file into ``~<name>`` or set only the values
+    it changes; and a file value the parameter server cannot hold (YAML ``null``: XML-RPC has no
+    nil) still comes from the file. Returns (mapping, description of the source).
+    """
+    fname = get(f"~{name}_file", "") or default_file
+    if not isinstance(fname, str):
+        raise P.ParameterError(f"{name}_file", f"must be a file name, got {fname!r}")
+    path = P.config_path(fname)
+    if not path.is_file():
+        raise P.ParameterError(f"{name}_file", f"no such file: {fname}")
+    base = P.load_yaml(path, name)
+    over = section(get, name)
+    return deep_merge(base, over), (f"{path} + ~{name}" if over else str(path))
+
+
+def load_controller_params(get: Getter) -> P.ControllerParams:
+    """``~controller`` over ``~controller_file`` (``config/controller.yaml``); ``~mode`` overrides
+    the control mode; with no ``~mode``, a ``~scenario`` naming a mode (simulation) sets it."""
+    data, _ = file_section(get, "controller", "controller.yaml")
+    mode = get("~mode", MISSING)
+    mode = None if mode is MISSING or mode in (None, "") else str(mode)
+    if mode is None and get("~scenario", "") not in ("", None):
+        mode = load_scenario_params(get).mode
+    return P.load_controller(mode=mode, overrides=data)
+
+
+def load_bridge_settings(get: Getter) -> Any:
+    """``~bridge`` over ``~bridge_file`` (``config/bridge.yaml``) -> ``BridgeSettings``."""
+    from ..gnc.settings import parse_bridge
+
+    data, source = file_section(get, "bridge", "bridge.yaml")
+    return parse_bridge(data, source=source)
+
+
+def load_mission_params(get: Getter) -> P.MissionSpec:
+    """``~mission`` (a mission file ``rosparam load``-ed there) or else ``~mission_file``
+    (default ``config/mission_harbour.yaml``)."""
+    data = get("~mission", MISSING)
+    if data is not MISSING and data is not None:
+        if not isinstance(data, Mapping):
+            raise P.ParameterError("mission", f"must be a mapping (coverage: or waypoints:), got {data!r}")
+        return P.parse_mission(dict(data), source="rosparam ~mission")
+    path = get("~mission_file", "")
+    if not path:
+        return P.load_mission()
+    if not isinstance(path, str):
+        raise P.ParameterError("mission_file", f"must be a file name, got {path!r}")
+    p = P.config_path(path)
+    if not p.is_file():
+        raise P.ParameterError("mission_file", f"no such file: {path}")
+    return P.load_mission(p)
+
+
+def load_scenario_params(get: Getter) -> P.ScenarioParams:
+    """``~scenario`` (a built-in name, ``paper`` or ``harsh``, or a scenario file; default
+    ``paper``), with the sections ``~current``, ``~navigation_noise`` and ``~link`` (and the
+    scalars ``~seed``, ``~max_time``) overriding the file's, key by key."""
+    name = get("~scenario", "paper")
+    if not isinstance(name, str) or not name.strip():
+        raise P.ParameterError("scenario", f"must be a scenario name or file, got {name!r}")
+    name = name.strip()
+    if name in P.BUILTIN_SCENARIOS:
+        path = P.CONFIG_DIR / "scenarios" / f"{name}.yaml"
+    else:
+        path = Path(name)
+        if not path.is_file():
+            raise P.ParameterError("scenario", f"{name!r} is neither a built-in scenario "
+                                   f"({', '.join(P.BUILTIN_SCENARIOS)}) nor a readable file")
+    data = dict(P.load_yaml(path, "scenario"))
+    for key in ("current", "navigation_noise", "link"):
+        over = section(get, key)
+        if over:
+            merged = dict(data.get(key) or {})
+            merged.update(over)
+            data[key] = merged
+    for key in ("seed", "max_time"):
+        v = get(f"~{key}", MISSING)
+        if v is not MISSING and v is not None:
+            data[key] = v
+    try:
+        return P.parse_scenario(data, default_name=path.stem)
+    except P.ParameterError as exc:
+        # "scenario.link.delay" -> the ROS parameter that overrides it is ~link/delay
+        name = exc.name[len("scenario."):] if exc.name.startswith("scenario.") else exc.name
+        raise P.ParameterError(name, str(exc).split(": ", 1)[-1]) from None
+
+
+def default_state_file() -> str:
+    """``$ROS_HOME/g500_onshore/bridge_state.json`` (ROS_HOME defaults to ``~/.ros``)."""
+    home = os.environ.get("ROS_HOME") or os.path.join(os.path.expanduser("~"), ".ros")
+    return os.path.join(home, "g500_onshore", "bridge_state.json")
+
+
+def finite_vector(name: str, value: Any, n: int) -> tuple[float, ...]:
+    """A list parameter of n finite numbers (ParameterError naming it).
+
+    A string is read as YAML first, so that ``<param name="x" value="[1, 2]"/>`` (which roslaunch
+    passes as text) and ``$(arg ...)`` values work as well as ``<rosparam>`` lists.
+    """
+    if isinstance(value, str):
+        import yaml
+
+        try:
+            value = yaml.safe_load(value)
+        except yaml.YAMLError:
+            raise P.ParameterError(name, f"must be a list of {n} numbers, got {value!r}") from None
+    vals = P._vector(name, value, n)
+    if not all(math.isfinite(v) for v in vals):
+        raise P.ParameterError(name, "must be finite")
+    return vals

@@ -1,0 +1,47 @@
+#!/usr/bin/env python3
+"""rostest: bad parameters stop the nodes at start, exit status 2, naming the parameter."""
+from __future__ import annotations
+
+import subprocess
+import sys
+import unittest
+from pathlib import Path
+
+import rospy
+import rostest
+
+SCRIPTS = Path(__file__).resolve().parents[2] / "scripts"
+CONFIG = Path(__file__).resolve().parents[2] / "config"
+
+CASES = [
+    # (script, node name, {param: value}, text the error must contain)
+    ("onshore_node", "bad_joystick_timeout", {"bridge": {"timeouts": {"joystick": -1.0}}},
+     "bad parameter /bad_joystick_timeout/bridge/timeouts/joystick"),
+    ("onshore_node", "bad_mission", {"mission": {"coverage": {"corner1": [0, 0], "corner2": [40, 20],
+                                                             "width": -20, "radius": -5.0}}},
+     "bad parameter /bad_mission/mission/coverage/radius"),
+    ("onshore_node", "bad_gain", {"controller": {"pid": {"north": {"kp": "fast"}}}},
+     "bad parameter /bad_gain/controller/pid/north/kp"),
+    ("onshore_node", "bad_mode", {"mode": "turbo"}, "bad parameter /bad_mode/controller/mode"),
+    ("sim_vehicle_node", "bad_factor", {"time_factor": -10.0}, "bad parameter /bad_factor/time_factor"),
+    ("sim_vehicle_node", "bad_current", {"current": {"speed": "strong"}}, "bad parameter /bad_current/current/speed"),
+    ("link_emulator_node", "bad_loss", {"link": {"loss": 2.0}}, "bad parameter /bad_loss/link/loss"),
+]
+
+
+class BadParams(unittest.TestCase):
+    def test_bad_parameters_stop_the_nodes(self) -> None:
+        rospy.init_node("bad_params_test")
+        for script, name, params, text in CASES:
+            with self.subTest(node=name):
+                for k, v in params.items():
+                    rospy.set_param(f"/{name}/{k}", v)
+                p = subprocess.run([sys.executable, str(SCRIPTS / script), f"__name:={name}"],
+                                   capture_output=True, text=True, timeout=60)
+                self.assertEqual(p.returncode, 2, f"{name}: exit {p.returncode}\n{p.stderr[-2000:]}")
+                self.assertIn(text, p.stderr, p.stderr[-2000:])
+                self.assertNotIn("Traceback", p.stderr, p.stderr[-2000:])
+
+
+if __name__ == "__main__":
+    rostest.rosrun("g500_onshore", "bad_params_check", BadParams, sys.argv)

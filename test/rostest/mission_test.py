@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""rostest (f): a whole mission through ROS (sim vehicle [+ link emulator] + bridge), judged as
+the headless simulator judges it: Table 4 indicators of the cross-track error (Eq. 16) of the
+TRUE position (ground truth) relative to the active leg, at the navigation instants while
+autonomy tracks a leg; depth RMS from the first time the mission depth is reached."""
+from __future__ import annotations
+
+import math
+import sys
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+
+from rostest_helpers import BridgeGraph
+
+from g500_onshore.ros.convert import to_sec
+from g500_onshore.trials.indicators import depth_indicators, table4
+
+
+class Mission(unittest.TestCase):
+    def test_mission(self) -> None:
+        rospy.init_node("mission_test")
+        rmse_bar = float(rospy.get_param("~rmse_bar"))
+        max_time = float(rospy.get_param("~max_mission_time"))
+        depth_bar = float(rospy.get_param("~depth_rmse_bar", -1.0))
+        wall = float(rospy.get_param("~wall_timeout", 150.0))
+        g = BridgeGraph(setpoints_topic=rospy.get_param("~setpoints_topic",
+                                                        "/girona500/controller/thruster_setpoints"))
+        from diagnostic_msgs.msg import DiagnosticArray
+
+        g.rec.add("/diagnostics", DiagnosticArray, "diag")
+
+        def done():
+            p = g.last_progress()
+            return p is not None and p.get("phase") == "done"
+
+        g.rec.wait_for(done, max_time + 30.0, wall, what="the mission to complete")
+        progress = g.progress()
+        auto = [p for _, p in progress if p.get("source") == "autonomy"]
+        self.assertTrue(auto, "autonomy drove")
+        t_start = auto[0]["t"]
+        t_done = next(p["t"] for _, p in progress if p.get("phase") == "done")
+        mission_time = t_done - t_start
+        # the leg in force at each ground-truth instant: the latest progress record before it
+        recs = [(p["t"], p) for _, p in progress]
+        times = np.array([t for t, _ in recs])
+        e, dt_, de = [], [], []
+        for _, m in g.rec.messages("truth"):
+            t = to_sec(m.header.stamp)
+            i = int(np.searchsorted(times, t, side="right")) - 1
+            if i < 0 or t - times[i] > 0.2:
+                continue
+            p = recs[i][1]
+            if p.get("source") != "autonomy" or p.get("phase") == "done" or not p.get("start"):
+                continue
+            (n0, e0, _), (n1, e1, d1) = p["start"], p["target"]
+            chi = math.atan2(e1 - e0, n1 - n0)
+            e.append(-(m.position.north - n0) * math.sin(chi) + (m.position.east - e0) * math.cos(chi))
+            dt_.append(t)
+            de.append(m.position.depth - d1)
+        ind = table4(np.array(e))
+        dep = depth_indicators(np.array(dt_), np.array(de))
+        sat = sum(bool(p.get("saturated")) for p in auto) / len(auto)
+        rospy.loginfo(f"mission_test: completed in {mission_time:.1f} s, rmse {ind['rmse']:.4f} m, mae "
+                      f"{ind['mae']:.4f} m, sd {ind['sd']:.4f} m, max {ind['max_abs']:.3f} m over {ind['samples']} "
+                      f"samples; depth rmse {dep['depth_rmse']}; saturated {sat:.1%}")
+        p99 = [kv.value for _, m in g.rec.messages("diag") for st in m.status
+               if st.name == "g500_onshore: bridge node" for kv in st.values if kv.key == "cycle_ms_p99"]
+        rospy.loginfo(f"mission_test: bridge cycle p99 {p99[-1] if p99 else '?'} ms (wall, in the node)")
+        print(f"MISSION_RESULT mission_time={mission_time:.1f} rmse={ind['rmse']:.4f} mae={ind['mae']:.4f} "
+              f"sd={ind['sd']:.4f} max_abs={ind['max_abs']:.4f} samples={ind['samples']} "
+              f"depth_rmse={dep['depth_rmse']}", flush=True)
+        self.assertGreater(ind["samples"], 100)
+        self.assertLessEqual(mission_time, max_time, f"mission time {mission_time:.1f} s")
+        self.assertLessEqual(ind["rmse"], rmse_bar, f"cross-track RMSE {ind['rmse']:.4f} m")
+        if depth_bar > 0:
+            self.assertTrue(dep["depth_reached"], "mission depth reached")
+            self.assertLessEqual(dep["depth_rmse"], depth_bar, f"depth RMS {dep['depth_rmse']:.3f} m")
+
+
+if __name__ == "__main__":
+    rostest.rosrun("g500_onshore", "mission_check", Mission, sys.argv)

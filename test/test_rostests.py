@@ -1,0 +1,109 @@
+"""Runs each ``test/rostest/*.test`` with Debian's ``rostest`` (a real ROS graph with its own
+master, in simulated time) and checks the JUnit results rostest writes.
+
+One rostest at a time (each starts a master and several Python nodes; the machine has two
+cores). Each has a wall-clock timeout; on failure the rostest output is printed. The results
+are read from ``$ROS_HOME/test_results/g500_onshore/*.xml`` of a fresh ROS_HOME per test, so
+that a stale result of an earlier run cannot pass for this one.
+"""
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+ROSTEST_DIR = ROOT / "test" / "rostest"
+TESTS = sorted(ROSTEST_DIR.glob("*.test"))
+PACKAGE = "g500_onshore"
+
+#: Wall-clock limit per rostest [s] (the graphs run 10x faster than real time).
+DEFAULT_TIMEOUT = 150.0
+TIMEOUTS = {"mission_paper": 180.0, "mission_harsh": 200.0}
+
+
+def _env(ros_home: Path) -> dict[str, str]:
+    env = dict(os.environ)
+    venv_bin = Path(sys.executable).parent
+    # the venv's python3 first (Debian's interpreter + pip packages), then Debian's /usr/bin
+    env["PATH"] = os.pathsep.join([str(venv_bin), "/usr/bin", env.get("PATH", "")])
+    env["ROS_PACKAGE_PATH"] = str(ROOT)
+    env["ROS_HOME"] = str(ros_home)
+    env["ROS_LOG_DIR"] = str(ros_home / "log")
+    env["PYTHONDONTWRITEBYTECODE"] = "1"
+    env["MPLBACKEND"] = "Agg"
+    env.pop("ROS_MASTER_URI", None)  # rostest starts its own master on a free port
+    return env
+
+
+def _results(ros_home: Path) -> tuple[int, list[str]]:
+    """(number of test cases, failure/error descriptions) from rostest's JUnit files."""
+    folder = ros_home / "test_results" / PACKAGE
+    cases, problems = 0, []
+    for f in sorted(folder.glob("*.xml")):
+        # rostest-*.xml is rostest's summary (one case per <test>, failed when a test node wrote
+        # no results); rosunit-*.xml are the test nodes' own unittest cases
+        summary = f.name.startswith("rostest-")
+        try:
+            root = ET.parse(f).getroot()
+        except ET.ParseError as exc:
+            problems.append(f"{f.name}: unreadable JUnit XML ({exc})")
+            continue
+        for case in root.iter("testcase"):
+            cases += 0 if summary else 1
+            for tag in ("failure", "error"):
+                for el in case.findall(tag):
+                    problems.append(f"{f.name}: {case.get('classname')}.{case.get('name')}: {tag}: "
+                                    f"{(el.get('message') or el.text or '').strip()[:2000]}")
+    return cases, problems
+
+
+@pytest.mark.rostest
+@pytest.mark.parametrize("test_file", TESTS, ids=[p.stem for p in TESTS])
+def test_rostest(test_file: Path, tmp_path: Path) -> None:
+    rostest = shutil.which("rostest", path=_env(tmp_path)["PATH"])
+    assert rostest, "Debian's rostest is not installed (make setup installs python3-rostest)"
+    ros_home = tmp_path / "ros_home"
+    ros_home.mkdir()
+    timeout = TIMEOUTS.get(test_file.stem, DEFAULT_TIMEOUT)
+    t0 = time.monotonic()
+    proc = subprocess.Popen([rostest, str(test_file)], cwd=str(ROOT), env=_env(ros_home),
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            start_new_session=True)
+    try:
+        out, _ = proc.communicate(timeout=timeout)
+        timed_out = False
+    except subprocess.TimeoutExpired:
+        timed_out = True
+        for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+            try:
+                os.killpg(proc.pid, sig)
+            except ProcessLookupError:
+                break
+            try:
+                proc.wait(timeout=10)
+                break
+            except subprocess.TimeoutExpired:
+                continue
+        out, _ = proc.communicate()
+    wall = time.monotonic() - t0
+    print(f"rostest {test_file.name}: {wall:.1f} s wall, exit {proc.returncode}")
+    cases, problems = _results(ros_home)
+    ok = not timed_out and proc.returncode == 0 and cases > 0 and not problems
+    if not ok:
+        logs = sorted((ros_home / "log").rglob("*.log"))
+        tail = "\n".join(f"--- {p.relative_to(ros_home)} (tail)\n" + "\n".join(
+            p.read_text(errors="replace").splitlines()[-30:]) for p in logs if p.stat().st_size)
+        print(out)
+        print(tail)
+    assert not timed_out, f"{test_file.name} did not finish within {timeout:g} s wall"
+    assert cases > 0, f"{test_file.name}: no JUnit test results written (exit {proc.returncode})"
+    assert not problems, "\n".join(problems)
+    assert proc.returncode == 0, f"{test_file.name}: rostest exited with {proc.returncode}"
