@@ -20,7 +20,7 @@ AREAS = (
     "g500_onshore.vehicle",
     "g500_onshore.gnc.guidance",
     "g500_onshore.gnc.navigation",
-    "g500_onshore.gnc.cycle_bench",
+    "g500_onshore.gnc.arbiter",
     "g500_onshore.trials.simulate",
     "g500_onshore.trials.bags",
     "g500_onshore.trials.analysis",

@@ -30,10 +30,12 @@ class NavLoss(unittest.TestCase):
         self.assertLess(rospy.get_time(), start, "autonomy must be running before the outage")
         g.rec.wait_until(start + nav_timeout + 3.0)
         nav = [(t, to_sec(m.header.stamp)) for t, m in g.rec.messages("nav")]
-        before = [s for t, s in nav if s < start]
+        # the relay drops by its own receive time, which may trail the stamp by a clock step:
+        # a message stamped at the outage's very start may still pass
+        before = [s for t, s in nav if s < start + SLACK]
         self.assertTrue(before, "navigation before the outage")
         last_stamp = max(before)
-        self.assertFalse([s for _, s in nav if start <= s < start + duration], "the outage cut navigation")
+        self.assertFalse([s for _, s in nav if start + SLACK <= s < start + duration], "the outage cut navigation")
         bound = last_stamp + nav_timeout + CYCLE + SLACK
         sp = g.setpoints(start - 5.0)
         # autonomy drove until the navigation stopped

@@ -117,11 +117,11 @@ class Decision:
     def thrust_withheld(self) -> bool:
         return bool(self.reason)
 
-    def command(self) -> Command:
-        """The :class:`~g500_onshore.samples.Command` to publish."""
-        return Command(stamp=self.stamp, setpoints=self.setpoints, frame_id=self.frame_id, source=self.source,
-                       saturated=self.saturated, reason=self.reason, wrench=self.wrench,
-                       extra={"owner": self.owner, "mode": self.mode, "safety": self.safety_reason})
+    def command(self, saturated: bool = False) -> Command:
+        """The :class:`~g500_onshore.samples.Command` to publish; ``saturated`` (e.g. the
+        allocation behind autonomy setpoints saturated) is or-ed with :attr:`saturated`."""
+        return Command(self.stamp, self.setpoints, self.frame_id, self.source, self.saturated or saturated,
+                       self.reason, self.wrench, {"owner": self.owner, "mode": self.mode, "safety": self.safety_reason})
 
 
 def _deadband(a: float, db: float) -> float:
@@ -455,6 +455,8 @@ class PriorityArbiter:
             return self._zero, False, "setpoints are not numbers"
         if len(vals) != self._n:
             return self._zero, False, f"{len(vals)} setpoints, expected {self._n}"
+        if _isfinite(sum(vals)) and -1.0 <= min(vals) and max(vals) <= 1.0:
+            return tuple(vals), False, ""       # the common case: nothing to clip
         sat = False
         out = []
         for v in vals:
@@ -485,9 +487,8 @@ class PriorityArbiter:
 
     def _decision(self, now: float, source: str, reason: str, safety: str, setpoints: tuple[float, ...] | None = None,
                   wrench: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0), saturated: bool = False) -> Decision:
-        d = Decision(stamp=now, source=source, setpoints=self._zero if setpoints is None else setpoints,
-                     frame_id=self._frames[source], reason=reason, wrench=wrench, saturated=saturated,
-                     owner=self._owner, mode=self._mode, safety_reason=safety)
+        d = Decision(now, source, self._zero if setpoints is None else setpoints, self._frames[source], reason,
+                     wrench, saturated, self._owner, self._mode, safety)
         self.last_decision = d
         return d
 

@@ -30,7 +30,9 @@ import math
 from dataclasses import dataclass
 
 from ..params import ControllerParams, PidGains, VehicleParams
-from ..samples import wrap_angle
+
+_PI = math.pi
+_TWO_PI = 2.0 * math.pi
 
 __all__ = [
     "Pid",
@@ -145,31 +147,43 @@ class Controller:
 
     def update(self, u: ControlInput) -> ControlOutput:
         """One control cycle: PIDs on the errors, NED force -> body wrench (Section 3.2)."""
-        dt = self._dt(u.t)
+        return ControlOutput(*self.update_values(u.t, u.north, u.east, u.depth, u.yaw, u.v_north, u.v_east,
+                                                 u.v_down, u.yaw_rate, u.start, u.target, u.psi_d, u.holding))
+
+    def update_values(self, t: float, north: float, east: float, depth: float, yaw: float, v_north: float,
+                      v_east: float, v_down: float, yaw_rate: float, start: tuple[float, float, float],
+                      target: tuple[float, float, float], psi_d: float, holding: bool
+                      ) -> tuple[tuple[float, float, float, float], tuple[float, float, float], float, float]:
+        """:meth:`update` with the :class:`ControlInput` fields as arguments (the control
+        cycle's path: no records built); returns the :class:`ControlOutput` fields
+        (wrench, force_ned, yaw_error, speed_reference) as a tuple."""
+        dt = self._dt(t)
         freeze = self.saturated
-        yaw_err = wrap_angle(u.psi_d - u.yaw)
-        m_yaw = self.yaw.update(yaw_err, u.yaw_rate, dt, freeze)
-        f_d = self.down.update(u.target[2] - u.depth, u.v_down, dt, freeze) + self.z_ff
+        yaw_err = (psi_d - yaw + _PI) % _TWO_PI - _PI      # wrap_angle
+        m_yaw = self.yaw.update(yaw_err, yaw_rate, dt, freeze)
+        f_d = self.down.update(target[2] - depth, v_down, dt, freeze) + self.z_ff
         speed_ref = 0.0
-        if self.mode == "paper" or u.holding:
-            f_n = self.north.update(u.target[0] - u.north, u.v_north, dt, freeze)
-            f_e = self.east.update(u.target[1] - u.east, u.v_east, dt, freeze)
+        if self.mode == "paper" or holding:
+            f_n = self.north.update(target[0] - north, v_north, dt, freeze)
+            f_e = self.east.update(target[1] - east, v_east, dt, freeze)
             if self.mode == "pathframe":
                 self.cross.update(0.0, 0.0, 0.0)
         else:
-            f_n, f_e, speed_ref = self._pathframe(u, dt, freeze)
-        x_b, y_b = ned_to_body(f_n, f_e, u.yaw)
-        return ControlOutput((x_b, y_b, f_d, m_yaw), (f_n, f_e, f_d), yaw_err, speed_ref)
+            f_n, f_e, speed_ref = self._pathframe(north, east, v_north, v_east, start, target, dt, freeze)
+        c, s = math.cos(yaw), math.sin(yaw)         # ned_to_body
+        return (c * f_n + s * f_e, -s * f_n + c * f_e, f_d, m_yaw), (f_n, f_e, f_d), yaw_err, speed_ref
 
-    def _pathframe(self, u: ControlInput, dt: float, freeze: bool) -> tuple[float, float, float]:
-        (n0, e0, _), (n1, e1, _) = u.start, u.target
+    def _pathframe(self, north: float, east: float, v_north: float, v_east: float,
+                   start: tuple[float, float, float], target: tuple[float, float, float], dt: float,
+                   freeze: bool) -> tuple[float, float, float]:
+        (n0, e0, _), (n1, e1, _) = start, target
         chi = math.atan2(e1 - e0, n1 - n0)                     # Eq. 14
         c, s = math.cos(chi), math.sin(chi)
-        dn, de = u.north - n0, u.east - e0
+        dn, de = north - n0, east - e0
         e = -dn * s + de * c                                   # Eq. 16
-        along_to_go = (n1 - u.north) * c + (e1 - u.east) * s
-        v_t = u.v_north * c + u.v_east * s
-        v_n = -u.v_north * s + u.v_east * c
+        along_to_go = (n1 - north) * c + (e1 - east) * s
+        v_t = v_north * c + v_east * s
+        v_n = -v_north * s + v_east * c
         u_d = min(self.cruise, math.sqrt(2.0 * self.decel * max(along_to_go, 0.0)))
         # Feed-forward: the model's damping at the reference speed (Eq. 9-11).
         ff = -(self._xu * u_d + self._xuu * abs(u_d) * u_d)

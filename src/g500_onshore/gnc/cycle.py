@@ -29,7 +29,7 @@ from ..params import ControllerParams, MissionSpec, VehicleParams
 from ..samples import Command, JoySample, NavSample, SafetySample
 from ..vehicle.thrusters import ThrusterModel
 from .arbiter import Decision, PriorityArbiter
-from .control import ControlInput, Controller
+from .control import Controller
 from .coverage import mission_tolerances, mission_waypoints
 from .guidance import GuidanceOutput, PathGuidance, along_track, cross_track_error
 from .navigation import Estimate, NavigationFilter, Verdict
@@ -40,6 +40,8 @@ __all__ = ["ControlCycle", "CycleResult", "SATURATION_MODE"]
 #: Allocation saturation mode used by the cycle (see ``vehicle/thrusters.py``).
 SATURATION_MODE = "priority"
 N_THRUSTERS = 5
+_DRIVING = ("autonomy", "joystick", "stop", "safety")      # sources that are their own progress "mode"
+_MODE_LABELS = {"paused": "paused", "aborted": "aborted", "completed": "done"}
 
 
 @dataclass
@@ -137,12 +139,14 @@ class ControlCycle:
         return {"guidance": self.guidance.snapshot(), "waypoints": [list(w) for w in self.waypoints]}
 
     def restore(self, state: dict[str, Any]) -> None:
-        """Restore persisted progress; autonomy stays off until the resume service."""
+        """Restore persisted progress: the mission is paused on the saved waypoint (whether or
+        not it had been started) and autonomy stays off until the resume service."""
         self.guidance.restore(state["guidance"])
         self._needs_start = False
         self._resume_pending = True
-        if self.arbiter.mode == "running":
-            self.arbiter.pause()
+        if self.arbiter.mode != "running":
+            self.arbiter.start()
+        self.arbiter.pause()
 
     def filter_health(self) -> dict[str, Any]:
         return self.filter.health()
@@ -165,13 +169,13 @@ class ControlCycle:
         """Run one control cycle at ``now`` (see the module docstring)."""
         est = self.filter.estimate(now)
         nav_ok = est is not None and est.healthy
-        nav_reason = "no navigation yet" if est is None else ("" if est.healthy else est.status)
         g: GuidanceOutput | None = None
         auto: tuple[float, ...] | None = None
         saturated = False
         wrench = (0.0, 0.0, 0.0, 0.0)
         mission_state = "active"
-        if nav_ok and self.autonomy_in_control:
+        a = self.arbiter
+        if nav_ok and a.mode == "running" and a.owner == "autonomy" and not a.stop_latched:  # autonomy_in_control
             if self._needs_start:
                 # a new mission: the first leg runs from where the vehicle is
                 self.guidance.start(est.position, now)
@@ -182,21 +186,19 @@ class ControlCycle:
                 self.guidance.skip_to(self.guidance.active_waypoint)
                 self._resume_pending = False
                 self.control.reset()
-            g = self.guidance.update(now, est.north, est.east, est.depth, est.yaw)
+            _, n, e, d, yaw, _, _, _, r, (vn, ve, vd), *_ = est
+            g = self.guidance.update(now, n, e, d, yaw)
             if g.phase != "done":
-                vn, ve, vd = est.velocity_ned
-                out = self.control.update(ControlInput(
-                    now, est.north, est.east, est.depth, est.yaw, vn, ve, vd, est.r,
-                    g.start, g.target, g.psi_d, g.phase != "tracking"))
-                wrench = out.wrench
+                # Controller.update(ControlInput(...)) without building the records
+                wrench = self.control.update_values(now, n, e, d, yaw, vn, ve, vd, r,
+                                                    g.start, g.target, g.psi_d, g.phase != "tracking")[0]
                 auto, saturated = self.thrusters.allocate_setpoints(wrench)
                 self.control.saturated = saturated
             else:
                 mission_state = "completed"
         elif self.guidance.started and self.guidance.phase == "done":
             mission_state = "completed"
-        decision = self.arbiter.step(now, nav=est, autonomy=auto,
-                                     mission_state=mission_state)
+        decision = a.step(now, nav=est, autonomy=auto, mission_state=mission_state)
         if auto is not None and decision.source != "autonomy":
             # thrust withheld (safety, joystick): no integrator wind-up, and when autonomy
             # drives again its leg restarts from where the vehicle is then
@@ -210,35 +212,35 @@ class ControlCycle:
                         switched=False)
         elif g is not None:
             self._last_g = g
-        cmd = decision.command()
-        if decision.source == "autonomy" and saturated:
-            cmd = replace(cmd, saturated=True)
-        xte = g.cross_track if g is not None else math.nan
-        psi_d = g.psi_d if g is not None else math.nan
-        progress = {
-            "t": now,
-            "segment": g.segment if g else -1,
-            "start": list(g.start) if g else None,
-            "target": list(g.target) if g else None,
-            "active_waypoint": g.active_waypoint if g else self.guidance.active_waypoint,
-            "n_waypoints": len(self.waypoints),
-            "phase": g.phase if g else self.guidance.phase,
-            "mode": self._mode_label(decision),
-            "reason": decision.reason,
-            "cross_track": xte,
-            "along_track": g.along_track if g else math.nan,
-            "psi_d": psi_d,
-            "saturated": cmd.saturated,
-        }
+        cmd = decision.command(saturated and decision.source == "autonomy")
+        mode = decision.source
+        if mode not in _DRIVING:
+            mode = _MODE_LABELS.get(decision.mode, "idle")        # as _mode_label
+        if g is not None:
+            xte, psi_d = g.cross_track, g.psi_d
+            progress = {
+                "t": now, "segment": g.segment, "start": list(g.start), "target": list(g.target),
+                "active_waypoint": g.active_waypoint, "n_waypoints": len(self.waypoints), "phase": g.phase,
+                "mode": mode, "reason": decision.reason, "cross_track": xte, "along_track": g.along_track,
+                "psi_d": psi_d, "saturated": cmd.saturated,
+            }
+        else:
+            xte = psi_d = math.nan
+            progress = {
+                "t": now, "segment": -1, "start": None, "target": None,
+                "active_waypoint": self.guidance.active_waypoint, "n_waypoints": len(self.waypoints),
+                "phase": self.guidance.phase, "mode": mode, "reason": decision.reason, "cross_track": xte,
+                "along_track": math.nan, "psi_d": psi_d, "saturated": cmd.saturated,
+            }
         self._last = (est, decision)
         return CycleResult(cmd, progress, xte, psi_d, g, est, decision)
 
     @staticmethod
     def _mode_label(d: Decision) -> str:
         """The progress "mode": who drives, or why nobody does."""
-        if d.source in ("autonomy", "joystick", "stop", "safety"):
+        if d.source in _DRIVING:
             return d.source
-        return {"paused": "paused", "aborted": "aborted", "completed": "done"}.get(d.mode, "idle")
+        return _MODE_LABELS.get(d.mode, "idle")
 
     def diagnostics(self) -> list[tuple[str, int, str, dict[str, str]]]:
         """(name, level 0/1/2, message, values) of the filter and the arbiter after the last

@@ -49,6 +49,9 @@ Point3 = tuple[float, float, float]
 DEFAULT_LOS_INTEGRAL_LIMIT = 1.0
 
 _DEGENERATE = 1e-9   # a leg shorter than this horizontally has no course of its own [m]
+_isfinite = math.isfinite
+_PI = math.pi
+_TWO_PI = 2.0 * math.pi
 _PHASES = ("tracking", "turning", "done")
 
 
@@ -108,7 +111,8 @@ class LosGuidance:
 
     def update(self, e: float, t: float) -> float:
         """Advance the integral to time ``t`` and return chi_r (Eq. 15) [rad]."""
-        _check_finite(cross_track=e, t=t)
+        if not _isfinite(e + t):
+            _check_finite(cross_track=e, t=t)
         if self._t is not None and t > self._t and self.gains.ki > 0.0:
             self.integral += e * (t - self._t)
             bound = self.integral_limit / self.gains.ki
@@ -204,6 +208,9 @@ class PathGuidance:
         self._phase = "tracking"
         self._started = False
         self._pending: tuple[str, int] | None = None
+        # per-leg (course, has horizontal extent) of the path they were computed for
+        self._legs_of: list[Point3] | None = None
+        self._legs: dict[int, tuple[float, bool]] = {}
 
     # ------------------------------------------------------------------ properties
     @property
@@ -332,6 +339,17 @@ class PathGuidance:
         self._pending = ("tracking", index)
 
     # ------------------------------------------------------------------ cycle
+    def _leg(self, i: int) -> tuple[float, bool]:
+        """(:meth:`_leg_course`, whether the leg has a horizontal extent) of path leg i,
+        computed once per path (a path list is replaced, never changed in place)."""
+        if self._legs_of is not self._path:
+            self._legs_of, self._legs = self._path, {}
+        leg = self._legs.get(i)
+        if leg is None:
+            a, b = self._path[i], self._path[i + 1]
+            leg = self._legs[i] = (self._leg_course(i), math.hypot(b[0] - a[0], b[1] - a[1]) > _DEGENERATE)
+        return leg
+
     def _leg_course(self, i: int) -> float:
         """chi_p of path leg i; a leg with no horizontal extent (e.g. a pure descent onto a
         waypoint) takes the course of the nearest following, else preceding, proper leg."""
@@ -345,31 +363,29 @@ class PathGuidance:
     def _output(self, n: float, e: float, d: float, psi: float, t: float, switched: bool) -> GuidanceOutput:
         i = self._seg
         a, b = self._path[i], self._path[i + 1]
-        chi_leg = self._leg_course(i)
+        chi_leg, proper = self._leg(i)
         s, c = math.sin(chi_leg), math.cos(chi_leg)
         xte = -(n - a[0]) * s + (e - a[1]) * c          # Eq. 16
         ate = (n - a[0]) * c + (e - a[1]) * s
         dist = math.sqrt((b[0] - n) ** 2 + (b[1] - e) ** 2 + (b[2] - d) ** 2)
         if self._phase == "tracking":
             chi_p = chi_leg
-            if math.hypot(b[0] - a[0], b[1] - a[1]) > _DEGENERATE:
+            if proper:
                 chi_r = self.los.update(xte, t)            # Eq. 15
             else:
                 chi_r = 0.0
-            psi_d = wrap_angle(chi_p + chi_r)              # Eq. 13, beta neglected
+            psi_d = (chi_p + chi_r + _PI) % _TWO_PI - _PI  # Eq. 13, beta neglected (wrap_angle)
         elif self._phase == "turning":
-            chi_p = self._leg_course(i + 1)
+            chi_p = self._leg(i + 1)[0]
             chi_r = 0.0
-            psi_d = wrap_angle(chi_p)
+            psi_d = (chi_p + _PI) % _TWO_PI - _PI
         else:
             chi_p, chi_r = chi_leg, 0.0
-            psi_d = wrap_angle(chi_p)
-        return GuidanceOutput(
-            segment=i, start=a, target=b, chi_p=chi_p, chi_r=chi_r, psi_d=psi_d,
-            cross_track=xte, along_track=ate, distance_to_target=dist, phase=self._phase,
-            active_waypoint=self._index[i + 1], n_waypoints=self.n_waypoints, switched=switched,
-            yaw_error=wrap_angle(psi - psi_d),
-        )
+            psi_d = (chi_p + _PI) % _TWO_PI - _PI
+        # positional, in field order: segment, start, target, chi_p, chi_r, psi_d, cross_track,
+        # along_track, distance_to_target, phase, active_waypoint, n_waypoints, switched, yaw_error
+        return GuidanceOutput(i, a, b, chi_p, chi_r, psi_d, xte, ate, dist, self._phase, self._index[i + 1],
+                              len(self.waypoints), switched, (psi - psi_d + _PI) % _TWO_PI - _PI)
 
     def update(self, t: float, n: float, e: float, d: float, psi: float) -> GuidanceOutput:
         """One guidance cycle at time ``t`` with the vehicle at (n, e, d), heading ``psi``.
@@ -377,7 +393,8 @@ class PathGuidance:
         Not started yet: starts here. Applies a pending :meth:`restore` / :meth:`skip_to`.
         """
         t, n, e, d, psi = float(t), float(n), float(e), float(d), float(psi)
-        _check_finite(t=t, north=n, east=e, depth=d, yaw=psi)
+        if not _isfinite(t + n + e + d + psi):      # (a sum that overflows is checked one by one)
+            _check_finite(t=t, north=n, east=e, depth=d, yaw=psi)
         switched = False
         if self._pending is not None:
             phase, k = self._pending
@@ -394,7 +411,7 @@ class PathGuidance:
                 self._phase = "done" if last else "turning"
         if self._phase == "turning":
             target_k = self._index[self._seg + 1]
-            chi_next = self._leg_course(self._seg + 1)
+            chi_next = self._leg(self._seg + 1)[0]
             if abs(wrap_angle(psi - chi_next)) < self.yaw_tolerances[target_k]:
                 self._seg += 1
                 self._phase = "tracking"

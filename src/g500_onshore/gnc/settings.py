@@ -35,7 +35,7 @@ __all__ = [
 ]
 
 _P = "bridge"
-_BACKENDS = ("numpy", "kf", "ekf")   # navigation.BACKENDS (kept here to avoid an import cycle)
+_BACKENDS = ("sparse", "dense", "kf", "ekf")   # navigation.BACKENDS (kept here to avoid an import cycle)
 
 
 @dataclass(frozen=True)
@@ -72,7 +72,8 @@ class NavFilterSettings:
     ``gate_threshold`` is the chi-square (3 degrees of freedom) quantile of
     ``gate_probability``; it is derived, not read. ``frozen_after = None`` disables the
     frozen-stream check (e.g. for a noise-free simulated navigator at rest). ``backend``:
-    "numpy" (default), "kf" or "ekf" (filterpy), see ``navigation.BACKENDS``.
+    "sparse" (default: the package's own EKF written for the model's sparsity), "dense" (the
+    same with numpy matrices), "kf" or "ekf" (filterpy), see ``navigation.BACKENDS``.
     """
 
     max_age: float = 1.0
@@ -85,10 +86,13 @@ class NavFilterSettings:
     reinit_gap: float = 5.0
     frozen_after: float | None = 2.0
     max_position_sigma: float = 5.0
-    backend: str = "numpy"
+    backend: str = "sparse"
     sigma_floor: SigmaFloors = SigmaFloors()
     process_noise: ProcessNoise = ProcessNoise()
     gate_threshold: float = field(init=False, repr=False, compare=False, default=0.0)
+    #: chi-square (1 degree of freedom) quantile of ``gate_probability``: the gate on each of
+    #: the yaw, DVL velocity and yaw-rate innovations (y_i^2 / S_ii), derived as well
+    gate_threshold_component: float = field(init=False, repr=False, compare=False, default=0.0)
 
     def __post_init__(self) -> None:
         if not (0.0 < self.gate_probability < 1.0):
@@ -98,6 +102,7 @@ class NavFilterSettings:
             raise ParameterError(f"{_P}.navigation_filter.backend",
                                  f"must be one of {', '.join(_BACKENDS)}, got {self.backend!r}")
         object.__setattr__(self, "gate_threshold", float(chi2.ppf(self.gate_probability, 3)))
+        object.__setattr__(self, "gate_threshold_component", float(chi2.ppf(self.gate_probability, 1)))
 
 
 @dataclass(frozen=True)

@@ -176,9 +176,9 @@ class SimVehicleNode:
             if not path.is_file():
                 raise P.ParameterError("mission_file", f"no such file: {mission_file}")
             waypoints = mission_waypoints(P.load_mission(path))
-        from ..trials.simulate import _initial_state  # the headless simulator's rule, shared
+        from ..trials.simulate import initial_state  # the headless simulator's rule, shared
 
-        return tuple(float(v) for v in _initial_state(self.scenario, waypoints))
+        return tuple(float(v) for v in initial_state(self.scenario, waypoints))
 
     # ------------------------------------------------------------------ output
     def _publish(self, t: float, x: tuple[float, ...], nav: bool, clock: bool) -> None:

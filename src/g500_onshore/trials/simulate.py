@@ -35,7 +35,7 @@ from ..vehicle.sensors import NavigationSensor
 from ..vehicle.thrusters import ThrusterModel
 from .indicators import depth_indicators, table4
 
-__all__ = ["SimulationResult", "simulate_mission", "cli_simulate", "benchmarks"]
+__all__ = ["SimulationResult", "initial_state", "simulate_mission", "cycle_times", "cli_simulate", "benchmarks"]
 
 NAV_RATE_HZ = 20.0
 
@@ -48,7 +48,9 @@ class SimulationResult:
     series: dict[str, np.ndarray] = field(default_factory=dict)
 
 
-def _initial_state(scenario: ScenarioParams, waypoints: list[tuple[float, float, float]]) -> list[float]:
+def initial_state(scenario: ScenarioParams, waypoints: list[tuple[float, float, float]]) -> list[float]:
+    """The vehicle's state at t = 0: the scenario's ``start``, else at rest on the first
+    waypoint facing the first leg (shared by the headless loop and the ROS sim vehicle)."""
     if scenario.start is not None:
         n, e, d, yaw_deg = scenario.start
         return [n, e, d, math.radians(yaw_deg), 0.0, 0.0, 0.0, 0.0]
@@ -97,10 +99,21 @@ def simulate_mission(
     dt = DEFAULT_DT
     nav_every = max(1, round(1.0 / (NAV_RATE_HZ * dt)))
     ctrl_every = max(1, round(1.0 / (controller.rate_hz * dt)))
-    x = tuple(_initial_state(scenario, waypoints))
+    x = tuple(initial_state(scenario, waypoints))
+    if not all(math.isfinite(v) for v in x):
+        raise ParameterError("scenario.start", f"the initial state must be finite, got {list(x)}")
     max_steps = int(math.ceil(scenario.max_time / dt))
     step_tuple = model.step_tuple
-    wrench_of = thrusters.wrench_tuple_from_setpoints
+    # Internal fast paths (the same computations without the public entry points' checks:
+    # the loop's clock is a finite float, the RK4 state is checked finite by the model, and
+    # the watchdog hands over only setpoints it validated).
+    wrench_of = thrusters.wrench_tuple_unchecked
+    measure = sensor.measure_unchecked
+    up_send, up_receive = uplink.send_unchecked, uplink.receive_unchecked
+    down_send, down_receive = downlink.send_unchecked, downlink.receive_unchecked
+    accept, current = watchdog.accept, watchdog.current
+    on_navigation, cycle_step = cycle.on_navigation, cycle.step
+    atan2, sin, cos = math.atan2, math.sin, math.cos
 
     # Indicator samples: (t, e_true, e_nav, depth_true, depth_ref) at navigation instants.
     e_true: list[float] = []
@@ -114,6 +127,7 @@ def simulate_mission(
     last = None
     wall0 = time.perf_counter()
     leg: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None
+    leg_frame: tuple[float, float, float, float, float] | None = None   # (n0, e0, d1, sin chi, cos chi)
     tracking = False
     if recorder is not None:
         recorder.path(0.0, waypoints)
@@ -124,31 +138,29 @@ def simulate_mission(
         t = k * dt
         # --- vehicle side: navigator publishes, thrusters act ---------------------------
         if k % nav_every == 0:
-            meas = sensor.measure(t, x)
-            uplink.send(t, meas)
+            meas = measure(t, x)
+            up_send(t, meas)
             if recorder is not None:
                 recorder.ground_truth(t, sensor.truth(t, x))
-            if leg is not None and tracking:
-                (n0, e0, d0), (n1, e1, d1) = leg
-                chi = math.atan2(e1 - e0, n1 - n0)
-                s, c = math.sin(chi), math.cos(chi)
+            if tracking:
+                n0, e0, d1, s, c = leg_frame  # type: ignore[misc]
                 e_true.append(-(x[0] - n0) * s + (x[1] - e0) * c)            # Eq. 16, true position
                 e_nav.append(-(meas.north - n0) * s + (meas.east - e0) * c)  # Eq. 16, navigation
                 depth_t.append(t)
                 depth_err.append(x[2] - d1)
-        for item in downlink.receive(t):
-            watchdog.accept(t, item)
+        for item in down_receive(t):
+            accept(t, item)
         # --- shore side: the bridge's control cycle ---------------------------------------
-        for sample in uplink.receive(t):
-            cycle.on_navigation(sample, t)
+        for sample in up_receive(t):
+            on_navigation(sample, t)
             if recorder is not None:
                 recorder.nav(t, sample)
         if k % ctrl_every == 0:
-            last = cycle.step(t)
+            last = cycle_step(t)
             cycles += 1
             cmd = last.command
             sat_cycles += bool(cmd.saturated)
-            downlink.send(t, cmd.setpoints)
+            down_send(t, cmd.setpoints)
             if recorder is not None:
                 recorder.setpoints(t, cmd)
                 recorder.progress(t, last.progress)
@@ -156,7 +168,13 @@ def simulate_mission(
                 recorder.float64("desired_yaw", t, last.psi_d)
             g = last.guidance
             tracking = g is not None and last.progress.get("mode") == "autonomy" and g.phase != "done"
-            leg = (g.start, g.target) if g is not None else None
+            new_leg = (g.start, g.target) if g is not None else None
+            if new_leg != leg:
+                leg = new_leg
+                if leg is not None:
+                    (n0, e0, _), (n1, e1, d1) = leg
+                    chi = atan2(e1 - e0, n1 - n0)
+                    leg_frame = (n0, e0, d1, sin(chi), cos(chi))
             if keep_series:
                 series["t"].append(t)
                 series["north"].append(x[0]); series["east"].append(x[1]); series["depth"].append(x[2])
@@ -166,7 +184,7 @@ def simulate_mission(
                 done_at = t
                 break
         # --- plant ------------------------------------------------------------------------
-        sp = watchdog.current(t)
+        sp = current(t)
         if sp is not sp_last:          # setpoints change at 10 Hz at most: allocate once
             sp_last, tau = sp, wrench_of(sp)
         x = step_tuple(x, tau, dt)
@@ -233,6 +251,52 @@ def cli_simulate(args: Any) -> int:
     return 0 if s["completed"] else 1
 
 
+class _NavCollector:
+    """A recorder that keeps only the navigation as the bridge received it."""
+
+    def __init__(self) -> None:
+        self.nav_in: list[tuple[float, Any]] = []
+
+    def nav(self, t: float, sample: Any) -> None:
+        self.nav_in.append((t, sample))
+
+    def __getattr__(self, name: str) -> Any:      # path, ground_truth, setpoints, ... ignored
+        return lambda *a, **k: None
+
+
+def cycle_times(scenario: str = "harsh") -> np.ndarray:
+    """Wall time [s] of each bridge control cycle on a recorded mission's navigation stream.
+
+    One cycle = the EKF gating/update of the navigation messages that arrived since the last
+    cycle + ``ControlCycle.step`` (estimate, guidance, control, allocation, arbiter): what the
+    bridge node does every 0.1 s. The stream is recorded from a headless run, then replayed
+    into a fresh cycle (open loop: the work per cycle is the same).
+    """
+    mission = load_mission()
+    sc = load_scenario(scenario)
+    rec = _NavCollector()
+    simulate_mission(mission, sc, recorder=rec)
+    controller = load_controller(mode=sc.mode)
+    cyc = ControlCycle(vehicle=load_vehicle(), controller=controller, mission=mission, settings=load_bridge(),
+                       autostart=True)
+    period = 1.0 / controller.rate_hz
+    out = []
+    i, n = 0, len(rec.nav_in)
+    clock = time.perf_counter
+    t_end = rec.nav_in[-1][0] if n else 0.0
+    k = 0
+    while k * period <= t_end + 1e-9:
+        now = k * period
+        t0 = clock()
+        while i < n and rec.nav_in[i][0] <= now + 1e-9:
+            cyc.on_navigation(rec.nav_in[i][1], rec.nav_in[i][0])
+            i += 1
+        cyc.step(now)
+        out.append(clock() - t0)
+        k += 1
+    return np.asarray(out)
+
+
 def benchmarks() -> list[dict[str, Any]]:
     """Headless default mission: real-time factor and the Table 4 bars (SPEC section 8)."""
     out = []
@@ -257,4 +321,15 @@ def benchmarks() -> list[dict[str, Any]]:
         if tag == "paper/paper":
             out.append({"name": "headless default mission: real-time factor", "value": s["real_time_factor"],
                         "unit": "x", "bar": ">= 1000", "holds": bool(s["real_time_factor"] >= 1000)})
+        elif tag == "harsh/pathframe":
+            out.append({"name": f"headless {tag}: real-time factor", "value": s["real_time_factor"],
+                        "unit": "x", "bar": ">= 1000", "holds": bool(s["real_time_factor"] >= 1000)})
+    ct = cycle_times("harsh") * 1e3
+    for q in (50, 90, 99, 99.9):
+        v = float(np.percentile(ct, q))
+        bar = "<= 1.0" if q == 99 else "report"
+        out.append({"name": f"bridge control cycle (EKF + guidance + control + allocation), p{q:g}", "value": v,
+                    "unit": "ms", "bar": bar, "holds": bool(v <= 1.0) if q == 99 else True})
+    out.append({"name": "bridge control cycle, max", "value": float(ct.max()), "unit": "ms", "bar": "report",
+                "holds": True})
     return out

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import heapq
 import math
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -87,6 +87,10 @@ class LinkModel:
         t = float(t)
         if not math.isfinite(t):
             raise ValueError(f"send time must be finite, got {t!r}")
+        self.send_unchecked(t, item)
+
+    def send_unchecked(self, t: float, item: Any) -> None:
+        """:meth:`send` for callers that pass a finite float ``t`` (the simulator's clock)."""
         self.sent += 1
         if self._outages and self.in_outage(t):
             self.dropped_outage += 1
@@ -119,6 +123,19 @@ class LinkModel:
     def receive(self, t: float) -> list[Any]:
         """Items whose arrival time is <= t [s], in arrival order (removed from the link)."""
         return [item for _, _, item in self.receive_timed(t)]
+
+    def receive_unchecked(self, t: float) -> Sequence[Any]:
+        """:meth:`receive` for callers that pass a float ``t`` that is not NaN (the
+        simulator's clock); cheap when nothing has arrived, the common case."""
+        q = self._queue
+        if not q or q[0][0] > t:
+            return ()
+        out = []
+        pop = heapq.heappop
+        while q and q[0][0] <= t:
+            out.append(pop(q)[3])
+        self.delivered += len(out)
+        return out
 
     def pending(self) -> int:
         """Items in flight (sent, not lost, not yet received)."""

@@ -42,6 +42,10 @@ DEFAULT_ORIGIN = (41.7775, 3.0345)
 WGS84_A = 6378137.0
 WGS84_F = 1.0 / 298.257223563
 _E2 = WGS84_F * (2.0 - WGS84_F)
+_PI = math.pi
+_TWO_PI = 2.0 * math.pi
+#: Samples' worth of Gaussian errors drawn at once (see NavigationSensor.__init__).
+_BLOCK = 256
 
 
 def earth_radii(latitude_deg: float) -> tuple[float, float]:
@@ -123,6 +127,11 @@ class NavigationSensor:
         sp, sd, sy = self._sigma[0], self._sigma[2], self._sigma[3]
         self._pos_var = (sp * sp, sp * sp, sd * sd)
         self._ori_var = (0.0, 0.0, sy * sy)
+        # Gaussian errors are drawn in blocks of _BLOCK samples (8 values each): a Generator's
+        # standard_normal gives the same stream in one call as in many, so the samples are the
+        # same as with one draw of 8 per call (tested), at a fraction of the per-call cost.
+        self._noise: list[float] = []
+        self._noise_i = 0
 
     @staticmethod
     def _state(x: ArrayLike | Sequence[float]) -> list[float]:
@@ -146,26 +155,43 @@ class NavigationSensor:
     def _sample(self, t: float, xs: Sequence[float], pos_var: tuple[float, float, float],
                 ori_var: tuple[float, float, float]) -> NavSample:
         n, e, d, psi, u, v, w, r = xs
-        lat = self.origin[0] + n * self._deg_per_m_n
-        lon = self.origin[1] + e * self._deg_per_m_e
+        lat0, lon0 = self.origin
+        lat = lat0 + n * self._deg_per_m_n
+        lon = lon0 + e * self._deg_per_m_e
         if lat == 0.0 and lon == 0.0:   # never COLA2's invalid mark for valid navigation
             lon = 1e-12
-        return NavSample(
-            stamp=t, north=n, east=e, depth=d, yaw=wrap_angle(psi), u=u, v=v, w=w, r=r,
-            altitude=max(0.0, self.seabed_depth - d), latitude=lat, longitude=lon,
-            origin_latitude=self.origin[0], origin_longitude=self.origin[1],
-            position_variance=pos_var, orientation_variance=ori_var, frame_id=self.frame_id,
-        )
+        alt = self.seabed_depth - d
+        # positional: NavSample's field order (stamp, north, east, depth, yaw, u, v, w, r,
+        # altitude, latitude, longitude, origin_latitude, origin_longitude, roll, pitch,
+        # position_variance, orientation_variance, frame_id)
+        return NavSample(t, n, e, d, (psi + _PI) % _TWO_PI - _PI, u, v, w, r, alt if alt > 0.0 else 0.0,
+                         lat, lon, lat0, lon0, 0.0, 0.0, pos_var, ori_var, self.frame_id)
+
+    def _draw(self) -> list[float]:
+        """The next 8 standard normal values of the sensor's stream."""
+        i = self._noise_i
+        if i >= len(self._noise):
+            self._noise = self._rng.standard_normal(8 * _BLOCK).tolist()
+            i = 0
+        self._noise_i = i + 8
+        return self._noise[i:i + 8]
 
     def measure(self, t: float, x: ArrayLike | Sequence[float]) -> NavSample:
         """A noisy navigation sample at time t [s] (``stamp``) for true state x (8)."""
         t = float(t)
         if not math.isfinite(t):
             raise ValueError(f"t must be finite, got {t!r}")
-        xs = self._state(x)
+        return self.measure_unchecked(t, self._state(x))
+
+    def measure_unchecked(self, t: float, xs: Sequence[float]) -> NavSample:
+        """:meth:`measure` for callers that hand over a finite float time and a sequence of 8
+        finite floats (the simulator's RK4 state, checked by the model): no validation."""
         if self._noisy:
-            z = self._rng.standard_normal(8).tolist()
-            xs = [xi + si * zi for xi, si, zi in zip(xs, self._sigma, z)]
+            s0, s1, s2, s3, s4, s5, s6, s7 = self._sigma
+            z0, z1, z2, z3, z4, z5, z6, z7 = self._draw()
+            x0, x1, x2, x3, x4, x5, x6, x7 = xs
+            xs = (x0 + s0 * z0, x1 + s1 * z1, x2 + s2 * z2, x3 + s3 * z3, x4 + s4 * z4, x5 + s5 * z5,
+                  x6 + s6 * z6, x7 + s7 * z7)
         return self._sample(t, xs, self._pos_var, self._ori_var)
 
     def truth(self, t: float, x: ArrayLike | Sequence[float]) -> NavSample:
@@ -191,5 +217,14 @@ def benchmarks() -> list[dict]:
     for k in range(n):
         sensor.measure(k * 0.05, x)
     us = (time.perf_counter() - t0) / n * 1e6
+    xs = tuple(x.tolist())
+    t0 = time.perf_counter()
+    for k in range(n):
+        sensor.measure_unchecked(k * 0.05, xs)
+    us_fast = (time.perf_counter() - t0) / n * 1e6
+    # measure_unchecked is the simulator's path: <= 5 us keeps 20 samples a second at <= 10 %
+    # of the ~1 ms per simulated second the closed loop may spend (>= 1000x real time).
     return [{"name": "sensors NavigationSensor.measure()", "value": us, "unit": "us/call",
-             "bar": 10.0, "holds": us <= 10.0}]
+             "bar": 10.0, "holds": us <= 10.0},
+            {"name": "sensors NavigationSensor.measure_unchecked() (simulator path)", "value": us_fast,
+             "unit": "us/call", "bar": 5.0, "holds": us_fast <= 5.0}]

@@ -262,10 +262,39 @@ class ThrusterModel:
             raise ValueError(f"setpoints must be numbers, got {setpoints!r}") from exc
         if not all(math.isfinite(x) for x in sl):
             raise ValueError(f"setpoints must be finite, got {sl}")
-        s2f = self._s2f
-        f = [s2f(x) for x in sl]
-        r = self._T_rows
-        return tuple(sum(t * fi for t, fi in zip(row, f)) for row in r)  # type: ignore[return-value]
+        return self.wrench_tuple_unchecked(sl)
+
+    def wrench_tuple_unchecked(self, setpoints: Sequence[float]) -> tuple[float, float, float, float]:
+        """:meth:`wrench_tuple_from_setpoints` for callers whose setpoints are already checked
+        (5 finite floats, e.g. those a :class:`~g500_onshore.vehicle.cola2.SetpointWatchdog`
+        accepted): no validation; T @ f written out for the 5 thrusters."""
+        # _s2f of each setpoint, in one loop
+        f = []
+        ps, pf, ns, nf = self._pos_sl, self._pos_fl, self._neg_sl, self._neg_fl
+        for s in setpoints:
+            if s > 0.0:
+                xs, fs, a = ps, pf, s
+            elif s < 0.0:
+                xs, fs, a = ns, nf, -s
+            else:
+                f.append(0.0)
+                continue
+            if a >= 1.0:
+                fa = fs[-1]
+            else:
+                i = bisect_left(xs, a)          # xs[i-1] < a <= xs[i]
+                s0 = xs[i - 1]
+                fa = fs[i - 1] + (fs[i] - fs[i - 1]) * (a - s0) / (xs[i] - s0)
+            f.append(fa if s > 0.0 else -fa)
+        if len(f) != 5:
+            return tuple(sum(t * fi for t, fi in zip(row, f)) for row in self._T_rows)  # type: ignore[return-value]
+        f0, f1, f2, f3, f4 = f
+        (a0, a1, a2, a3, a4), (b0, b1, b2, b3, b4), (c0, c1, c2, c3, c4), (d0, d1, d2, d3, d4) = self._T_rows
+        # same summation order as sum(t * f for t, f in zip(row, f)) (0 + t0 f0 + t1 f1 + ...)
+        return (a0 * f0 + a1 * f1 + a2 * f2 + a3 * f3 + a4 * f4,
+                b0 * f0 + b1 * f1 + b2 * f2 + b3 * f3 + b4 * f4,
+                c0 * f0 + c1 * f1 + c2 * f2 + c3 * f3 + c4 * f4,
+                d0 * f0 + d1 * f1 + d2 * f2 + d3 * f3 + d4 * f4)
 
     def _uniform_scale(self, f: Sequence[float]) -> float:
         """Largest factor in (0, 1] that brings every force within [-max_negative, max_positive]."""
@@ -351,8 +380,31 @@ class ThrusterModel:
                     f = [fz + scale * fx for fz, fx in zip(f_zn, f_xy)]
             # Guard round-off at the limits (a few ulp at most).
             f = [hi if fi > hi else lo if fi < lo else fi for fi in f]
-        f2s = self._f2s
-        return f, [f2s(fi) for fi in f], saturated, scale, pscale
+        return f, self._setpoints(f), saturated, scale, pscale
+
+    def _setpoints(self, forces: Sequence[float]) -> list[float]:
+        """:meth:`_f2s` of each force, in one loop (the control cycle's path)."""
+        zf, hi, lo = self.zero_force, self.max_positive, -self.max_negative
+        p0, p1, p2, p3, p4, p5 = self._pos_cl
+        n0, n1, n2, n3, n4, n5 = self._neg_cl
+        out = []
+        for f in forces:
+            if f > zf:
+                if f >= hi:
+                    out.append(1.0)
+                else:
+                    s = p0 + f * (p1 + f * (p2 + f * (p3 + f * (p4 + f * p5))))
+                    out.append(1.0 if s > 1.0 else s)
+            elif f < -zf:
+                if f <= lo:
+                    out.append(-1.0)
+                else:
+                    a = -f
+                    s = n0 + a * (n1 + a * (n2 + a * (n3 + a * (n4 + a * n5))))
+                    out.append(-1.0 if s > 1.0 else -s)
+            else:
+                out.append(0.0)
+        return out
 
     def max_wrench(self, direction: Sequence[float]) -> np.ndarray:
         """The largest wrench along ``direction`` that the thrusters deliver (mode "scale")."""
@@ -389,10 +441,20 @@ def benchmarks() -> list[dict]:
         out.append({"name": f"thrusters allocate() {label}", "value": us, "unit": "us/call",
                     "bar": 25.0, "holds": us <= 25.0})
     sp = (0.3, -0.4, 0.2, 0.2, -0.7)
-    t0 = time.perf_counter()
-    for _ in range(n):
-        tm.wrench_tuple_from_setpoints(sp)
-    us = (time.perf_counter() - t0) / n * 1e6
-    out.append({"name": "thrusters wrench_tuple_from_setpoints()", "value": us, "unit": "us/call",
-                "bar": 15.0, "holds": us <= 15.0})
+    for label, fn, bar in (("wrench_tuple_from_setpoints()", tm.wrench_tuple_from_setpoints, 15.0),
+                           ("wrench_tuple_unchecked() (simulator path)", tm.wrench_tuple_unchecked, 5.0)):
+        t0 = time.perf_counter()
+        for _ in range(n):
+            fn(sp)
+        us = (time.perf_counter() - t0) / n * 1e6
+        out.append({"name": f"thrusters {label}", "value": us, "unit": "us/call", "bar": bar, "holds": us <= bar})
+    # The control cycle's path (mode "priority", as gnc/cycle.py): <= 5 us a call.
+    pm = ThrusterModel(load_vehicle().thrusters, saturation="priority")
+    for label, w in zip(("unsaturated", "saturated"), ((120.0, 30.0, -60.0, 8.0), (400.0, 90.0, 250.0, 40.0))):
+        t0 = time.perf_counter()
+        for _ in range(n):
+            pm.allocate_setpoints(w)
+        us = (time.perf_counter() - t0) / n * 1e6
+        out.append({"name": f"thrusters allocate_setpoints() priority {label}", "value": us, "unit": "us/call",
+                    "bar": 5.0, "holds": us <= 5.0})
     return out

@@ -131,7 +131,9 @@ def test_outage_longer_than_nav_latch_needs_resume():
     tail = [r for r in loop.records if start + dur + 1.0 <= r.t]
     assert tail and all(is_zero(r.setpoints) and r.source == "safety" for r in tail)
     assert all("navigation loss latched" in r.reason and "resume" in r.reason for r in tail)
-    assert all(r.fix_age <= 0.06 for r in tail)          # navigation is fresh again
+    # navigation is fresh again; the idle vehicle floats up and stops at the surface, a heave
+    # step the filter first rejects as a DVL spike and then re-initialises on (5 samples)
+    assert all(r.fix_age <= 0.31 for r in tail)
     ok, msg = loop.cycle.resume(loop.k * 0.05)
     assert ok, msg
     loop.run(600.0)

@@ -215,11 +215,9 @@ def test_yaw_wrapping_across_pi():
     assert all(r.command.source == "autonomy" for r in ra[5:])
 
 
-# --------------------------------------------------------------------------- defects (xfail)
-
-_GATE_DEFECT = ("defect: gnc/navigation.py gates only the N, E, D innovation (_gate, used in _fuse_numpy and "
-                "_fuse_filterpy); a velocity, yaw-rate or yaw spike with a consistent position is fused "
-                "(sigma floor 0.02 m/s) and drives the thrusters")
+# ------------------------------------------- spikes the position gate cannot see, absurd fixes
+# (found by this matrix, fixed in gnc/navigation.py: the per-component gate on yaw, DVL and
+# gyro innovations, and the plausibility limits)
 
 SPIKES = {
     "dvl-u-3mps": dict(u=3.0),          # surge 0.5 -> 3 m/s: surge thrusters flip to full astern
@@ -230,7 +228,6 @@ SPIKES = {
 }
 
 
-@pytest.mark.xfail(strict=True, reason=_GATE_DEFECT)
 @pytest.mark.parametrize("case", list(SPIKES))
 def test_single_velocity_or_yaw_spike_is_an_outlier(case):
     """One NavSts whose position fits but whose DVL velocity / yaw rate / yaw is far off the
@@ -243,11 +240,8 @@ def test_single_velocity_or_yaw_spike_is_an_outlier(case):
     assert worst <= 0.05
 
 
-@pytest.mark.xfail(strict=True, reason="defect: gnc/navigation.py NavigationFilter.update accepts any finite first "
-                   "fix (no plausibility bound); north=1e300 m initialises the filter, whose prediction then "
-                   "overflows (numpy RuntimeWarning) until a re-initialisation")
 def test_absurd_first_fix_rejected():
     c = straight_cycle()
     v = c.on_navigation(nav_at(0.0, north=1e300, u=1e300), 0.1)
     print(f"\n[nav absurd first fix] verdict {v.reason!r}")
-    assert not v.accepted
+    assert not v.accepted and v.reason == Reason.IMPLAUSIBLE

@@ -173,3 +173,18 @@ def test_diagnostics_name_the_filter_and_the_arbiter() -> None:
 def test_zero_command_is_zero() -> None:
     z = make_cycle().zero_command(5.0)
     assert z.setpoints == (0.0,) * 5 and z.stamp == 5.0
+
+
+def test_update_values_is_update():
+    """The control cycle's record-free path gives ControlOutput's fields, in both modes."""
+    from g500_onshore.gnc.control import ControlInput, ControlOutput, Controller
+    from g500_onshore.params import load_controller, load_vehicle
+
+    veh = load_vehicle()
+    for mode in ("paper", "pathframe"):
+        a = Controller(load_controller(mode=mode), veh)
+        b = Controller(load_controller(mode=mode), veh)
+        for k in range(50):
+            args = (0.1 * k, 1.0 + 0.01 * k, -2.0, 3.9, 0.4 - 0.01 * k, 0.3, 0.1, -0.02, 0.01,
+                    (0.0, 0.0, 4.0), (10.0, 5.0, 4.0), 0.5, k % 7 == 0)
+            assert ControlOutput(*b.update_values(*args)) == a.update(ControlInput(*args))

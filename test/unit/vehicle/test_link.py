@@ -131,3 +131,18 @@ def test_bad_inputs():
         link.send(math.nan, "x")
     with pytest.raises(ValueError, match="receive time"):
         link.receive(math.nan)
+
+
+def test_unchecked_paths_behave_as_send_and_receive():
+    params = LinkParams(delay=0.15, jitter=0.05, loss=0.05, outages=((3.0, 1.0),))
+    a, b = LinkModel(params, seed=4), LinkModel(params, seed=4)
+    got_a, got_b = [], []
+    for k in range(2000):
+        t = 0.005 * k
+        if k % 10 == 0:
+            a.send(t, k)
+            b.send_unchecked(t, k)
+        got_a.append(a.receive(t))
+        got_b.append(list(b.receive_unchecked(t)))
+    assert got_a == got_b and a.stats() == b.stats()
+    assert sum(map(len, got_a)) > 150

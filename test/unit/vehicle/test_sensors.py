@@ -105,3 +105,20 @@ def test_bad_construction_raises():
         NavigationSensor(seed=0, seabed_depth=math.nan)
     with pytest.raises(ValueError, match="t must"):
         NavigationSensor(seed=0).measure(math.nan, X)
+
+
+def test_block_drawn_noise_is_the_per_call_stream_and_fast_path_matches():
+    """Errors are drawn in blocks, yet sample k carries exactly the k-th 8 values of
+    default_rng(seed).standard_normal; measure_unchecked (the simulator's path) is measure."""
+    noise = NavigationNoise(0.1, 0.05, 0.5, 0.02, 0.1)
+    a, b = NavigationSensor(noise, seed=7), NavigationSensor(noise, seed=7)
+    rng = np.random.default_rng(7)
+    sig = np.array([0.1, 0.1, 0.05, math.radians(0.5), 0.02, 0.02, 0.02, math.radians(0.1)])
+    xs = tuple(X.tolist())
+    for k in range(600):                       # more than one block
+        t = 0.05 * k
+        s = a.measure(t, X) if k % 2 else a.measure_unchecked(t, xs)
+        z = X + sig * rng.standard_normal(8)
+        assert (s.north, s.east, s.depth, s.u, s.v, s.w, s.r) == (z[0], z[1], z[2], z[4], z[5], z[6], z[7])
+        assert s.yaw == pytest.approx(math.remainder(z[3], 2 * math.pi), abs=1e-12)
+        assert s == b.measure(t, X)

@@ -175,3 +175,21 @@ def test_fast_allocation_path_equals_allocate() -> None:
             assert sp == tuple(a.setpoints.tolist()) and sat == a.saturated
     with pytest.raises(ValueError):
         tm.allocate_setpoints((float("nan"), 0.0, 0.0, 0.0))
+
+
+def test_fast_paths_equal_the_scalar_definitions(tm):
+    """wrench_tuple_unchecked is T @ [_s2f(s)] and allocate_setpoints' setpoints are
+    [_f2s(f)] of allocate's forces, bit for bit, saturated or not."""
+    rng = np.random.default_rng(9)
+    pm = ThrusterModel(load_vehicle().thrusters, saturation="priority")
+    for _ in range(300):
+        sp = tuple(rng.uniform(-1.2, 1.2, 5).tolist()) if _ % 3 else tuple(rng.choice([-1.0, 0.0, 1.0], 5).tolist())
+        f = [tm._s2f(max(-1.0, min(1.0, s))) for s in sp]
+        expected = tuple(sum(t * fi for t, fi in zip(row, f)) for row in tm._T_rows)
+        assert tm.wrench_tuple_unchecked(tuple(max(-1.0, min(1.0, s)) for s in sp)) == expected
+        assert tm.wrench_tuple_from_setpoints(sp) == expected
+        w = tuple(rng.normal(0.0, 200.0, 4).tolist())
+        for model in (tm, pm):
+            al = model.allocate(np.array(w))
+            sp2, sat = model.allocate_setpoints(w)
+            assert sp2 == tuple(model._f2s(x) for x in al.forces.tolist()) and sat == al.saturated
