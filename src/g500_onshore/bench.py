@@ -64,14 +64,23 @@ def main(argv: list[str] | None = None) -> int:
     a = p.parse_args(argv)
     rows = run(tuple(a.only) if a.only else AREAS)
     w = max(len(r["name"]) for r in rows) + 2
-    print(f"{'figure':<{w}}{'value':>14}  {'unit':<8}{'bar':<22}holds")
+    uw = max(8, max(len(str(r.get("unit", ""))) for r in rows) + 2)
+    bw = max(22, max(len(str(r.get("bar", ""))) for r in rows) + 2)
+    print(f"{'figure':<{w}}{'value':>14}  {'unit':<{uw}}{'bar':<{bw}}holds")
     for r in rows:
-        print(f"{r['name']:<{w}}{_fmt(r.get('value')):>14}  {r.get('unit', ''):<8}{str(r.get('bar', '')):<22}"
-              f"{'yes' if r.get('holds') else 'NO'}")
+        bar = r.get("bar")
+        info = bar is None or r.get("holds") is None          # a reference figure, no bar
+        mark = "-" if info else ("yes" if r.get("holds") else "NO")
+        print(f"{r['name']:<{w}}{_fmt(r.get('value')):>14}  {str(r.get('unit', '')):<{uw}}"
+              f"{'reference' if bar is None else str(bar):<{bw}}{mark}")
     Path(a.json).parent.mkdir(parents=True, exist_ok=True)
     Path(a.json).write_text(json.dumps(rows, indent=1, default=str) + "\n")
-    bad = [r for r in rows if not r.get("holds")]
-    print(f"{len(rows) - len(bad)} of {len(rows)} figures meet their bar; written to {a.json}")
+    barred = [r for r in rows if r.get("bar") is not None and r.get("holds") is not None]
+    bad = [r for r in barred if not r.get("holds")]
+    print(f"{len(barred) - len(bad)} of {len(barred)} figures with a bar meet it "
+          f"({len(rows) - len(barred)} reference figures); written to {a.json}")
+    for r in bad:
+        print(f"  NOT MET: {r['name']} = {_fmt(r.get('value'))} {r.get('unit', '')} (bar {r.get('bar')})")
     return 0
 
 
