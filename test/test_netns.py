@@ -36,6 +36,8 @@ from urllib.parse import urlparse
 
 import pytest
 
+from g500_onshore.ros.processes import ros_env, stop_group
+
 ROOT = Path(__file__).resolve().parents[1]
 NETNS_DIR = ROOT / "test" / "netns"
 MISSION = NETNS_DIR / "short_mission.yaml"
@@ -64,21 +66,6 @@ def _link_module():
 NL = _link_module()
 
 
-def _env(ros_home: Path, master_ip: str, own_ip: str) -> dict[str, str]:
-    env = dict(os.environ)
-    env["PATH"] = os.pathsep.join([str(Path(sys.executable).parent), "/usr/bin", env.get("PATH", "")])
-    env["ROS_PACKAGE_PATH"] = str(ROOT)
-    env["ROS_HOME"] = str(ros_home)
-    env["ROS_LOG_DIR"] = str(ros_home / "log")
-    env["ROS_MASTER_URI"] = f"http://{master_ip}:{MASTER_PORT}"
-    env["ROS_IP"] = own_ip
-    env.pop("ROS_HOSTNAME", None)
-    env["PYTHONDONTWRITEBYTECODE"] = "1"
-    env["PYTHONUNBUFFERED"] = "1"
-    env["MPLBACKEND"] = "Agg"
-    return env
-
-
 class Procs:
     """Processes this test started (each its own session: pgid = pid); stopped in reverse."""
 
@@ -102,7 +89,7 @@ class Procs:
     def stop(self, name: str) -> None:
         for i, (n, p, log) in enumerate(self.items):
             if n == name:
-                _stop(p)
+                stop_group(p)
                 log.close()
                 del self.items[i]
                 return
@@ -117,24 +104,6 @@ class Procs:
             text = f.read_text(errors="replace").splitlines()[-lines:]
             out.append(f"--- {f.name}\n" + "\n".join(text))
         return "\n".join(out)
-
-
-def _stop(p: subprocess.Popen, grace: float = 5.0) -> None:
-    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
-        if p.poll() is not None:
-            break
-        try:
-            os.killpg(p.pid, sig)
-        except ProcessLookupError:
-            break
-        try:
-            p.wait(timeout=grace)
-        except subprocess.TimeoutExpired:
-            continue
-    try:                      # what is left of the group (roslaunch's nodes)
-        os.killpg(p.pid, signal.SIGKILL)
-    except (ProcessLookupError, PermissionError):
-        pass
 
 
 def _wait_log(procs: Procs, name: str, text: str, timeout: float, proc: subprocess.Popen) -> bool:
@@ -152,7 +121,7 @@ def _wait_log(procs: Procs, name: str, text: str, timeout: float, proc: subproce
 @pytest.mark.parametrize("netem", ["", NETEM], ids=["veth", "veth_netem"])
 def test_mission_across_namespaces(netem: str, tmp_path: Path) -> None:
     for tool in ("roscore", "roslaunch"):
-        assert shutil.which(tool, path=_env(tmp_path, "127.0.0.1", "127.0.0.1")["PATH"]), \
+        assert shutil.which(tool, path=ros_env(tmp_path)["PATH"]), \
             f"Debian's {tool} is not installed (make setup installs the ROS packages)"
     t0 = time.monotonic()
     link = NL.Link()
@@ -165,8 +134,8 @@ def test_mission_across_namespaces(netem: str, tmp_path: Path) -> None:
         except NL.LinkUnavailable as exc:
             pytest.skip(f"network namespace link not available here: {exc}")
         veh, shore = link.vehicle_ip, link.shore_ip
-        env_v = _env(tmp_path / "vehicle_home", veh, veh)
-        env_s = _env(tmp_path / "shore_home", veh, shore)
+        env_v = ros_env(tmp_path / "vehicle_home", f"http://{veh}:{MASTER_PORT}", veh)
+        env_s = ros_env(tmp_path / "shore_home", f"http://{veh}:{MASTER_PORT}", shore)
         for e in (env_v, env_s):
             Path(e["ROS_LOG_DIR"]).mkdir(parents=True)
         print(f"link: {link.vehicle_ns} {veh} <-> {link.shore_ns} {shore}; {link.qdiscs()}")

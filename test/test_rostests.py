@@ -12,12 +12,13 @@ import os
 import shutil
 import signal
 import subprocess
-import sys
 import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
+
+from g500_onshore.ros.processes import ros_env
 
 ROOT = Path(__file__).resolve().parents[1]
 ROSTEST_DIR = ROOT / "test" / "rostest"
@@ -27,20 +28,6 @@ PACKAGE = "g500_onshore"
 #: Wall-clock limit per rostest [s] (the graphs run 10x faster than real time).
 DEFAULT_TIMEOUT = 150.0
 TIMEOUTS = {"mission_paper": 180.0, "mission_harsh": 200.0}
-
-
-def _env(ros_home: Path) -> dict[str, str]:
-    env = dict(os.environ)
-    venv_bin = Path(sys.executable).parent
-    # the venv's python3 first (Debian's interpreter + pip packages), then Debian's /usr/bin
-    env["PATH"] = os.pathsep.join([str(venv_bin), "/usr/bin", env.get("PATH", "")])
-    env["ROS_PACKAGE_PATH"] = str(ROOT)
-    env["ROS_HOME"] = str(ros_home)
-    env["ROS_LOG_DIR"] = str(ros_home / "log")
-    env["PYTHONDONTWRITEBYTECODE"] = "1"
-    env["MPLBACKEND"] = "Agg"
-    env.pop("ROS_MASTER_URI", None)  # rostest starts its own master on a free port
-    return env
 
 
 def _results(ros_home: Path) -> tuple[int, list[str]]:
@@ -68,13 +55,13 @@ def _results(ros_home: Path) -> tuple[int, list[str]]:
 @pytest.mark.rostest
 @pytest.mark.parametrize("test_file", TESTS, ids=[p.stem for p in TESTS])
 def test_rostest(test_file: Path, tmp_path: Path) -> None:
-    rostest = shutil.which("rostest", path=_env(tmp_path)["PATH"])
+    rostest = shutil.which("rostest", path=ros_env(tmp_path)["PATH"])
     assert rostest, "Debian's rostest is not installed (make setup installs python3-rostest)"
     ros_home = tmp_path / "ros_home"
     ros_home.mkdir()
     timeout = TIMEOUTS.get(test_file.stem, DEFAULT_TIMEOUT)
     t0 = time.monotonic()
-    proc = subprocess.Popen([rostest, str(test_file)], cwd=str(ROOT), env=_env(ros_home),
+    proc = subprocess.Popen([rostest, str(test_file)], cwd=str(ROOT), env=ros_env(ros_home),
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             start_new_session=True)
     try:

@@ -19,6 +19,7 @@ import math
 import sys
 from typing import Any, Callable, Sequence
 
+from .jsonsafe import json_safe
 from .params import ParameterError
 
 __all__ = ["main", "build_parser", "CommandError", "emit_json", "parse_pair"]
@@ -31,18 +32,7 @@ class CommandError(Exception):
 def emit_json(obj: Any) -> None:
     """Print one JSON object on stdout (non-finite floats become null)."""
 
-    def clean(x: Any) -> Any:
-        if isinstance(x, float):
-            return x if math.isfinite(x) else None
-        if isinstance(x, dict):
-            return {str(k): clean(v) for k, v in x.items()}
-        if isinstance(x, (list, tuple)):
-            return [clean(v) for v in x]
-        if hasattr(x, "item") and callable(x.item):  # numpy scalars
-            return clean(x.item())
-        return x
-
-    sys.stdout.write(json.dumps(clean(obj), allow_nan=False) + "\n")
+    sys.stdout.write(json.dumps(json_safe(obj), allow_nan=False) + "\n")
     sys.stdout.flush()
 
 

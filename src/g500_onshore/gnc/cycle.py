@@ -22,7 +22,7 @@ Per cycle (Section 3.4, Fig. 9 of the article):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 from ..params import ControllerParams, MissionSpec, VehicleParams

@@ -26,6 +26,7 @@ from typing import Any, Callable, Iterable, Mapping, Sequence, TypeVar
 import genpy
 
 from ..interfaces import rospy_class
+from ..jsonsafe import json_safe
 from ..samples import Command, JoySample, NavSample, SafetySample
 
 __all__ = [
@@ -239,23 +240,6 @@ PROGRESS_KEYS = ("t", "segment", "start", "target", "active_waypoint", "n_waypoi
                  "mode", "reason", "cross_track", "psi_d", "saturated")
 
 
-def _clean(x: Any) -> Any:
-    """JSON-safe copy: non-finite floats -> None, tuples -> lists, numpy scalars -> Python."""
-    if isinstance(x, bool) or x is None or isinstance(x, (int, str)):
-        return x
-    if isinstance(x, float):
-        return x if math.isfinite(x) else None
-    if isinstance(x, Mapping):
-        return {str(k): _clean(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_clean(v) for v in x]
-    if hasattr(x, "tolist"):
-        return _clean(x.tolist())
-    if hasattr(x, "item"):
-        return _clean(x.item())
-    return str(x)
-
-
 def progress_record(t: float, progress: Mapping[str, Any], *, cross_track: float, psi_d: float,
                     saturated: bool, mode: str | None = None, reason: str | None = None) -> dict[str, Any]:
     """The mission-progress object of one cycle, with every key of :data:`PROGRESS_KEYS`.
@@ -272,12 +256,12 @@ def progress_record(t: float, progress: Mapping[str, Any], *, cross_track: float
         rec["mode"] = mode
     if reason is not None and not rec.get("reason"):
         rec["reason"] = reason
-    return _clean(rec)
+    return json_safe(rec)
 
 
 def progress_json(record: Mapping[str, Any]) -> str:
     """One progress record -> compact JSON text (strict JSON: NaN becomes null)."""
-    return json.dumps(_clean(record), separators=(",", ":"), allow_nan=False)
+    return json.dumps(json_safe(record), separators=(",", ":"), allow_nan=False)
 
 
 def diagnostics_to_msg(diagnostics: Iterable[Sequence[Any]], stamp: float, hardware_id: str = "girona500",
@@ -315,7 +299,7 @@ def _format_value(v: Any) -> str:
     if isinstance(v, float):
         return f"{v:.6g}"
     if isinstance(v, (dict, list, tuple)):
-        return json.dumps(_clean(v), separators=(",", ":"))
+        return json.dumps(json_safe(v), separators=(",", ":"))
     return str(v)
 
 

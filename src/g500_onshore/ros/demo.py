@@ -14,11 +14,8 @@ from __future__ import annotations
 import json
 import math
 import os
-import signal
-import socket
 import subprocess
 import sys
-import threading
 import time
 from datetime import datetime
 from pathlib import Path
@@ -26,17 +23,12 @@ from typing import Any
 
 from ..params import CONFIG_DIR, load_mission
 from ..trials.indicators import ARTICLE_TABLE4
+from .processes import free_port, ros_env, stop_group
 
 __all__ = ["run_demo", "cli_demo"]
 
 PACKAGE_DIR = CONFIG_DIR.parent
 LAUNCH = PACKAGE_DIR / "launch_xml" / "demo.launch"
-
-
-def _free_port() -> int:
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 class _Monitor:
@@ -78,7 +70,7 @@ class _Monitor:
         eta = (elapsed / frac - elapsed) if frac > 0.05 else math.nan
         key = (k, mode if phase != "done" else "done")
         now = time.monotonic()
-        if key != self._printed or now - self._last_print > 10.0:
+        if key != self._printed or now - self._last_print > 2.0:
             self._printed, self._last_print = key, now
             eta_s = f"ETA {eta:5.0f} s" if math.isfinite(eta) else "ETA   --"
             reason = f" ({p.get('reason')})" if p.get("reason") else ""
@@ -106,11 +98,8 @@ def run_demo(scenario: str = "paper", out: str | None = None, time_factor: float
     wps = mission_waypoints(mission)
     total = sum(math.dist(wps[i][:2], wps[i + 1][:2]) for i in range(len(wps) - 1))
 
-    port = _free_port()
-    env = dict(os.environ)
-    env["ROS_MASTER_URI"] = f"http://127.0.0.1:{port}"
-    env.setdefault("ROS_IP", "127.0.0.1")
-    env["ROS_HOME"] = str((run_dir / "ros_home").resolve())
+    port = free_port()
+    env = ros_env((run_dir / "ros_home").resolve(), f"http://127.0.0.1:{port}", "127.0.0.1")
     log = open(run_dir / "roslaunch.log", "w")
     cmd = ["roslaunch", "-p", str(port), str(LAUNCH),
            f"bag:={bag}", f"scenario:={scenario}", f"time_factor:={time_factor}",
@@ -119,8 +108,9 @@ def run_demo(scenario: str = "paper", out: str | None = None, time_factor: float
           f"{time_factor:g}x simulated time; run folder {run_dir}", flush=True)
     proc = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     mon = _Monitor()
-    os.environ["ROS_MASTER_URI"] = env["ROS_MASTER_URI"]
-    os.environ["ROS_HOME"] = env["ROS_HOME"]
+    for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME"):   # this process's monitor node joins it
+        os.environ[k] = env[k]
+    os.environ.pop("ROS_HOSTNAME", None)
     t_wall = time.monotonic()
     try:
         # wait for the master, then follow the progress topic
@@ -143,12 +133,7 @@ def run_demo(scenario: str = "paper", out: str | None = None, time_factor: float
         print("g500 demo: interrupted; stopping the launch", flush=True)
     finally:
         if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGINT)
-            try:
-                proc.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                os.killpg(proc.pid, signal.SIGKILL)
-                proc.wait()
+            stop_group(proc, grace=30.0)
         log.close()
         if rospy.core.is_initialized():
             rospy.signal_shutdown("demo finished")

@@ -41,9 +41,7 @@ import argparse
 import bisect
 import json
 import math
-import os
 import random
-import signal
 import socket
 import subprocess
 import sys
@@ -52,9 +50,11 @@ import time
 from pathlib import Path
 from typing import Any
 
+from .processes import PACKAGE_ROOT, free_port, ros_env, stop_group
+
 __all__ = ["benchmarks", "measure", "main"]
 
-ROOT = Path(__file__).resolve().parents[3]
+ROOT = PACKAGE_ROOT
 ONSHORE_LAUNCH = ROOT / "launch_xml" / "onshore.launch"
 ECHO_TOPIC = "/latency_bench/navigation_echo"
 NAV_TOPIC = "/girona500/navigator/navigation"
@@ -73,28 +73,6 @@ DEFAULT_WARMUP = 2.0          # [s] published before measuring (connections, EKF
 
 
 # --------------------------------------------------------------------------- processes
-def _free_port() -> int:
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
-
-
-def _env(ros_home: Path, port: int) -> dict[str, str]:
-    env = dict(os.environ)
-    venv_bin = Path(sys.executable).parent
-    env["PATH"] = os.pathsep.join([str(venv_bin), "/usr/bin", env.get("PATH", "")])
-    env["ROS_PACKAGE_PATH"] = str(ROOT)
-    env["ROS_HOME"] = str(ros_home)
-    env["ROS_LOG_DIR"] = str(ros_home / "log")
-    env["ROS_MASTER_URI"] = f"http://127.0.0.1:{port}"
-    env["ROS_IP"] = "127.0.0.1"
-    env.pop("ROS_HOSTNAME", None)
-    env["PYTHONDONTWRITEBYTECODE"] = "1"
-    env["PYTHONUNBUFFERED"] = "1"
-    env["MPLBACKEND"] = "Agg"
-    return env
-
-
 class _Procs:
     """Subprocesses started here, each in its own session; stopped in reverse order."""
 
@@ -118,30 +96,9 @@ class _Procs:
 
     def stop_all(self) -> None:
         for _, p, log in reversed(self.procs):
-            _stop(p)
+            stop_group(p)
             log.close()
         self.procs.clear()
-
-
-def _stop(p: subprocess.Popen, grace: float = 5.0) -> None:
-    """SIGINT (roslaunch/rospy shut down cleanly on it), then SIGTERM, then SIGKILL, to the
-    process group this module created for ``p`` (start_new_session: pgid = p.pid)."""
-    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
-        if p.poll() is not None:
-            break
-        try:
-            os.killpg(p.pid, sig)
-        except ProcessLookupError:
-            break
-        try:
-            p.wait(timeout=grace)
-        except subprocess.TimeoutExpired:
-            continue
-    # children left in the group after the leader exited (e.g. roslaunch's nodes)
-    try:
-        os.killpg(p.pid, signal.SIGKILL)
-    except (ProcessLookupError, PermissionError):
-        pass
 
 
 def _wait_master(uri: str, proc: subprocess.Popen, timeout: float) -> None:
@@ -221,8 +178,8 @@ def measure(duration: float = DEFAULT_DURATION, warmup: float = DEFAULT_WARMUP,
     with tempfile.TemporaryDirectory(prefix="g500_latency_") as tmp:
         folder = Path(tmp)
         (folder / "log").mkdir()
-        port = _free_port()
-        env = _env(folder, port)
+        port = free_port()
+        env = ros_env(folder, f"http://127.0.0.1:{port}", "127.0.0.1")
         procs = _Procs(folder, env)
         result_file = folder / "result.json"
         try:

@@ -39,6 +39,7 @@ from typing import Any, Iterable, Mapping, Sequence
 import numpy as np
 from scipy.optimize import least_squares
 
+from ..jsonsafe import json_safe
 from ..vehicle.cola2 import SETPOINT_TIMEOUT
 from ..params import CONFIG_DIR, HydroCoefficients, VehicleParams, load_coefficients, load_vehicle
 
@@ -837,25 +838,13 @@ def write_outputs(result: IdentificationResult, out: str | Path, vehicle: Vehicl
     (outdir / "coefficients.yaml").write_text(coefficients_yaml(result), encoding="utf-8")
     files.append(str(outdir / "coefficients.yaml"))
     summ = summary(result, truth)
-    (outdir / "identification.json").write_text(json.dumps(_clean(summ), indent=1), encoding="utf-8")
+    (outdir / "identification.json").write_text(json.dumps(json_safe(summ), indent=1), encoding="utf-8")
     files.append(str(outdir / "identification.json"))
     (outdir / "table.txt").write_text(format_table(result, truth) + "\n", encoding="utf-8")
     files.append(str(outdir / "table.txt"))
     if figures:
         files += write_figures(result, outdir, vehicle)
     return files
-
-
-def _clean(x: Any) -> Any:
-    if isinstance(x, float):
-        return x if math.isfinite(x) else None
-    if isinstance(x, dict):
-        return {str(k): _clean(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_clean(v) for v in x]
-    if hasattr(x, "item") and callable(x.item):
-        return _clean(x.item())
-    return x
 
 
 # --------------------------------------------------------------------------- CLI

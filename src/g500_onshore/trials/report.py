@@ -24,6 +24,8 @@ from typing import Any
 
 import numpy as np
 
+from ..jsonsafe import json_safe
+
 __all__ = ["write_report", "FIG_SIZE_PX", "render_figures"]
 
 FIG_SIZE_PX = (1000, 600)
@@ -253,19 +255,9 @@ def write_report(result: dict[str, Any], out_dir: str | os.PathLike[str]) -> Pat
     out.mkdir(parents=True, exist_ok=True)
     figs = render_figures(result, out)
     m = {k: v for k, v in result.items() if k != "series"}
-    (out / "metrics.json").write_text(json.dumps(_clean(m), indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    (out / "metrics.json").write_text(json.dumps(json_safe(m), indent=2, allow_nan=False) + "\n", encoding="utf-8")
     p = out / "report.html"
     p.write_text(_html(result, figs), encoding="utf-8")
     return p
 
 
-def _clean(x: Any) -> Any:
-    if isinstance(x, float):
-        return x if math.isfinite(x) else None
-    if isinstance(x, dict):
-        return {str(k): _clean(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_clean(v) for v in x]
-    if isinstance(x, np.generic):
-        return _clean(x.item())
-    return x

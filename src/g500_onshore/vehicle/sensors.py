@@ -31,7 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..params import NavigationNoise, ParameterError
-from ..samples import NavSample, wrap_angle
+from ..samples import NavSample
 
 __all__ = ["NavigationSensor", "ned_to_latlon", "latlon_to_ned", "earth_radii",
            "DEFAULT_ORIGIN", "WGS84_A", "WGS84_F"]

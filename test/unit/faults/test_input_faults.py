@@ -7,7 +7,6 @@ corrupt bags given to ``g500 analyse`` / ``g500 identify`` exit with status 2 an
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest

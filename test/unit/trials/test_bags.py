@@ -2,8 +2,6 @@
 from __future__ import annotations
 
 import math
-import struct
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -12,7 +10,7 @@ import pytest
 from g500_onshore import interfaces
 from g500_onshore.samples import Command, JoySample, NavSample
 from g500_onshore.trials import bags
-from g500_onshore.trials.bags import BagError, BagWriter, Topics, load_topics, read_trial
+from g500_onshore.trials.bags import BagError, BagWriter, load_topics, read_trial
 
 import trial_fixtures as tf
 
