@@ -9,7 +9,24 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-__all__ = ["NavSample", "JoySample", "SafetySample", "Command", "wrap_angle"]
+__all__ = ["NavSample", "JoySample", "SafetySample", "Command", "wrap_angle", "split_stamp"]
+
+
+def split_stamp(t: float, what: str = "time") -> tuple[int, int]:
+    """Float seconds -> (secs, nsecs) of a ROS 1 time; ValueError unless finite, >= 0, < 2**32 s.
+
+    >>> split_stamp(12.5)
+    (12, 500000000)
+    """
+    if not math.isfinite(t) or t < 0.0:
+        raise ValueError(f"{what} must be a finite, non-negative ROS time in seconds, got {t!r}")
+    secs = int(math.floor(t))
+    nsecs = int(round((t - secs) * 1e9))
+    if nsecs >= 1_000_000_000:
+        secs, nsecs = secs + 1, nsecs - 1_000_000_000
+    if secs >= 2**32:
+        raise ValueError(f"{what} {t!r} s is beyond the ROS 1 time range")
+    return secs, nsecs
 
 
 def wrap_angle(a: float) -> float:

@@ -27,7 +27,7 @@ import genpy
 
 from ..interfaces import rospy_class
 from ..jsonsafe import json_safe
-from ..samples import Command, JoySample, NavSample, SafetySample
+from ..samples import Command, JoySample, NavSample, SafetySample, split_stamp
 
 __all__ = [
     "ConversionError",
@@ -97,12 +97,10 @@ def to_stamp(t: float) -> genpy.Time:
         x = float(t)
     except (TypeError, ValueError):
         raise ConversionError(f"time must be a number, got {t!r}") from None
-    if not math.isfinite(x) or x < 0.0:
-        raise ConversionError(f"time must be finite and >= 0 to be a ROS stamp, got {x!r}")
-    secs = int(math.floor(x))
-    nsecs = int(round((x - secs) * 1e9))
-    if nsecs >= 1_000_000_000:
-        secs, nsecs = secs + 1, nsecs - 1_000_000_000
+    try:
+        secs, nsecs = split_stamp(x)
+    except ValueError as exc:
+        raise ConversionError(str(exc)) from None
     return genpy.Time(secs, nsecs)
 
 

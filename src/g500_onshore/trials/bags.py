@@ -45,7 +45,7 @@ import numpy as np
 
 from .. import interfaces
 from ..params import CONFIG_DIR, load_yaml
-from ..samples import Command, JoySample, NavSample
+from ..samples import Command, JoySample, NavSample, split_stamp
 
 __all__ = [
     "Topics",
@@ -145,15 +145,7 @@ _HDR_STRUCT = struct.Struct("<3I")
 
 def _stamp(t: float, what: str = "time") -> tuple[int, int]:
     """Float seconds -> (secs, nsecs) of a ROS 1 time (non-negative, finite)."""
-    if not math.isfinite(t) or t < 0.0:
-        raise ValueError(f"{what} must be a finite, non-negative ROS time in seconds, got {t!r}")
-    secs = int(math.floor(t))
-    nsecs = int(round((t - secs) * 1e9))
-    if nsecs >= 1_000_000_000:
-        secs, nsecs = secs + 1, nsecs - 1_000_000_000
-    if secs >= 2**32:
-        raise ValueError(f"{what} {t!r} s is beyond the ROS 1 time range")
-    return secs, nsecs
+    return split_stamp(t, what)
 
 
 def _header_bytes(seq: int, stamp: float, frame_id: str) -> bytes:
