@@ -7,7 +7,7 @@ find_package(catkin REQUIRED)
 catkin_python_setup()
 catkin_package()
 
-file(GLOB G500_SCRIPTS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/*)
+file(GLOB G500_SCRIPTS LIST_DIRECTORIES false ${CMAKE_CURRENT_SOURCE_DIR}/scripts/*)
 catkin_install_python(PROGRAMS ${G500_SCRIPTS}
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
