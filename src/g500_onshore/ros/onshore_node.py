@@ -48,6 +48,7 @@ import os
 import sys
 import tempfile
 import threading
+from collections import deque
 import time
 from typing import Any, Mapping
 
@@ -203,7 +204,7 @@ class OnshoreNode:
         self._joy_rejects = 0
         self._joy_core_seen = 0
         self._last_joy_rx = -math.inf
-        self._cycle_times: list[float] = []
+        self._cycle_times: deque[float] = deque(maxlen=1000)   # the newest cycles' wall times
         self._last_diag = -math.inf
         self._last_save = -math.inf
         self._last_key: Any = None
@@ -426,8 +427,7 @@ class OnshoreNode:
             self.pub_diag.publish(diagnostics_to_msg(items + [self._own_status()], now, self.hardware_id))
 
     def _own_status(self) -> tuple:
-        times = sorted(self._cycle_times[-1000:])
-        self._cycle_times = times[-1000:] if len(self._cycle_times) > 5000 else self._cycle_times
+        times = sorted(self._cycle_times)
         p99 = times[min(len(times) - 1, int(0.99 * len(times)))] * 1e3 if times else math.nan
         values = {"cycles": self.cycles, "cycle_ms_p99": p99,
                   "joystick_rejected": self._joy_rejects + self._joy_core_seen,
