@@ -9,3 +9,4 @@ mission_progress: /girona500/onshore/mission_progress   # std_msgs/String, one J
 cross_track_error: /girona500/onshore/cross_track_error # std_msgs/Float64 [m], Eq. 16
 desired_yaw: /girona500/onshore/desired_yaw             # std_msgs/Float64 [rad], Eq. 13
 path: /girona500/onshore/path                           # nav_msgs/Path (latched waypoints)
+mission: /girona500/onshore/mission                     # std_msgs/String (latched): the mission, as JSON

@@ -34,6 +34,7 @@
               /girona500/onshore/cross_track_error
               /girona500/onshore/desired_yaw
               /girona500/onshore/path
+              /girona500/onshore/mission
               /shore/girona500/navigator/navigation
               /shore/girona500/controller/thruster_setpoints
               /diagnostics"/>

@@ -36,6 +36,8 @@ __all__ = [
     "load_vehicle",
     "load_controller",
     "load_mission",
+    "parse_mission",
+    "mission_to_mapping",
     "load_scenario",
     "config_path",
 ]
@@ -460,6 +462,28 @@ def parse_mission(data: Mapping[str, Any], source: str = "") -> MissionSpec:
     radius = _number("mission.coverage.radius", c["radius"], positive=True)
     depth = _number("mission.coverage.depth", c.get("depth", 0.0), nonneg=True)
     return MissionSpec(CoverageSpec(c1, c2, width, radius, depth), None, acc, tol, None, None, source)
+
+
+def mission_to_mapping(spec: MissionSpec) -> dict[str, Any]:
+    """The mission as the mapping of a mission file (``parse_mission`` reads it back)."""
+    out: dict[str, Any] = {}
+    if spec.coverage is not None:
+        c = spec.coverage
+        out["coverage"] = {"corner1": list(c.corner1), "corner2": list(c.corner2), "width": c.width,
+                           "radius": c.radius, "depth": c.depth}
+    else:
+        wps = []
+        for i, w in enumerate(spec.waypoints or ()):
+            acc = spec.acceptance_radii[i] if spec.acceptance_radii else spec.acceptance_radius
+            tol = spec.yaw_tolerances_deg[i] if spec.yaw_tolerances_deg else spec.yaw_tolerance_deg
+            if acc == spec.acceptance_radius and tol == spec.yaw_tolerance_deg:
+                wps.append(list(w))
+            else:
+                wps.append({"position": list(w), "acceptance_radius": acc, "yaw_tolerance_deg": tol})
+        out["waypoints"] = wps
+    out["acceptance_radius"] = spec.acceptance_radius
+    out["yaw_tolerance_deg"] = spec.yaw_tolerance_deg
+    return out
 
 
 def load_mission(path: str | os.PathLike[str] | None = None) -> MissionSpec:

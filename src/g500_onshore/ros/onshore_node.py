@@ -224,6 +224,8 @@ class OnshoreNode:
         self.pub_xte = rospy.Publisher(t["cross_track_error"], Float64, queue_size=10)
         self.pub_psi = rospy.Publisher(t["desired_yaw"], Float64, queue_size=10)
         self.pub_path = rospy.Publisher(t["path"], Path, queue_size=1, latch=True)
+        self.pub_mission = rospy.Publisher(t["mission"], String,
+                                           queue_size=1, latch=True)
         self.pub_diag = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=10)
         self.subs = [
             rospy.Subscriber(t["navigation"], rospy_class("NavSts"), self._on_nav, queue_size=20,
@@ -240,6 +242,7 @@ class OnshoreNode:
             rospy.Service("~abort", Trigger, lambda req: self._trigger("abort")),
         ]
         self.pub_path.publish(waypoints_to_path(self.waypoints, max(0.0, rospy.get_time())))
+        self.pub_mission.publish(String(data=json.dumps(P.mission_to_mapping(self.mission), separators=(",", ":"))))
         rospy.on_shutdown(self._on_shutdown)
         self.period = 1.0 / self.controller.rate_hz
         self._thread = threading.Thread(target=self._control_loop, name="control_cycle", daemon=True)

@@ -13,12 +13,14 @@ tested without a ROS master; rospy is only imported by :func:`rospy_getter`.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
 from .. import params as P
+from ..trials.bags import load_topics
 
 __all__ = [
     "Getter",
@@ -53,18 +55,9 @@ class _Missing:
 
 MISSING: Any = _Missing()
 
-#: Girona500 default topic names (SPEC section 3); ``config/topics.yaml`` holds the same.
-TOPIC_DEFAULTS: dict[str, str] = {
-    "navigation": "/girona500/navigator/navigation",
-    "thruster_setpoints": "/girona500/controller/thruster_setpoints",
-    "joy": "/girona500/joy",
-    "safety_status": "/girona500/safety_supervisor/status",
-    "ground_truth": "/girona500/sim/ground_truth",
-    "mission_progress": "/girona500/onshore/mission_progress",
-    "cross_track_error": "/girona500/onshore/cross_track_error",
-    "desired_yaw": "/girona500/onshore/desired_yaw",
-    "path": "/girona500/onshore/path",
-}
+#: Girona500 default topic names (SPEC section 3): those of ``config/topics.yaml``, read
+#: through the same loader the bag tools use (one list of topics for the whole product).
+TOPIC_DEFAULTS: dict[str, str] = dataclasses.asdict(load_topics())
 
 
 #: Topics that may be switched off with an empty name.

@@ -46,6 +46,7 @@ unless named ``*_abs``.
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import sys
 from pathlib import Path
@@ -53,7 +54,7 @@ from typing import Any
 
 import numpy as np
 
-from ..params import CoverageSpec, MissionSpec, load_controller, load_mission
+from ..params import CoverageSpec, MissionSpec, load_controller, load_mission, parse_mission
 from .bags import TELEOP_FRAMES, BagError, NavSeries, TrialData, read_trial
 from .indicators import ARTICLE_TABLE4, DEPTH_REACHED_TOLERANCE, depth_indicators, table4
 
@@ -281,12 +282,21 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
     """Indicators and figure series of a trial (rules in the module text).
 
     ``mission``: needed for coverage completeness and, when the bag has no progress records,
-    for the offline leg replay. Returns a flat dict of indicators plus ``"series"``.
+    for the offline leg replay; when it is None, the mission the bag recorded on its mission
+    topic (bridge and simulator bags) is used. Returns a flat dict of indicators plus
+    ``"series"``.
     """
     nav = data.navigation
     if len(nav) == 0:
         raise BagError(f"bag {data.path}: no navigation samples to analyse")
     warnings = list(data.warnings)
+    mission_source = "given" if mission is not None else "none"
+    if mission is None and data.mission_json:
+        try:
+            mission = parse_mission(json.loads(data.mission_json), source=f"{data.path} (mission topic)")
+            mission_source = "bag"
+        except (ValueError, TypeError) as exc:   # ParameterError and JSON errors are ValueErrors
+            warnings.append(f"the bag's recorded mission is unusable ({exc}); analysed without it")
     has_progress = data.progress is not None and len(data.progress) > 0
     plan = None
     if not has_progress:
@@ -318,6 +328,7 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
         res[f"tracking_{k}"] = v
     res["include_turning"] = include_turning
     res["leg_source"] = "mission_progress" if has_progress else f"replay of {plan[3]}"  # type: ignore[index]
+    res["mission_source"] = mission_source
 
     # yaw error (psi - psi_d), over the counted navigation samples and over autonomy samples
     legs = nv["legs"]

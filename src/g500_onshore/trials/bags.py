@@ -92,6 +92,7 @@ class Topics:
     cross_track_error: str = "/girona500/onshore/cross_track_error"
     desired_yaw: str = "/girona500/onshore/desired_yaw"
     path: str = "/girona500/onshore/path"
+    mission: str = "/girona500/onshore/mission"
 
 
 def load_topics(path: str | os.PathLike[str] | None = None) -> Topics:
@@ -281,6 +282,14 @@ class BagWriter:
         """A ``std_msgs/String``."""
         b = text.encode("utf-8")
         self.write_raw(topic, _STRING, t, struct.pack("<I", len(b)) + b)
+
+    def mission(self, t: float, spec: Any) -> None:
+        """The mission flown (a :class:`~g500_onshore.params.MissionSpec`), latched
+        ``std_msgs/String`` JSON on the mission topic: ``g500 analyse`` reads it back."""
+        from ..params import mission_to_mapping
+
+        b = json.dumps(mission_to_mapping(spec), separators=(",", ":")).encode("utf-8")
+        self.write_raw(self.topics.mission, _STRING, t, struct.pack("<I", len(b)) + b, latching=1)
 
     def progress(self, t: float, record: Mapping[str, Any]) -> None:
         """One mission-progress JSON object (``std_msgs/String``) on mission_progress."""
@@ -503,6 +512,7 @@ class TrialData:
     desired_yaw: ScalarSeries | None = None
     joy: JoySeries | None = None
     waypoints: np.ndarray | None = None   # (k, 3) N, E, D from the path topic
+    mission_json: str | None = None        # the mission topic's last message (JSON), if any
     path: str = ""
     navigation_topic: str = ""
     topics: dict[str, TopicInfo] = field(default_factory=dict)
@@ -1256,6 +1266,11 @@ def read_trial(path: str | os.PathLike[str], topics: Topics | None = None, *, pr
             msgs = _decode_generic(rb.raw, s[-1:], ln[-1:], cs[0])
             wps = np.array([[q.pose.position.x, q.pose.position.y, q.pose.position.z] for q in msgs[0].poses],
                            dtype=float).reshape(-1, 3)
+        mission_json = None
+        t, s, ln, cs = get(topics.mission)
+        if cs:
+            texts = _decode_strings(rb.buf, rb.raw, s[-1:], ln[-1:], cs[0])
+            mission_json = texts[0] if texts else None
         if bar is not None:
             bar.update(total - len(nav))
             bar.close()
@@ -1264,7 +1279,7 @@ def read_trial(path: str | os.PathLike[str], topics: Topics | None = None, *, pr
             raise BagError(f"bag {p}: {rb.problem}; and then: {exc}") from None
         raise
 
-    data = TrialData(nav, gt, sp, prog, xte, yawd, joy, wps, str(p), nav_topic, infos, total,
+    data = TrialData(nav, gt, sp, prog, xte, yawd, joy, wps, mission_json, str(p), nav_topic, infos, total,
                      bool(rb.problem), warnings)
     if rb.problem:
         tn = f"t={nav.t[-1]:.3f} s (bag time; {nav.t[-1] - nav.t[0]:.1f} s after its first)" if len(nav) else "nothing"

@@ -131,6 +131,7 @@ def simulate_mission(
     tracking = False
     if recorder is not None:
         recorder.path(0.0, waypoints)
+        recorder.mission(0.0, mission)
     sp_last: tuple[float, ...] | None = None
     tau: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
 

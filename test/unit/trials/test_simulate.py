@@ -115,6 +115,8 @@ def test_cli_simulate_json_and_bag(tmp_path, capsys) -> None:
     assert rc == 0
     assert a["rmse"] == pytest.approx(s["rmse"], rel=0.02)
     assert a["samples"] == pytest.approx(s["samples"], rel=0.02)
+    # the bag carries the mission flown: coverage completeness without --mission
+    assert a["mission_source"] == "bag" and a["coverage_completeness"] == pytest.approx(100.0, abs=0.5)
 
 
 def test_cli_simulate_bad_scenario_is_a_clear_error(capsys) -> None:
@@ -127,3 +129,14 @@ def test_a_one_waypoint_mission_is_refused() -> None:
     with pytest.raises(ParameterError):
         parse_mission({"waypoints": [[0, 0, 2]]})
     assert math.isfinite(load_scenario("harsh").link.delay)
+
+
+def test_mission_mapping_round_trips() -> None:
+    from g500_onshore.params import mission_to_mapping
+
+    for data in ({"coverage": {"corner1": [0, 0], "corner2": [40, 20], "width": -20, "radius": 5, "depth": 4}},
+                 {"waypoints": [[0, 0, 2], {"position": [10, 0, 2], "acceptance_radius": 2.0}, [10, 10, 3]],
+                  "yaw_tolerance_deg": 2.0}):
+        spec = parse_mission(data)
+        again = parse_mission(mission_to_mapping(spec))
+        assert replace(again, source="") == replace(spec, source="")
