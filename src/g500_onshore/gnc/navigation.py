@@ -809,58 +809,27 @@ class NavigationFilter:
         return _verdict_of((True, _ACCEPTED, d2))
 
     def _fuse_dense(self, smp: NavSample, zl: list[float], t: float, dt: float) -> Verdict:
-        """Predict to ``t`` and update: the "dense" back-end (see :class:`_NumpyKf`), written
-        out in one piece with as few numpy calls as the equations allow (the helpers
-        :func:`_fill_jacobian`, :meth:`_fill_process_noise` and :meth:`_gate`, inlined)."""
-        n, e, d, psi, u, v, w, r = self._xl
+        """Predict to ``t`` and update: the "dense" back-end (see :class:`_NumpyKf`), the
+        reference the "sparse" default is tested against: the same equations with 8x8 numpy
+        matrices and the shared helpers (:func:`_propagate`, :func:`_fill_jacobian`,
+        :meth:`_fill_process_noise`, :meth:`_gate`)."""
+        x0 = self._xl
+        n, e, d, psi, u, v, w, r = x0
         # ---- predict to the sample's own stamp: x = f(x) (mid-point kinematics), P = F P F^T + Q
-        pm = psi + 0.5 * r * dt
-        c, sn = _cos(pm), _sin(pm)
-        ndot = u * c - v * sn
-        edot = u * sn + v * c
-        xp0 = n + dt * ndot
-        xp1 = e + dt * edot
-        xp2 = d + dt * w
-        xp3 = (psi + dt * r + _PI) % _TWO_PI - _PI
-        dt2 = dt * dt * 0.5
-        F = self._F
-        F.put(_F_IDX, (-dt * edot, dt * c, -dt * sn, -dt2 * edot, dt * ndot, dt * sn, dt * c, dt2 * ndot, dt, dt))
-        # process noise (as _fill_process_noise)
-        qa, qw, qr, qp = self._qa, self._qw, self._qr, self._qp
-        dt3 = dt * dt * dt / 3.0
-        c0, s0 = _cos(psi), _sin(psi)
-        pp = qa * dt3 + qp * dt
-        a = qa * dt2
-        ca, sa, w2, r2, adt = c0 * a, s0 * a, qw * dt2, qr * dt2, qa * dt
-        Q = self._Q
-        Q.put(_Q_IDX, (pp, pp, qw * dt3 + qp * dt, qr * dt3 + self._qy * dt,
-                       ca, ca, -sa, -sa, sa, sa, ca, ca, w2, w2, r2, r2, adt, adt, qw * dt, qr * dt))
+        (xp0, xp1, xp2, xp3, *_), _, _, _ = _propagate(x0, dt)
+        F, Q = self._F, self._Q
+        _fill_jacobian(F, x0, dt)
+        self._fill_process_noise(Q, psi, dt)
         kf = self._kf
         Pp = _dot(_dot(F, kf.P), F.T)
         Pp += Q
 
-        # ---- chi-square gate on the N, E, D innovation (as _gate)
-        rl = self._rl
-        (a, b, c, _, _, _, _, _), (_, d, e, _, _, _, _, _), (_, _, f, _, _, _, _, _) = Pp[:3].tolist()
-        a += rl[0]
-        d += rl[1]
-        f += rl[2]
-        y0, y1, y2 = zl[0] - xp0, zl[1] - xp1, zl[2] - xp2
-        c00 = d * f - e * e
-        c01 = c * e - b * f
-        c02 = b * e - c * d
-        det = a * c00 + b * c01 + c * c02
-        if det > 0.0:
-            c11 = a * f - c * c
-            c12 = b * c - a * e
-            c22 = a * d - b * b
-            d2 = (y0 * (c00 * y0 + c01 * y1 + c02 * y2) + y1 * (c01 * y0 + c11 * y1 + c12 * y2)
-                  + y2 * (c02 * y0 + c12 * y1 + c22 * y2)) / det
-        else:
-            d2 = math.inf
+        # ---- chi-square gate on the N, E, D innovation
+        d2 = self._gate(Pp, zl, xp0, xp1, xp2)
         self._d2_last = d2
         if not d2 <= self.settings.gate_threshold:      # also catches NaN; nothing changed yet
             return self._outlier(smp, zl, d2)
+        y0, y1, y2 = zl[0] - xp0, zl[1] - xp1, zl[2] - xp2
 
         # ---- update (yaw residual wrapped)
         dyaw = (zl[3] - xp3 + _PI) % _TWO_PI - _PI
