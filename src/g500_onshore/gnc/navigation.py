@@ -798,15 +798,7 @@ class NavigationFilter:
                     ru - ru * ru * i33, -ru * rv * i34, -ru * rrr * i35, rv - rv * rv * i44, -rv * rrr * i45,
                     rrr - rrr * rrr * i55)
         self._pb = (rd - rd * rd * jdd, -rd * rw * jdw, rw - rw * rw * jww)
-        # ---- accepted (as _accepted)
-        self._t = t
-        self._d2_sum += d2
-        self._d2_n += 1
-        if d2 > self._d2_max:
-            self._d2_max = d2
-        self._counts[_ACCEPTED] += 1
-        self._last_reason = _ACCEPTED
-        return _verdict_of((True, _ACCEPTED, d2))
+        return self._accepted(t, d2)
 
     def _fuse_dense(self, smp: NavSample, zl: list[float], t: float, dt: float) -> Verdict:
         """Predict to ``t`` and update: the "dense" back-end (see :class:`_NumpyKf`), the
@@ -854,15 +846,7 @@ class NavigationFilter:
         self._xl = [xp0 + dx[0], xp1 + dx[1], xp2 + dx[2], yaw, u + dx[4], v + dx[5], w + dx[6], r + dx[7]]
         Pn = kt * self._r_half      # = (K R)^T / 2
         kf.P = Pn + Pn.T            # K R, symmetrised (not in place: numpy would copy the overlap)
-        # ---- accepted (as _accepted)
-        self._t = t
-        self._d2_sum += d2
-        self._d2_n += 1
-        if d2 > self._d2_max:
-            self._d2_max = d2
-        self._counts[_ACCEPTED] += 1
-        self._last_reason = _ACCEPTED
-        return _verdict_of((True, _ACCEPTED, d2))
+        return self._accepted(t, d2)
 
     def _fuse_filterpy(self, smp: NavSample, zl: list[float], t: float, dt: float) -> Verdict:
         """Predict to ``t`` and update with one of filterpy's filters ("kf", "ekf")."""
