@@ -32,6 +32,7 @@ from numpy.typing import ArrayLike
 
 from ..params import NavigationNoise, ParameterError
 from ..samples import NavSample
+from .model import _floats
 
 __all__ = ["NavigationSensor", "ned_to_latlon", "latlon_to_ned", "earth_radii",
            "DEFAULT_ORIGIN", "WGS84_A", "WGS84_F"]
@@ -135,19 +136,7 @@ class NavigationSensor:
 
     @staticmethod
     def _state(x: ArrayLike | Sequence[float]) -> list[float]:
-        if isinstance(x, np.ndarray):
-            if x.shape != (8,):
-                raise ValueError(f"x must have shape (8,), got {x.shape}")
-            xs = x.tolist()
-        else:
-            if isinstance(x, (str, bytes)):
-                raise ValueError(f"x must be 8 numbers [N, E, D, psi, u, v, w, r], got {x!r}")
-            try:
-                xs = [float(v) for v in x]  # type: ignore[union-attr]
-            except (TypeError, ValueError) as exc:
-                raise ValueError(f"x must be 8 numbers [N, E, D, psi, u, v, w, r], got {x!r}") from exc
-            if len(xs) != 8:
-                raise ValueError(f"x must have 8 elements [N, E, D, psi, u, v, w, r], got {len(xs)}")
+        xs = _floats("x", x, 8)          # [N, E, D, psi, u, v, w, r]
         if not all(math.isfinite(v) for v in xs):
             raise ValueError(f"x must be finite, got {xs}")
         return xs
