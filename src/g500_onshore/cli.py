@@ -66,8 +66,8 @@ COMMANDS: dict[str, str] = {
     "coverage": "g500_onshore.gnc.coverage:cli_coverage",
     "simulate": "g500_onshore.trials.simulate:cli_simulate",
     "analyse": "g500_onshore.trials.analysis:cli_analyse",
-    "ident-data": "g500_onshore.trials.estimation:cli_ident_data",
-    "identify": "g500_onshore.trials.estimation:cli_identify",
+    "ident-data": "g500_onshore.trials.ident.cli:cli_ident_data",
+    "identify": "g500_onshore.trials.ident.cli:cli_identify",
     "demo": "g500_onshore.ros.demo:cli_demo",
 }
 

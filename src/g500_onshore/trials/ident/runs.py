@@ -21,7 +21,6 @@ Nothing here imports rospy.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import math
 from dataclasses import asdict, dataclass
@@ -30,8 +29,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from ..params import (HydroCoefficients, NavigationNoise, ParameterError, VehicleParams,
-                      load_coefficients, load_vehicle, load_yaml, config_path)
+from ...params import (HydroCoefficients, NavigationNoise, ParameterError, VehicleParams,
+                      load_vehicle, load_yaml)
 
 __all__ = [
     "Segment",
@@ -43,7 +42,6 @@ __all__ = [
     "fly_run",
     "write_ident_data",
     "parse_noise",
-    "cli_ident_data",
 ]
 
 #: The article's constant setpoint levels.
@@ -81,7 +79,7 @@ class IdentRun:
 
 def hover_setpoints(vehicle: VehicleParams, thrusters: Any = None) -> tuple[float, float]:
     """Heave-pair setpoints whose thrust cancels the net buoyancy B - W (w stays ~0)."""
-    from ..vehicle.thrusters import ThrusterModel
+    from ...vehicle.thrusters import ThrusterModel
 
     tm = thrusters if thrusters is not None else ThrusterModel(vehicle.thrusters)
     # tau_Z = -(f3 + f4) must equal B - W (Eq. 8: M w' = tau_Z - D w + (W - B)).
@@ -153,10 +151,10 @@ def fly_run(run: IdentRun, vehicle: VehicleParams, noise: NavigationNoise, seed:
     ``start``: the initial state x (default: at rest at the run's ``start_depth``)."""
     if start is None:
         start = (0.0, 0.0, run.start_depth, 0.0, 0.0, 0.0, 0.0, 0.0)
-    from ..samples import Command
-    from ..vehicle.model import Girona500Model
-    from ..vehicle.sensors import NavigationSensor
-    from ..vehicle.thrusters import ThrusterModel
+    from ...samples import Command
+    from ...vehicle.model import Girona500Model
+    from ...vehicle.sensors import NavigationSensor
+    from ...vehicle.thrusters import ThrusterModel
 
     model = Girona500Model(vehicle)
     tm = ThrusterModel(vehicle.thrusters)
@@ -215,7 +213,7 @@ def write_ident_data(out: str | Path, coefficients: str | Path | HydroCoefficien
                      noise: str | NavigationNoise | None = "realistic", seed: int = 1,
                      runs: Sequence[IdentRun] | None = None) -> dict:
     """Fly the runs and write one bag each plus ``manifest.json`` (the truth); returns the manifest."""
-    from .bags import BagWriter
+    from ..bags import BagWriter
 
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise ParameterError("seed", f"must be a non-negative integer, got {seed!r}")
@@ -254,24 +252,3 @@ def write_ident_data(out: str | Path, coefficients: str | Path | HydroCoefficien
         })
     (outdir / "manifest.json").write_text(json.dumps(manifest, indent=1), encoding="utf-8")
     return manifest
-
-
-def cli_ident_data(args: argparse.Namespace) -> int:
-    """``g500 ident-data --out DIR [--coefficients FILE] [--noise none|realistic|FILE] [--seed N] [--json]``."""
-    coeffs = getattr(args, "coefficients", None)
-    if coeffs is not None:
-        coeffs = config_path(coeffs)
-        load_coefficients(coeffs)   # clear ParameterError before any flying
-    man = write_ident_data(args.out, coeffs, getattr(args, "noise", "realistic"), int(getattr(args, "seed", 1)))
-    if getattr(args, "json", False):
-        from ..cli import emit_json
-        emit_json({"out": str(Path(args.out)), "bags": [r["bag"] for r in man["runs"]],
-                   "manifest": str(Path(args.out) / "manifest.json"), "coefficients": man["coefficients"],
-                   "noise": man["noise"], "seed": man["seed"],
-                   "duration": sum(r["duration"] for r in man["runs"])})
-    else:
-        for r in man["runs"]:
-            print(f"{Path(args.out) / r['bag']}: {', '.join(r['dofs'])}, {r['duration']:.0f} s, "
-                  f"{r['navigation_messages']} navigation / {r['setpoint_messages']} setpoint messages")
-        print(f"{Path(args.out) / 'manifest.json'}: truth coefficients and noise")
-    return 0

@@ -1,4 +1,4 @@
-"""Identification runs flown by the simulator (trials/identruns.py)."""
+"""Identification runs flown by the simulator (trials/ident/runs.py)."""
 from __future__ import annotations
 
 import json
@@ -8,7 +8,7 @@ import pytest
 
 from g500_onshore.cli import main
 from g500_onshore.params import NavigationNoise, ParameterError, load_coefficients, load_vehicle
-from g500_onshore.trials import identruns as R
+from g500_onshore.trials import ident as R
 from g500_onshore.vehicle.thrusters import ThrusterModel
 
 

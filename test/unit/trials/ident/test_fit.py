@@ -1,4 +1,4 @@
-"""Parameter estimation (Eq. 12) and model validation (trials/estimation.py)."""
+"""Parameter estimation (Eq. 12) and model validation (trials/ident)."""
 from __future__ import annotations
 
 import json
@@ -10,8 +10,8 @@ import pytest
 from g500_onshore.cli import main
 from g500_onshore.params import HydroCoefficients, NavigationNoise, load_coefficients, load_vehicle
 from g500_onshore.samples import Command
-from g500_onshore.trials import estimation as E
-from g500_onshore.trials import identruns as R
+from g500_onshore.trials import ident as E
+from g500_onshore.trials import ident as R
 from g500_onshore.trials.bags import BagWriter
 from g500_onshore.vehicle.thrusters import ThrusterModel
 

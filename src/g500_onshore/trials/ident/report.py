@@ -1,0 +1,286 @@
+"""Identification outputs: the table beside Table 2, the coefficients YAML, the JSON summary
+and the validation figures (article Figs. 4-6).
+
+Nothing here imports rospy.
+"""
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Iterable, Mapping, Sequence
+
+import numpy as np
+
+from ...jsonsafe import json_safe
+from ...params import CONFIG_DIR, HydroCoefficients, VehicleParams, load_coefficients
+from .fit import IdentificationResult, damping_curve_error
+from .model import DOFS, DofRecord, restoring_force, rigid_inertia, simulate_dof
+
+# --------------------------------------------------------------------------- outputs
+
+def reference_sets() -> dict[str, dict[str, float]]:
+    """Table 2's two columns, from ``config/coefficients_{previous,current}.yaml``."""
+    return {"previous": load_coefficients(CONFIG_DIR / "coefficients_previous.yaml").as_dict(),
+            "current": load_coefficients(CONFIG_DIR / "coefficients_current.yaml").as_dict()}
+
+
+def _truth_from_manifest(paths: Sequence[str | Path]) -> dict[str, float] | None:
+    """The truth coefficients of ``g500 ident-data`` bags (manifest.json beside them), if any."""
+    for p in paths:
+        m = Path(p).parent / "manifest.json"
+        if m.is_file():
+            try:
+                data = json.loads(m.read_text(encoding="utf-8"))
+                c = data.get("coefficients")
+                if isinstance(c, dict) and set(HydroCoefficients.keys()) <= set(c):
+                    return {k: float(c[k]) for k in HydroCoefficients.keys()}
+            except (OSError, ValueError, TypeError):
+                return None
+    return None
+
+
+def summary(result: IdentificationResult, truth: Mapping[str, float] | None = None) -> dict[str, Any]:
+    """The ``--json`` object: coefficients (12 keys, null if not identified), standard errors,
+    fit % per DOF and run, Table 2 columns, flags, and (with ``truth``) the errors."""
+    ref = reference_sets()
+    coeffs = result.coefficients()
+    ses = result.standard_errors()
+    fit = {f"{DOFS[d].label}/{run}": v for d, est in result.estimates.items() for run, v in est.fit_percent.items()}
+    rel = {k: (ses[k] / abs(v) if v not in (None, 0.0) and ses[k] is not None else None) for k, v in coeffs.items()}
+    out: dict[str, Any] = {
+        "coefficients": coeffs,
+        "standard_errors": ses,
+        "relative_standard_errors": rel,
+        "fit": fit,
+        "poorly_determined": result.poorly_determined(),
+        "at_bound": [k for est in result.estimates.values() for k in est.at_bound],
+        "missing": result.missing_coefficients(),
+        "not_identified": {DOFS[d].label: why for d, why in result.missing.items()},
+        "runs": result.runs,
+        "notes": list(result.notes),
+        "table2": ref,
+        "dofs": {DOFS[d].label: {"runs": list(est.runs), "samples": est.samples,
+                                 "residual_sigma": est.residual_sigma, "apparent_inertia": est.mass,
+                                 "speed_range": list(est.speed_range), "initial_velocity": est.initial,
+                                 "correlation": est.correlation, "evaluations": est.nfev}
+                 for d, est in result.estimates.items()},
+        "elapsed": result.elapsed,
+    }
+    if truth is not None:
+        out["truth"] = dict(truth)
+        out["relative_error"] = {k: ((coeffs[k] - truth[k]) / abs(truth[k]) if coeffs[k] is not None
+                                     and truth[k] != 0.0 else None) for k in coeffs}
+        out["damping_curve_error"] = {DOFS[d].label: damping_curve_error(coeffs, truth, d, est.speed_range)
+                                      for d, est in result.estimates.items()}
+    return out
+
+
+def format_table(result: IdentificationResult, truth: Mapping[str, float] | None = None) -> str:
+    """The coefficient table beside Table 2's two columns (text)."""
+    ref = reference_sets()
+    coeffs, ses = result.coefficients(), result.standard_errors()
+    poor = set(result.poorly_determined())
+    hdr = f"{'coeff':8s} {'previous':>10s} {'current':>10s} {'estimated':>11s} {'std.err':>9s} {'se/|x|':>7s}"
+    if truth is not None:
+        hdr += f" {'truth':>10s} {'error':>8s}"
+    lines = [hdr, "-" * len(hdr)]
+    for k in HydroCoefficients.keys():
+        c, s = coeffs[k], ses[k]
+        if c is None:
+            row = f"{k:8s} {ref['previous'][k]:10.3f} {ref['current'][k]:10.3f} {'--':>11s} {'--':>9s} {'':>7s}"
+        else:
+            rel = f"{100 * s / abs(c):6.1f}%" if c != 0 else "   inf"
+            row = f"{k:8s} {ref['previous'][k]:10.3f} {ref['current'][k]:10.3f} {c:11.3f} {s:9.3f} {rel:>7s}"
+        if truth is not None:
+            err = (f"{100 * (c - truth[k]) / abs(truth[k]):+7.2f}%" if c is not None and truth[k] != 0
+                   else f"{(c - truth[k]) if c is not None else float('nan'):+8.3f}")
+            row += f" {truth[k]:10.3f} {err:>8s}"
+        if k in poor:
+            row += "  poorly determined"
+        if c is None:
+            row += "  NOT IDENTIFIED"
+        lines.append(row)
+    lines.append("")
+    for d, est in result.estimates.items():
+        fits = ", ".join(f"{run} {v:.1f} %" for run, v in est.fit_percent.items())
+        lines.append(f"{DOFS[d].label:5s} fit (NRMSE): {fits}; residual sigma {est.residual_sigma:.4g} "
+                     f"{DOFS[d].unit}; speeds {est.speed_range[0]:.3f}-{est.speed_range[1]:.3f} {DOFS[d].unit}")
+    for d, why in result.missing.items():
+        lines.append(f"{DOFS[d].label:5s} NOT IDENTIFIED: {why}; missing "
+                     f"{DOFS[d].linear}, {DOFS[d].added}, {DOFS[d].quadratic}")
+    for note in result.notes:
+        lines.append(f"note: {note}")
+    return "\n".join(lines)
+
+
+def coefficients_yaml(result: IdentificationResult, prior: Mapping[str, float] | None = None,
+                      name: str = "estimated") -> str:
+    """A coefficients YAML of the same shape as ``config/coefficients_current.yaml``
+    (``name``, ``coefficients``), plus ``standard_errors``. Coefficients not identified take
+    the ``prior`` value (default current work) and are listed under ``not_identified``;
+    ``params.load_coefficients`` loads the file."""
+    import yaml
+
+    prior = dict(prior) if prior is not None else reference_sets()["current"]
+    coeffs, ses = result.coefficients(), result.standard_errors()
+    table = {k: float(coeffs[k]) if coeffs[k] is not None else float(prior[k]) for k in HydroCoefficients.keys()}
+    data: dict[str, Any] = {"name": name, "coefficients": table,
+                            "standard_errors": {k: float(v) for k, v in ses.items() if v is not None}}
+    missing = result.missing_coefficients()
+    if missing:
+        data["not_identified"] = missing
+    poor = result.poorly_determined()
+    if poor:
+        data["poorly_determined"] = poor
+    head = ("# Hydrodynamic coefficients estimated by `g500 identify` (Eq. 12, bounded NLS).\n"
+            "# Units as config/coefficients_current.yaml. standard_errors: 1 sigma.\n")
+    if missing:
+        head += "# not_identified: no run excited these DOFs; the values are the prior (current work).\n"
+    return head + yaml.safe_dump(data, sort_keys=False)
+
+
+def _segments(t: np.ndarray, vals: np.ndarray) -> list[tuple[float, float, float]]:
+    """Runs of equal consecutive values: (t_start, t_end, value)."""
+    if len(t) == 0:
+        return []
+    out = []
+    start = 0
+    for i in range(1, len(t) + 1):
+        if i == len(t) or abs(vals[i] - vals[start]) > 1e-9:
+            end = t[i] if i < len(t) else t[-1]
+            out.append((float(t[start]), float(end), float(vals[start])))
+            start = i
+    return out
+
+
+def _window(rec: DofRecord, pick: str, rank: int = 0) -> tuple[float, float, float] | None:
+    """A plotting window around the ``rank``-th strongest positive/negative constant segment
+    (plus the zero-thrust coast that follows)."""
+    segs = _segments(rec.t_cmd, rec.tau_cmd)
+    cand = [s for s in segs if (s[2] > 0 if pick == "pos" else s[2] < 0)]
+    levels = sorted({round(abs(s[2]), 6) for s in cand}, reverse=True)
+    if rank >= len(levels):
+        return None
+    lvl = levels[rank]
+    for i, s in enumerate(segs):
+        if s in cand and round(abs(s[2]), 6) == lvl:
+            end = s[1]
+            if i + 1 < len(segs) and abs(segs[i + 1][2] - (segs[i - 1][2] if i else 0.0)) < 1e-9:
+                end = segs[i + 1][1]
+            sp = s[2]
+            if rec.setpoint_cmd is not None:
+                j = int(np.searchsorted(rec.t_cmd, s[0], side="left"))
+                sp = float(rec.setpoint_cmd[min(j, len(rec.t_cmd) - 1)])
+            return (s[0] - 3.0, end, sp)
+    return None
+
+
+def _model_sets(result: IdentificationResult) -> dict[str, dict[str, float]]:
+    ref = reference_sets()
+    est = {k: (v if v is not None else ref["current"][k]) for k, v in result.coefficients().items()}
+    return {"previous work": ref["previous"], "current work": ref["current"], "estimated": est}
+
+
+def _sim_with(rec: DofRecord, coeffs: Mapping[str, float], vehicle: VehicleParams, y0: float) -> np.ndarray:
+    spec = DOFS[rec.dof]
+    return simulate_dof(rec, rigid_inertia(vehicle, rec.dof) - coeffs[spec.added], coeffs[spec.linear],
+                        coeffs[spec.quadratic], restoring_force(vehicle, rec.dof), y0)
+
+
+_STYLES = {"previous work": dict(color="tab:red", ls="--", lw=1.2),
+           "current work": dict(color="tab:green", ls="-.", lw=1.2),
+           "estimated": dict(color="tab:blue", ls="-", lw=1.4)}
+
+
+def write_figures(result: IdentificationResult, out: str | Path, vehicle: VehicleParams) -> list[str]:
+    """Validation figures (Figs. 4-6): measured vs simulated with previous-work, current-work
+    and estimated coefficients. Returns the files written."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    outdir = Path(out)
+    sets = _model_sets(result)
+    written: list[str] = []
+
+    def init(rec: DofRecord) -> float:
+        est = result.estimates.get(rec.dof)
+        return est.initial.get(rec.run, float(rec.y[0])) if est else float(rec.y[0])
+
+    def panel(ax, rec: DofRecord, window: tuple[float, float] | None, ylabel: str, title: str) -> None:
+        m = np.ones(len(rec.t), bool) if window is None else (rec.t >= window[0]) & (rec.t <= window[1])
+        t0 = rec.t[0]
+        ax.plot(rec.t[m] - t0, rec.y[m], ".", color="0.4", ms=2, label="measured")
+        for name, c in sets.items():
+            ax.plot(rec.t[m] - t0, _sim_with(rec, c, vehicle, init(rec))[m], label=name, **_STYLES[name])
+        ax.set_ylabel(ylabel)
+        ax.set_title(title, fontsize=10)
+        ax.grid(True, alpha=0.3)
+
+    recs = result.records
+    runs_xn = [r for r in {rr.run for rr in recs} if {"X", "N"} <= {rr.dof for rr in recs if rr.run == r}]
+    # Fig. 4: the zig-zag (surge + yaw) and its thruster setpoints.
+    if runs_xn:
+        run = sorted(runs_xn)[0]
+        rx = next(r for r in recs if r.run == run and r.dof == "X")
+        rn = next(r for r in recs if r.run == run and r.dof == "N")
+        fig, axs = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
+        panel(axs[0], rx, None, "u [m/s]", f"(a) Surge, {run}")
+        panel(axs[1], rn, None, "r [rad/s]", "(b) Yaw rate")
+        axs[1].legend(loc="best", fontsize=8)
+        tc = rx.t_cmd - rx.t[0]
+        axs[2].step(tc, rx.tau_cmd, where="post", label="tau_X [N]")
+        axs[2].step(tc, rn.tau_cmd * 10.0, where="post", label="10 x tau_N [N m]")
+        axs[2].set_ylabel("thrust")
+        axs[2].set_xlabel("t [s]")
+        axs[2].set_title("(c) Commanded wrench from the thruster setpoints", fontsize=10)
+        axs[2].legend(fontsize=8)
+        axs[2].grid(True, alpha=0.3)
+        fig.tight_layout()
+        f = outdir / "fig4_zigzag.png"
+        fig.savefig(f, dpi=110)
+        plt.close(fig)
+        written.append(str(f))
+    for dof, fname, picks, ylab, titles in (
+            ("Y", "fig5_sway.png", (("pos", 0), ("neg", 0)), "v [m/s]", ("(a) Sway, right side", "(b) Sway, left side")),
+            ("Z", "fig6_heave.png", (("pos", 1), ("pos", 0)), "w [m/s]", ("(a) Heave, down", "(b) Heave, down"))):
+        rec = next((r for r in recs if r.dof == dof), None)
+        if rec is None:
+            continue
+        fig, axs = plt.subplots(len(picks), 1, figsize=(9, 7))
+        for ax, (pick, rank), title in zip(axs, picks, titles):
+            w = _window(rec, pick, rank)
+            if w is None:
+                w = _window(rec, pick, 0)
+            label = "" if not w else (f" (thruster setpoints {w[2]:+.2f})" if rec.setpoint_cmd is not None
+                                      else f" (tau = {w[2]:.1f} N)")
+            panel(ax, rec, (w[0], w[1]) if w else None, ylab, title + label)
+            ax.set_xlabel("t [s]")
+        axs[0].legend(loc="best", fontsize=8)
+        fig.tight_layout()
+        f = outdir / fname
+        fig.savefig(f, dpi=110)
+        plt.close(fig)
+        written.append(str(f))
+    return written
+
+
+def write_outputs(result: IdentificationResult, out: str | Path, vehicle: VehicleParams,
+                  truth: Mapping[str, float] | None = None, figures: bool = True) -> list[str]:
+    """coefficients.yaml, identification.json, table.txt and the figures in ``out``."""
+    outdir = Path(out)
+    outdir.mkdir(parents=True, exist_ok=True)
+    files = []
+    (outdir / "coefficients.yaml").write_text(coefficients_yaml(result), encoding="utf-8")
+    files.append(str(outdir / "coefficients.yaml"))
+    summ = summary(result, truth)
+    (outdir / "identification.json").write_text(json.dumps(json_safe(summ), indent=1), encoding="utf-8")
+    files.append(str(outdir / "identification.json"))
+    (outdir / "table.txt").write_text(format_table(result, truth) + "\n", encoding="utf-8")
+    files.append(str(outdir / "table.txt"))
+    if figures:
+        files += write_figures(result, outdir, vehicle)
+    return files
