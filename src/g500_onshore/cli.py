@@ -117,11 +117,23 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--noise", default="realistic", metavar="none|realistic|FILE",
                    help="sensor noise: none, realistic (default) or a YAML of sigmas")
     d.add_argument("--seed", type=int, default=1)
+    d.add_argument("--current", type=parse_pair, metavar="SPEED,DIRECTION",
+                   help="fly in a constant current [m/s, deg clockwise from north]; each run's direction "
+                        "is varied by the seed (+-90 deg)")
+    d.add_argument("--thruster-time-constant", type=finite_float, default=0.0, metavar="TAU",
+                   help="first-order lag of every thruster's force [s] (default 0: none)")
+    d.add_argument("--no-validation", action="store_true",
+                   help="only the four estimation runs (default: also the held-out val_* runs)")
     d.add_argument("--json", action="store_true")
 
     i = sub.add_parser("identify", help="estimate the 12 hydrodynamic coefficients (Eq. 12)",
                        description="Nonlinear least squares with bounds on identification bags.")
     i.add_argument("bags", nargs="+", metavar="BAG")
+    i.add_argument("--validate", nargs="+", default=[], metavar="BAG",
+                   help="held-out runs: simulated with the fitted model, their NRMSE reported beside the fit")
+    i.add_argument("--thruster-time-constant", type=finite_float, metavar="TAU",
+                   help="the thrusters' time constant [s] if known (default: config/identification.yaml; "
+                        "null there: estimated)")
     i.add_argument("--out", metavar="DIR", help="write coefficients.yaml, the table and figures here")
     i.add_argument("--json", action="store_true")
 
@@ -139,7 +151,7 @@ def _resolve(spec: str) -> Callable[[argparse.Namespace], int]:
 
 
 #: Options whose value is an "N,E" pair that may start with "-" (``--corner1 -12.5,30``).
-PAIR_OPTIONS = ("--corner1", "--corner2")
+PAIR_OPTIONS = ("--corner1", "--corner2", "--current")
 
 
 def join_pair_values(argv: Sequence[str]) -> list[str]:

@@ -12,18 +12,19 @@ Nothing here imports rospy.
 from __future__ import annotations
 
 from .data import excited_dofs, load_bag_records, records_from_arrays, records_from_samples
-from .fit import (DofEstimate, IdentificationResult, damping_curve_error, fit_dof, identify_bags,
-                  identify_records, nrmse_fit)
-from .model import DOFS, DofRecord, DofSpec, IdentificationError, restoring_force, rigid_inertia, simulate_dof
+from .fit import (DofEstimate, FitSettings, IdentificationResult, damping_curve_error, fit_dof, identify_bags,
+                  identify_records, load_settings, nrmse_fit, validate)
+from .model import (DOFS, DofRecord, DofSpec, IdentificationError, lagged_force, restoring_force, rigid_inertia,
+                    simulate_dof)
 from .report import coefficients_yaml, format_table, reference_sets, summary, write_figures, write_outputs
-from .runs import (LEVELS, REALISTIC_NOISE, FlownRun, IdentRun, Segment, fly_run, hover_setpoints, ident_runs,
-                   parse_noise, write_ident_data)
+from .runs import (LEVELS, REALISTIC_NOISE, FlownRun, IdentRun, Segment, ThrusterLag, fly_run, hover_setpoints,
+                   ident_runs, parse_noise, run_currents, validation_runs, write_ident_data)
 
 __all__ = [
     "DOFS", "DofSpec", "DofRecord", "DofEstimate", "IdentificationResult", "IdentificationError",
-    "excited_dofs", "records_from_arrays", "records_from_samples", "load_bag_records", "simulate_dof",
-    "rigid_inertia", "restoring_force", "fit_dof", "identify_records", "identify_bags", "nrmse_fit",
+    "excited_dofs", "records_from_arrays", "records_from_samples", "load_bag_records", "simulate_dof", "lagged_force",
+    "rigid_inertia", "restoring_force", "FitSettings", "load_settings", "fit_dof", "validate", "identify_records", "identify_bags", "nrmse_fit",
     "damping_curve_error", "coefficients_yaml", "format_table", "reference_sets", "summary",
     "write_figures", "write_outputs", "LEVELS", "REALISTIC_NOISE", "Segment", "IdentRun", "FlownRun",
-    "ident_runs", "hover_setpoints", "fly_run", "parse_noise", "write_ident_data",
+    "ident_runs", "validation_runs", "run_currents", "ThrusterLag", "hover_setpoints", "fly_run", "parse_noise", "write_ident_data",
 ]

@@ -9,10 +9,7 @@ Nothing here imports rospy.
 """
 from __future__ import annotations
 
-import json
 import math
-import time
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable, Mapping, Sequence
 
@@ -54,11 +51,15 @@ def _hold(t_cmd: np.ndarray, tau: np.ndarray, times: np.ndarray, timeout: float)
 def records_from_arrays(run: str, t_nav: np.ndarray, velocities: Mapping[str, np.ndarray],
                         t_cmd: np.ndarray, wrench: np.ndarray, dofs: Iterable[str] | None = None,
                         h: float | None = None, timeout: float = SETPOINT_TIMEOUT,
-                        setpoints: np.ndarray | None = None, T: np.ndarray | None = None) -> list[DofRecord]:
+                        setpoints: np.ndarray | None = None, T: np.ndarray | None = None,
+                        drift: bool = True) -> list[DofRecord]:
     """Build the :class:`DofRecord` of each excited DOF of one run.
 
-    ``velocities`` maps ``"u", "v", "w", "r"`` to arrays aligned with ``t_nav``; ``wrench`` is
-    (len(t_cmd), 4), tau = T f of each setpoint message. Non-finite samples are dropped.
+    ``velocities`` maps ``"u", "v", "w", "r"`` (and ``"yaw"``, the heading [rad]) to arrays
+    aligned with ``t_nav``; ``wrench`` is (len(t_cmd), 4), tau = T f of each setpoint message.
+    Non-finite samples are dropped. ``drift``: also a record (``excited=False``) of each
+    horizontal DOF (surge, sway) that the run does not excite: the vehicle drifts there with
+    the current, which the fit estimates.
     """
     t_nav = np.asarray(t_nav, dtype=float)
     t_cmd = np.asarray(t_cmd, dtype=float)
@@ -71,9 +72,12 @@ def records_from_arrays(run: str, t_nav: np.ndarray, velocities: Mapping[str, np
         t_cmd, wrench = t_cmd[order], wrench[order]
         sp = None if sp is None else sp[order]
     keys = list(dofs) if dofs is not None else excited_dofs(wrench)
+    extra = [k for k in ("X", "Y") if k not in keys and DOFS[k].velocity in velocities] if drift else []
+    yaw_t, yaw_v = _unwrapped(t_nav, velocities.get("yaw"))
     out: list[DofRecord] = []
-    for key in keys:
+    for key in keys + extra:
         spec = DOFS[key]
+        excited = key in keys
         y = np.asarray(velocities.get(spec.velocity, np.full(len(t_nav), np.nan)), dtype=float)
         ok = np.isfinite(t_nav) & np.isfinite(y)
         t, yy = t_nav[ok], y[ok]
@@ -83,6 +87,8 @@ def records_from_arrays(run: str, t_nav: np.ndarray, velocities: Mapping[str, np
             keep = np.concatenate(([True], np.diff(t) > 1e-9))
             t, yy = t[keep], yy[keep]
         if len(t) < 20:
+            if not excited:
+                continue
             raise IdentificationError(f"{run}: too few {spec.velocity} samples ({len(t)}) to identify "
                                       f"{spec.label}")
         step = float(h) if h is not None else float(min(0.05, np.median(np.diff(t))))
@@ -94,8 +100,20 @@ def records_from_arrays(run: str, t_nav: np.ndarray, velocities: Mapping[str, np
             cols = np.flatnonzero(np.abs(np.asarray(T)[spec.row]) > 0)
             if len(cols):
                 spc = sp[:, cols[0]]
-        out.append(DofRecord(run, key, t, yy, step, force, t_cmd, wrench[:, spec.row], spc))
+        yaw = np.interp(mids, yaw_t, yaw_v) if len(yaw_t) else None
+        out.append(DofRecord(run, key, t, yy, step, force, t_cmd, wrench[:, spec.row], spc, yaw, excited))
     return out
+
+
+def _unwrapped(t_nav: np.ndarray, yaw: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    """The finite heading samples, time-ordered and unwrapped (for interpolation)."""
+    if yaw is None:
+        return np.zeros(0), np.zeros(0)
+    y = np.asarray(yaw, dtype=float)
+    ok = np.isfinite(t_nav) & np.isfinite(y)
+    t, y = t_nav[ok], y[ok]
+    order = np.argsort(t, kind="stable")
+    return t[order], np.unwrap(y[order])
 
 
 def _trial_arrays(trial: Any) -> tuple[np.ndarray, dict[str, np.ndarray], np.ndarray, np.ndarray]:
@@ -103,7 +121,7 @@ def _trial_arrays(trial: Any) -> tuple[np.ndarray, dict[str, np.ndarray], np.nda
     nav = getattr(trial, "navigation", None)
     sp = getattr(trial, "setpoints", None)
     if nav is None or sp is None:
-        raise IdentificationError("bag has no navigation or no thruster setpoints")
+        raise IdentificationError("no navigation or no thruster setpoints recorded")
 
     def get(obj: Any, name: str) -> Any:
         if isinstance(obj, Mapping):
@@ -117,7 +135,7 @@ def _trial_arrays(trial: Any) -> tuple[np.ndarray, dict[str, np.ndarray], np.nda
         return a
 
     t_nav = times(nav)
-    vel = {k: np.asarray(get(nav, k), dtype=float) for k in ("u", "v", "w", "r") if get(nav, k) is not None}
+    vel = {k: np.asarray(get(nav, k), dtype=float) for k in ("u", "v", "w", "r", "yaw") if get(nav, k) is not None}
     t_cmd = times(sp)
     values = get(sp, "values")
     if values is None:
@@ -134,8 +152,11 @@ def load_bag_records(path: str | Path, vehicle: VehicleParams, thrusters: Any = 
 
     tm = thrusters if thrusters is not None else ThrusterModel(vehicle.thrusters)
     trial = read_trial(str(path), progress=False)
-    t_nav, vel, t_cmd, values = _trial_arrays(trial)
     name = Path(path).stem
+    try:
+        t_nav, vel, t_cmd, values = _trial_arrays(trial)
+    except IdentificationError as exc:
+        raise IdentificationError(f"{name}: {exc}") from None
     if len(t_cmd) == 0:
         return [], [], f"{name}: no thruster setpoints recorded"
     if values.shape[1] != tm.T.shape[1]:
@@ -153,11 +174,12 @@ def load_bag_records(path: str | Path, vehicle: VehicleParams, thrusters: Any = 
 
 
 def records_from_samples(run: str, nav: Sequence[Any], commands: Sequence[Any], thrusters: Any,
-                         dofs: Iterable[str] | None = None) -> list[DofRecord]:
+                         dofs: Iterable[str] | None = None, drift: bool = True) -> list[DofRecord]:
     """Records of one run from ``samples.NavSample`` and ``samples.Command`` lists (in memory)."""
     t_nav = np.array([s.stamp for s in nav], dtype=float)
-    vel = {k: np.array([getattr(s, k) for s in nav], dtype=float) for k in ("u", "v", "w", "r")}
+    vel = {k: np.array([getattr(s, k) for s in nav], dtype=float) for k in ("u", "v", "w", "r", "yaw")}
     t_cmd = np.array([c.stamp for c in commands], dtype=float)
     values = np.array([c.setpoints for c in commands], dtype=float).reshape(len(t_cmd), -1)
     wrench = thrusters.setpoint_to_force(values) @ thrusters.T.T if len(t_cmd) else np.zeros((0, 4))
-    return records_from_arrays(run, t_nav, vel, t_cmd, wrench, dofs, setpoints=values, T=thrusters.T)
+    return records_from_arrays(run, t_nav, vel, t_cmd, wrench, dofs, setpoints=values, T=thrusters.T,
+                               drift=drift)

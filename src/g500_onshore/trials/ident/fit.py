@@ -1,36 +1,99 @@
-"""Bounded nonlinear least squares of the one-DOF models (article Eq. 12), standard errors.
+"""Bounded nonlinear least squares of the one-DOF models (article Eq. 12), standard errors,
+and validation on held-out runs.
 
-The model of :mod:`.model` is simulated from the recorded setpoints and fitted to the
-measured velocity (u, v, w from the DVL, r from the AHRS) by ``scipy.optimize.least_squares``
-(method ``"trf"``). The parameters are the apparent mass m_a, the damping d_1, d_2 (Table 2:
-X_u, X_|u|u, ...) and one free initial velocity per run, so that the noise of the first sample
-does not leak into the coefficients. Runs that excite the same DOF are fitted together.
+The models of :mod:`.model` are simulated from the recorded setpoints and fitted to the
+measured velocities (u, v, w from the DVL, r from the AHRS) by ``scipy.optimize.least_squares``
+(method ``"trf"``), all runs and DOFs in one problem. The parameters are
+
+* per identified DOF the apparent mass m_a and the damping d_1, d_2 (Table 2: X_u, X_|u|u, ...);
+* per run a constant current (V_N, V_E) [m/s] (nuisance parameters: the DVL measures the
+  velocity over ground, the damping acts on the velocity through the water). A run's surge
+  and sway records both carry it, the unexcited one too (the vehicle drifts with the water);
+  a weak prior (0 +- :data:`CURRENT_PRIOR` m/s) keeps a component that no record sees
+  (e.g. across a straight surge run when sway is not identified) finite, with an honest
+  standard error of that size;
+* the thrusters' first-order time constant t_th [s], one for all runs (or fixed from
+  ``config/identification.yaml``);
+* one free initial velocity per record, so that the noise of the first sample does not leak
+  into the coefficients.
+
+Each record's residuals are weighted by the inverse of its DOF's measurement noise, estimated
+from the data (second differences, robust scale), so that m/s and rad/s records are fitted
+together on one scale.
 
 Standard errors come from the Jacobian at the solution: the larger of the classical
 sigma^2 (J^T J)^-1 and a Newey-West (Bartlett kernel) sandwich that accounts for residual
 autocorrelation. A coefficient whose standard error is large beside its value (or that sits
 on a bound) is reported as *poorly determined* rather than with false precision.
 
+Validation (:func:`validate`): held-out runs are simulated with the fitted coefficients and
+time constant; only their nuisance parameters (their current and initial velocities) are
+fitted on them. The held-out NRMSE is reported beside the fitted one.
+
 Nothing here imports rospy.
 """
 from __future__ import annotations
 
-import json
 import math
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterable, Mapping, Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 from scipy.optimize import least_squares
+from scipy.sparse import csr_matrix
 
-from ...params import HydroCoefficients, VehicleParams, load_vehicle
+from ...params import CONFIG_DIR, HydroCoefficients, ParameterError, VehicleParams, load_vehicle, load_yaml
 from .data import load_bag_records
-from .model import (DOFS, POOR_RELATIVE_SE, DofRecord, IdentificationError, _sim_sens, restoring_force,
-                    rigid_inertia)
+from .model import (DOFS, DofRecord, IdentificationError, current_projection, restoring_force, rigid_inertia,
+                    simulate_dof, simulate_with_sensitivities)
 
-# --------------------------------------------------------------------------- fit
+__all__ = ["FitSettings", "load_settings", "DofEstimate", "IdentificationResult", "nrmse_fit", "fit_dof",
+           "identify_records", "identify_bags", "validate", "damping_curve_error", "CURRENT_PRIOR"]
+
+#: standard deviation [m/s] of the weak prior on each current component (see the docstring)
+CURRENT_PRIOR = 2.0
+#: bounds of the estimated thruster time constant [s]
+TIME_CONSTANT_BOUNDS = (0.0, 3.0)
+#: bounds of an estimated current component [m/s]
+CURRENT_BOUND = 3.0
+
+
+@dataclass(frozen=True)
+class FitSettings:
+    """What the fit estimates beside the coefficients (``config/identification.yaml``)."""
+
+    #: [s] the thrusters' time constant if known (fixed), None: estimated
+    thruster_time_constant: float | None = None
+    #: estimate a constant current per run (False: still water assumed)
+    estimate_current: bool = True
+    #: se / |value| above this marks a coefficient "poorly determined"
+    poor_relative_se: float = 0.25
+
+
+def load_settings(path: str | Path | None = None) -> FitSettings:
+    """``config/identification.yaml`` (or ``path``) as :class:`FitSettings` (ParameterError names
+    the key that is wrong)."""
+    p = Path(path) if path is not None else CONFIG_DIR / "identification.yaml"
+    data = load_yaml(p, "identification")
+    known = set(FitSettings.__dataclass_fields__)
+    for k in data:
+        if k not in known:
+            raise ParameterError(f"identification.{k}", f"unknown key; expected {', '.join(sorted(known))}")
+    tc = data.get("thruster_time_constant")
+    if tc is not None and (isinstance(tc, bool) or not isinstance(tc, (int, float)) or not math.isfinite(tc)
+                           or tc < 0):
+        raise ParameterError("identification.thruster_time_constant",
+                             f"must be null (estimated) or a number >= 0 [s], got {tc!r}")
+    cur = data.get("estimate_current", True)
+    if not isinstance(cur, bool):
+        raise ParameterError("identification.estimate_current", f"must be true or false, got {cur!r}")
+    poor = data.get("poor_relative_se", 0.25)
+    if isinstance(poor, bool) or not isinstance(poor, (int, float)) or not (math.isfinite(poor) and poor > 0):
+        raise ParameterError("identification.poor_relative_se", f"must be a number > 0, got {poor!r}")
+    return FitSettings(None if tc is None else float(tc), cur, float(poor))
+
 
 @dataclass(frozen=True)
 class DofEstimate:
@@ -42,15 +105,20 @@ class DofEstimate:
     standard_errors: dict[str, float]
     mass: float                          # m_a = m - X_udot [kg or kg m^2]
     initial: dict[str, float]            # run -> fitted initial velocity
-    fit_percent: dict[str, float]        # run -> NRMSE fit %
+    fit_percent: dict[str, float]        # run -> NRMSE fit % (fitted runs)
     residual_sigma: float
     samples: int
     at_bound: tuple[str, ...]
     poorly_determined: tuple[str, ...]
-    speed_range: tuple[float, float]     # min, max |velocity| reached
+    speed_range: tuple[float, float]     # min, max |velocity through the water| reached
     cost: float
     nfev: int
     correlation: list[list[float]]
+    #: the shared parameters of the fit this DOF came from
+    time_constant: float = 0.0
+    time_constant_se: float | None = None
+    currents: dict[str, tuple[float, float]] = field(default_factory=dict)
+    current_se: dict[str, tuple[float, float]] = field(default_factory=dict)
 
 
 def nrmse_fit(measured: np.ndarray, simulated: np.ndarray) -> float:
@@ -62,113 +130,290 @@ def nrmse_fit(measured: np.ndarray, simulated: np.ndarray) -> float:
     return 100.0 * (1.0 - float(np.linalg.norm(y - np.asarray(simulated))) / den)
 
 
-def _hac_meat(G_blocks: list[np.ndarray], lag: int) -> np.ndarray:
-    """Newey-West sum of score autocovariances (Bartlett weights), per record block."""
-    p = G_blocks[0].shape[1]
+def _hac_meat(G_blocks: list[np.ndarray], lag: int, columns: list[np.ndarray] | None = None,
+              p: int | None = None) -> np.ndarray:
+    """Newey-West sum of score autocovariances (Bartlett weights), per record block.
+
+    ``columns``: the parameter indices of each block's columns (a record's scores are zero for
+    the other parameters), ``p`` the number of parameters."""
+    p = G_blocks[0].shape[1] if p is None else p
     S = np.zeros((p, p))
-    for G in G_blocks:
-        S += G.T @ G
+    for b, G in enumerate(G_blocks):
+        Sb = G.T @ G
         for l in range(1, min(lag, len(G) - 1) + 1):
             w = 1.0 - l / (lag + 1.0)
             C = G[l:].T @ G[:-l]
-            S += w * (C + C.T)
+            Sb += w * (C + C.T)
+        if columns is None:
+            S += Sb
+        else:
+            ix = columns[b]
+            S[np.ix_(ix, ix)] += Sb
     return S
 
 
-def fit_dof(records: Sequence[DofRecord], rigid: float, bias: float = 0.0,
-            x0: tuple[float, float, float] | None = None) -> DofEstimate:
-    """Fit (m_a, d1, d2) and one initial velocity per record by Eq. 12 (bounded TRF).
+def noise_sigma(y: np.ndarray) -> float:
+    """White measurement noise of a sampled signal: a robust scale of its second differences
+    (1.4826 MAD / sqrt(6)); the smooth dynamics contribute little at 20 Hz."""
+    d2 = np.diff(np.asarray(y, dtype=float), 2)
+    if len(d2) == 0:
+        return 0.0
+    return float(1.4826 * np.median(np.abs(d2 - np.median(d2))) / math.sqrt(6.0))
 
-    Bounds: rigid <= m_a <= 20 rigid (added mass <= 0), d1, d2 <= 0.
-    """
-    if not records:
+
+# --------------------------------------------------------------------------- the joint problem
+
+@dataclass
+class _Joint:
+    """The solution of one joint fit (internal)."""
+
+    x: np.ndarray
+    se: np.ndarray
+    cov: np.ndarray
+    sim: list[np.ndarray]                # per record: simulated samples
+    layout: "_Layout"
+    cost: float
+    nfev: int
+    weights: dict[str, float]
+
+
+class _Layout:
+    """Which entry of the parameter vector is what."""
+
+    def __init__(self, records: Sequence[DofRecord], free_dofs: Sequence[str], estimate_current: bool,
+                 estimate_tc: bool) -> None:
+        self.records = list(records)
+        self.coef: dict[str, int] = {}
+        i = 0
+        for d in free_dofs:
+            self.coef[d] = i
+            i += 3
+        self.current: dict[str, int] = {}
+        if estimate_current:
+            for rec in self.records:
+                if rec.dof in ("X", "Y") and rec.run not in self.current:
+                    self.current[rec.run] = i
+                    i += 2
+        self.tc = i if estimate_tc else None
+        i += 1 if estimate_tc else 0
+        self.y0 = list(range(i, i + len(self.records)))
+        self.size = i + len(self.records)
+
+
+def _joint_fit(records: Sequence[DofRecord], rigid: Mapping[str, float], bias: Mapping[str, float],
+               settings: FitSettings, fixed: Mapping[str, tuple[float, float, float]] | None = None,
+               time_constant: float | None = None, weights: Mapping[str, float] | None = None) -> _Joint:
+    """Fit the coefficients of the DOFs not in ``fixed`` (m_a, d1, d2), the currents, the time
+    constant (unless ``time_constant`` or the settings fix it) and the initial velocities."""
+    fixed = dict(fixed or {})
+    recs = list(records)
+    if not recs:
         raise IdentificationError("no data to fit")
-    dof = records[0].dof
-    spec = DOFS[dof]
-    nrec = len(records)
-    n = sum(len(r.t) for r in records)
-    if n <= 3 + nrec:
-        raise IdentificationError(f"{spec.label}: too few samples ({n})")
+    free = [d for d in DOFS if d not in fixed and any(r.dof == d and r.excited for r in recs)]
+    # a record of a DOF that is neither fitted nor fixed carries nothing
+    recs = [r for r in recs if r.dof in free or r.dof in fixed]
+    if not settings.estimate_current:
+        recs = [r for r in recs if r.excited]
+    tc_fixed = time_constant if time_constant is not None else settings.thruster_time_constant
+    lay = _Layout(recs, free, settings.estimate_current, tc_fixed is None)
+    n = sum(len(r.t) for r in recs)
+    if n <= lay.size:
+        raise IdentificationError(f"too few samples ({n}) for {lay.size} parameters")
 
-    # Start: a plausible apparent mass and damping from the steady speeds reached.
-    vmax = max(float(np.max(np.abs(r.y))) for r in records)
-    fmax = max(float(np.max(np.abs(r.force + bias))) if len(r.force) else 0.0 for r in records)
-    if x0 is None:
+    # noise weights per DOF (pooled over the DOF's records)
+    if weights is None:
+        sig: dict[str, float] = {}
+        for d in {r.dof for r in recs}:
+            vals = [noise_sigma(r.y) for r in recs if r.dof == d]
+            scale = max(float(np.max(np.abs(r.y))) for r in recs if r.dof == d)
+            sig[d] = max(float(np.median(vals)), 1e-5 * max(scale, 1e-3), 1e-9)
+        weights = {d: 1.0 / s for d, s in sig.items()}
+
+    # start values
+    lo = np.full(lay.size, -np.inf)
+    hi = np.full(lay.size, np.inf)
+    x0 = np.zeros(lay.size)
+    for d, i in lay.coef.items():
+        exc = [r for r in recs if r.dof == d and r.excited]
+        vmax = max(float(np.max(np.abs(r.y))) for r in exc)
+        fmax = max(float(np.max(np.abs(r.force + bias.get(d, 0.0)))) if len(r.force) else 0.0 for r in exc)
         vref = max(vmax, 1e-3)
-        d2_0 = -0.8 * fmax / vref ** 2 if fmax > 0 else -10.0
-        d1_0 = -0.2 * fmax / vref if fmax > 0 else -1.0
-        x0 = (2.0 * rigid, d1_0, d2_0)
-    m_hi = 20.0 * rigid
-    lo = np.array([rigid, -1e5, -1e5] + [-10.0] * nrec)
-    hi = np.array([m_hi, 0.0, 0.0] + [10.0] * nrec)
-    start = np.array([min(max(x0[0], rigid * 1.001), m_hi * 0.999),
-                      min(x0[1], -1e-6), min(x0[2], -1e-6)] + [float(r.y[0]) for r in records])
-    start = np.clip(start, lo + 1e-9 * (hi - lo), hi - 1e-9 * (hi - lo))
+        m0 = rigid[d]
+        x0[i:i + 3] = (2.0 * m0, -0.2 * fmax / vref if fmax > 0 else -1.0,
+                       -0.8 * fmax / vref ** 2 if fmax > 0 else -10.0)
+        lo[i:i + 3] = (m0, -1e5, -1e5)
+        hi[i:i + 3] = (20.0 * m0, 0.0, 0.0)
+    for run, i in lay.current.items():
+        lo[i:i + 2], hi[i:i + 2] = -CURRENT_BOUND, CURRENT_BOUND
+    if lay.tc is not None:
+        x0[lay.tc] = 0.1
+        lo[lay.tc], hi[lay.tc] = TIME_CONSTANT_BOUNDS
+    for k, rec in enumerate(recs):
+        x0[lay.y0[k]] = float(rec.y[0])
+        lo[lay.y0[k]], hi[lay.y0[k]] = -10.0, 10.0
+    span = np.where(np.isfinite(hi - lo), hi - lo, 1.0)
+    x0 = np.clip(x0, lo + 1e-9 * span, hi - 1e-9 * span)
 
-    cache: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
+    def params(x: np.ndarray, rec: DofRecord, k: int) -> tuple[float, float, float, float, float, tuple[float, float]]:
+        if rec.dof in lay.coef:
+            i = lay.coef[rec.dof]
+            m, d1, d2 = float(x[i]), float(x[i + 1]), float(x[i + 2])
+        else:
+            m, d1, d2 = fixed[rec.dof]
+        tc = float(x[lay.tc]) if lay.tc is not None else float(tc_fixed)
+        j = lay.current.get(rec.run)
+        cur = (float(x[j]), float(x[j + 1])) if j is not None and rec.dof in ("X", "Y") else (0.0, 0.0)
+        return m, d1, d2, float(x[lay.y0[k]]), tc, cur
 
-    def evaluate(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    cur_idx = [i for j in lay.current.values() for i in (j, j + 1)]
+    offs = np.cumsum([0] + [len(r.t) for r in recs])
+    m_rows = n + len(cur_idx)
+
+    def columns(rec: DofRecord, k: int) -> list[tuple[int, int]]:
+        """(parameter index, sensitivity column) pairs of one record."""
+        out = [(lay.y0[k], 3)]
+        if rec.dof in lay.coef:
+            i = lay.coef[rec.dof]
+            out += [(i, 0), (i + 1, 1), (i + 2, 2)]
+        if lay.tc is not None:
+            out.append((lay.tc, 4))
+        j = lay.current.get(rec.run)
+        if j is not None and rec.dof in ("X", "Y"):
+            out += [(j, 5), (j + 1, 6)]
+        return out
+
+    cols = [columns(rec, k) for k, rec in enumerate(recs)]
+    rows_idx = np.concatenate([np.repeat(np.arange(offs[k], offs[k + 1]), len(c)) for k, c in enumerate(cols)]
+                              + [n + np.arange(len(cur_idx))])
+    cols_idx = np.concatenate([np.tile([pi for pi, _ in c], offs[k + 1] - offs[k]) for k, c in enumerate(cols)]
+                              + [np.asarray(cur_idx, dtype=int)])
+    cache: dict[bytes, tuple[np.ndarray, Any, np.ndarray, np.ndarray]] = {}
+
+    def evaluate(x: np.ndarray) -> tuple[np.ndarray, Any, np.ndarray, np.ndarray]:
+        """Residuals, sparse Jacobian, and their compressed form (see below) at ``x``."""
         key = x.tobytes()
         if key not in cache:
             cache.clear()
-            res, jac = [], []
-            for k, rec in enumerate(records):
-                y, J = _sim_sens(rec, (x[0], x[1], x[2]), bias, x[3 + k])
-                res.append(y - rec.y)
-                Jf = np.zeros((len(rec.t), 3 + nrec))
-                Jf[:, :3] = J[:, :3]
-                Jf[:, 3 + k] = J[:, 3]
-                jac.append(Jf)
-            cache[key] = (np.concatenate(res), np.vstack(jac))
+            res = np.empty(m_rows)
+            vals = []
+            for k, rec in enumerate(recs):
+                m, d1, d2, y0, tc, cur = params(x, rec, k)
+                y, S = simulate_with_sensitivities(rec, m, d1, d2, bias.get(rec.dof, 0.0), y0, tc, cur)
+                w = weights[rec.dof]
+                res[offs[k]:offs[k + 1]] = w * (y - rec.y)
+                vals.append((w * S[:, [sc for _, sc in cols[k]]]).ravel())
+            res[n:] = x[cur_idx] / CURRENT_PRIOR
+            vals.append(np.full(len(cur_idx), 1.0 / CURRENT_PRIOR))
+            J = csr_matrix((np.concatenate(vals), (rows_idx, cols_idx)), shape=(m_rows, lay.size))
+            cache[key] = (res, J, *_compress(J, res))
         return cache[key]
 
-    sol = least_squares(lambda x: evaluate(x)[0], start, jac=lambda x: evaluate(x)[1],
-                        bounds=(lo, hi), method="trf", x_scale="jac", xtol=1e-12, ftol=1e-12,
-                        gtol=1e-12, max_nfev=200)
+    # The trust-region solver sees the compressed problem [Q^T r; |r_perp|], [R; 0] with J = Q R:
+    # the same cost, gradient and Gauss-Newton model as the full one (so the same steps), but
+    # its SVD is of a (p+1) x p matrix instead of an n x p one.
+    sol = least_squares(lambda x: evaluate(x)[2], x0, jac=lambda x: evaluate(x)[3], bounds=(lo, hi),
+                        method="trf", x_scale="jac", xtol=1e-10, ftol=1e-10, gtol=1e-10, max_nfev=200)
     x = sol.x
-    r, J = evaluate(x)
-    p = len(x)
+    r, Js, _, _ = evaluate(x)
+    J = Js.toarray()
+    p = lay.size
     dof_res = max(n - p, 1)
-    sigma2 = float(r @ r) / dof_res
+    rm = r[:n]
+    sigma2 = float(rm @ rm) / dof_res
     JtJ = J.T @ J
     try:
         inv = np.linalg.inv(JtJ)
     except np.linalg.LinAlgError:
         inv = np.linalg.pinv(JtJ)
     cov_iid = sigma2 * inv
-    # Newey-West sandwich over each record's scores g_t = J_t r_t.
-    offs = np.cumsum([0] + [len(rr.t) for rr in records])
-    blocks = [J[offs[k]:offs[k + 1]] * r[offs[k]:offs[k + 1], None] for k in range(nrec)]
-    lag = int(math.ceil(4.0 * (n / 100.0) ** (2.0 / 9.0)))
-    cov_hac = inv @ _hac_meat(blocks, lag) @ inv * (n / dof_res)
-    var = np.maximum(np.diag(cov_iid), np.diag(cov_hac))
-    se = np.sqrt(np.maximum(var, 0.0))
-    dsd = np.sqrt(np.maximum(np.diag(cov_iid), 1e-300))
-    corr = (cov_iid / np.outer(dsd, dsd))[:3, :3]
+    cix = [np.array([pi for pi, _ in c], dtype=int) for c in cols]
+    blocks = [J[offs[k]:offs[k + 1]][:, cix[k]] * r[offs[k]:offs[k + 1], None] for k in range(len(recs))]
+    lag = int(math.ceil(4.0 * (n / len(recs) / 100.0) ** (2.0 / 9.0)))
+    meat = _hac_meat(blocks, lag, cix, lay.size) * (n / dof_res) + J[n:].T @ J[n:]
+    cov_hac = inv @ meat @ inv
+    cov = np.where(np.diag(cov_iid)[:, None] >= np.diag(cov_hac)[:, None], cov_iid, cov_hac)
+    se = np.sqrt(np.maximum(np.maximum(np.diag(cov_iid), np.diag(cov_hac)), 0.0))
+    sim = [r[offs[k]:offs[k + 1]] / weights[rec.dof] + rec.y for k, rec in enumerate(recs)]
+    return _Joint(x, se, cov, sim, lay, float(sol.cost), int(sol.nfev), dict(weights))
 
-    m_a, d1, d2 = float(x[0]), float(x[1]), float(x[2])
+
+def _compress(J: Any, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(f, R) with R^T R = J^T J and f = [R^-T J^T r; |r - Q Q^T r|]: ||f|| = ||r||, R^T f = J^T r.
+
+    From the normal equations of the column-scaled J (an eigen-decomposition, so that a
+    rank-deficient J still gives a valid square root)."""
+    JtJ = np.asarray((J.T @ J).todense()) if hasattr(J, "todense") else J.T @ J
+    g = np.asarray(J.T @ r).ravel()
+    dsc = np.sqrt(np.maximum(np.diag(JtJ), 1e-300))
+    A = JtJ / np.outer(dsc, dsc)
+    lam, V = np.linalg.eigh(A)
+    keep = lam > lam.max() * 1e-14
+    sq = np.sqrt(np.where(keep, lam, 0.0))
+    R = (sq[:, None] * V.T) * dsc[None, :]
+    qtr = np.where(keep, (V.T @ (g / dsc)) / np.where(keep, sq, 1.0), 0.0)
+    rest = max(float(r @ r) - float(qtr @ qtr), 0.0)
+    return np.concatenate((qtr, [math.sqrt(rest)])), np.vstack((R, np.zeros((1, R.shape[1]))))
+
+
+def _shared(j: _Joint, tc_fixed: float | None) -> tuple[float, float | None, dict, dict]:
+    lay = j.layout
+    tc = float(j.x[lay.tc]) if lay.tc is not None else float(tc_fixed or 0.0)
+    tc_se = float(j.se[lay.tc]) if lay.tc is not None else None
+    cur = {run: (float(j.x[i]), float(j.x[i + 1])) for run, i in lay.current.items()}
+    cur_se = {run: (float(j.se[i]), float(j.se[i + 1])) for run, i in lay.current.items()}
+    return tc, tc_se, cur, cur_se
+
+
+def _dof_estimate(j: _Joint, d: str, rigid: float, settings: FitSettings) -> DofEstimate:
+    spec = DOFS[d]
+    lay = j.layout
+    i = lay.coef[d]
+    m_a, d1, d2 = (float(v) for v in j.x[i:i + 3])
+    se = j.se[i:i + 3]
     coeffs = {spec.added: rigid - m_a, spec.linear: d1, spec.quadratic: d2}
     ses = {spec.added: float(se[0]), spec.linear: float(se[1]), spec.quadratic: float(se[2])}
-    tol = 1e-6
     at_bound = []
-    if abs(m_a - rigid) <= tol * rigid + 1e-9 or abs(m_a - m_hi) <= tol * m_hi:
+    if abs(m_a - rigid) <= 1e-6 * rigid + 1e-9 or abs(m_a - 20.0 * rigid) <= 1e-6 * 20.0 * rigid:
         at_bound.append(spec.added)
     if d1 >= -1e-6:
         at_bound.append(spec.linear)
     if d2 >= -1e-6:
         at_bound.append(spec.quadratic)
     poor = tuple(k for k in (spec.linear, spec.added, spec.quadratic)
-                 if k in at_bound or ses[k] > POOR_RELATIVE_SE * max(abs(coeffs[k]), 1e-12))
-    fits, init = {}, {}
-    for k, rec in enumerate(records):
-        ysim = r[offs[k]:offs[k + 1]] + rec.y
-        fits[rec.run] = nrmse_fit(rec.y, ysim)
-        init[rec.run] = float(x[3 + k])
-    speeds = np.concatenate([np.abs(rec.y) for rec in records])
-    return DofEstimate(dof, tuple(rec.run for rec in records), coeffs, ses, m_a, init, fits,
-                       math.sqrt(sigma2), n, tuple(at_bound), poor,
-                       (float(np.percentile(speeds, 1)), float(np.percentile(speeds, 99))),
-                       float(sol.cost), int(sol.nfev), corr.tolist())
+                 if k in at_bound or ses[k] > settings.poor_relative_se * max(abs(coeffs[k]), 1e-12))
+    tc, tc_se, cur, cur_se = _shared(j, settings.thruster_time_constant)
+    fits, init, speeds, resid = {}, {}, [], []
+    for k, rec in enumerate(lay.records):
+        if rec.dof != d or not rec.excited:
+            continue
+        fits[rec.run] = nrmse_fit(rec.y, j.sim[k])
+        init[rec.run] = float(j.x[lay.y0[k]])
+        resid.append(j.sim[k] - rec.y)
+        c = cur.get(rec.run, (0.0, 0.0))
+        pn, pe = current_projection(d, rec.yaw, len(rec.force))
+        cb = np.interp(rec.t, rec.grid[:-1] + 0.5 * rec.h, pn * c[0] + pe * c[1]) if len(rec.force) else 0.0
+        speeds.append(np.abs(j.sim[k] - cb))
+    res = np.concatenate(resid)
+    sp = np.concatenate(speeds)
+    dsd = np.sqrt(np.maximum(np.diag(j.cov)[i:i + 3], 1e-300))
+    corr = j.cov[i:i + 3, i:i + 3] / np.outer(dsd, dsd)
+    return DofEstimate(d, tuple(fits), coeffs, ses, m_a, init, fits, float(np.sqrt(np.mean(res ** 2))), len(res),
+                       tuple(at_bound), poor, (float(np.percentile(sp, 1)), float(np.percentile(sp, 99))),
+                       j.cost, j.nfev, corr.tolist(), tc, tc_se, cur, cur_se)
+
+
+def fit_dof(records: Sequence[DofRecord], rigid: float, bias: float = 0.0,
+            settings: FitSettings | None = None) -> DofEstimate:
+    """Fit one DOF's (m_a, d1, d2) from its records (with the currents, the time constant and
+    the initial velocities of :func:`identify_records`). Bounds: rigid <= m_a <= 20 rigid
+    (added mass <= 0), d1, d2 <= 0."""
+    st = settings if settings is not None else FitSettings()
+    recs = [r for r in records if r.excited]
+    if not recs:
+        raise IdentificationError("no data to fit")
+    d = recs[0].dof
+    j = _joint_fit(recs, {d: rigid}, {d: bias}, st)
+    return _dof_estimate(j, d, rigid, st)
 
 
 def damping_curve_error(estimated: Mapping[str, float], truth: Mapping[str, float], dof: str,
@@ -190,7 +435,13 @@ def damping_curve_error(estimated: Mapping[str, float], truth: Mapping[str, floa
 
 @dataclass
 class IdentificationResult:
-    """All DOFs' estimates, the records they came from, and what could not be identified."""
+    """All DOFs' estimates, the records they came from, and what could not be identified.
+
+    ``currents``/``current_se``: run -> (V_N, V_E) [m/s] and their standard errors;
+    ``time_constant``/``time_constant_se`` [s] (se None when fixed by the settings);
+    ``validation``: DOF -> held-out run -> NRMSE fit % (see :func:`validate`), with the
+    held-out records and their simulated samples in ``validation_records``/``validation_sim``.
+    """
 
     estimates: dict[str, DofEstimate]
     records: list[DofRecord]
@@ -198,6 +449,15 @@ class IdentificationResult:
     runs: dict[str, list[str]]              # run -> excited DOFs
     elapsed: float = 0.0
     notes: list[str] = field(default_factory=list)   # per-bag messages (no excitation, ...)
+    currents: dict[str, tuple[float, float]] = field(default_factory=dict)
+    current_se: dict[str, tuple[float, float]] = field(default_factory=dict)
+    time_constant: float = 0.0
+    time_constant_se: float | None = None
+    validation: dict[str, dict[str, float]] = field(default_factory=dict)
+    validation_records: list[DofRecord] = field(default_factory=list)
+    validation_sim: list[np.ndarray] = field(default_factory=list)
+    validation_currents: dict[str, tuple[float, float]] = field(default_factory=dict)
+    validation_initial: dict[tuple[str, str], float] = field(default_factory=dict)
 
     def coefficients(self) -> dict[str, float | None]:
         out: dict[str, float | None] = {k: None for k in HydroCoefficients.keys()}
@@ -219,31 +479,65 @@ class IdentificationResult:
 
 
 def identify_records(records: Sequence[DofRecord], vehicle: VehicleParams,
-                     runs: Mapping[str, list[str]] | None = None) -> IdentificationResult:
-    """Fit every DOF present in ``records`` (records of one DOF from several runs together)."""
+                     runs: Mapping[str, list[str]] | None = None, settings: FitSettings | None = None,
+                     validation: Sequence[DofRecord] = ()) -> IdentificationResult:
+    """Fit every DOF excited in ``records`` in one problem (see the module docstring); with
+    ``validation`` records (held-out runs), their NRMSE with the fitted model too."""
+    st = settings if settings is not None else load_settings()
     t0 = time.perf_counter()
-    by_dof: dict[str, list[DofRecord]] = {}
-    for rec in records:
-        by_dof.setdefault(rec.dof, []).append(rec)
-    estimates: dict[str, DofEstimate] = {}
     missing: dict[str, str] = {}
+    excited = {r.dof for r in records if r.excited}
     for key, spec in DOFS.items():
-        recs = by_dof.get(key)
-        if not recs:
+        if key not in excited:
             missing[key] = f"{spec.label} ({key}) not excited in any run: no thruster moved it"
-            continue
-        estimates[key] = fit_dof(recs, rigid_inertia(vehicle, key), restoring_force(vehicle, key))
-    return IdentificationResult(estimates, list(records), missing,
-                                dict(runs or {}), time.perf_counter() - t0)
+    if not excited:
+        raise IdentificationError("nothing identifiable: no record excites any DOF")
+    rigid = {d: rigid_inertia(vehicle, d) for d in DOFS}
+    bias = {d: restoring_force(vehicle, d) for d in DOFS}
+    j = _joint_fit(records, rigid, bias, st)
+    estimates = {d: _dof_estimate(j, d, rigid[d], st) for d in DOFS if d in j.layout.coef}
+    tc, tc_se, cur, cur_se = _shared(j, st.thruster_time_constant)
+    res = IdentificationResult(estimates, list(j.layout.records), missing, dict(runs or {}), 0.0, [],
+                               cur, cur_se, tc, tc_se)
+    if validation:
+        validate(res, validation, vehicle, st, weights=j.weights)
+    res.elapsed = time.perf_counter() - t0
+    return res
 
 
-def identify_bags(paths: Sequence[str | Path], vehicle: VehicleParams | None = None) -> IdentificationResult:
-    """Identify from bags (one run each); raises IdentificationError if nothing is identifiable."""
-    veh = vehicle if vehicle is not None else load_vehicle()
-    from ...vehicle.thrusters import ThrusterModel
+def validate(result: IdentificationResult, records: Sequence[DofRecord], vehicle: VehicleParams,
+             settings: FitSettings | None = None, weights: Mapping[str, float] | None = None) -> dict:
+    """Held-out NRMSE per DOF and run: ``records`` simulated with the result's coefficients and
+    time constant; only their currents and initial velocities are fitted on them. Stores the
+    figures in ``result.validation`` (and returns them)."""
+    st = settings if settings is not None else load_settings()
+    fixed = {d: (est.mass, est.coefficients[DOFS[d].linear], est.coefficients[DOFS[d].quadratic])
+             for d, est in result.estimates.items()}
+    recs = [r for r in records if r.dof in fixed]
+    out: dict[str, dict[str, float]] = {}
+    if not recs:
+        return out
+    w = dict(weights or {})
+    for d in {r.dof for r in recs}:
+        if d not in w:
+            w[d] = 1.0 / max(float(np.median([noise_sigma(r.y) for r in recs if r.dof == d])), 1e-9)
+    rigid = {d: rigid_inertia(vehicle, d) for d in DOFS}
+    bias = {d: restoring_force(vehicle, d) for d in DOFS}
+    j = _joint_fit(recs, rigid, bias, st, fixed=fixed, time_constant=result.time_constant, weights=w)
+    result.validation_records = list(j.layout.records)
+    result.validation_sim = list(j.sim)
+    _, _, cur, _ = _shared(j, result.time_constant)
+    result.validation_currents = cur
+    for k, rec in enumerate(j.layout.records):
+        result.validation_initial[(rec.run, rec.dof)] = float(j.x[j.layout.y0[k]])
+        if rec.excited:
+            out.setdefault(rec.dof, {})[rec.run] = nrmse_fit(rec.y, j.sim[k])
+    result.validation = out
+    return out
 
-    tm = ThrusterModel(veh.thrusters)
-    t0 = time.perf_counter()
+
+def _load_runs(paths: Sequence[str | Path], veh: VehicleParams, tm: Any
+               ) -> tuple[list[DofRecord], dict[str, list[str]], list[str]]:
     records: list[DofRecord] = []
     runs: dict[str, list[str]] = {}
     notes: list[str] = []
@@ -253,10 +547,25 @@ def identify_bags(paths: Sequence[str | Path], vehicle: VehicleParams | None = N
         records.extend(recs)
         if note:
             notes.append(note)
-    if not records:
+    return records, runs, notes
+
+
+def identify_bags(paths: Sequence[str | Path], vehicle: VehicleParams | None = None,
+                  settings: FitSettings | None = None, validation: Sequence[str | Path] = ()
+                  ) -> IdentificationResult:
+    """Identify from bags (one run each), validate on the ``validation`` bags; raises
+    IdentificationError if nothing is identifiable."""
+    veh = vehicle if vehicle is not None else load_vehicle()
+    from ...vehicle.thrusters import ThrusterModel
+
+    tm = ThrusterModel(veh.thrusters)
+    t0 = time.perf_counter()
+    records, runs, notes = _load_runs(paths, veh, tm)
+    if not any(r.excited for r in records):
         raise IdentificationError("nothing identifiable: " + "; ".join(notes or ["no data"]) +
                                   "; surge (X), sway (Y), heave (Z) and yaw (N) could not be identified")
-    res = identify_records(records, veh, runs)
-    res.notes = notes
+    val, _, vnotes = _load_runs(validation, veh, tm)
+    res = identify_records(records, veh, runs, settings, val)
+    res.notes = notes + [f"validation {n}" for n in vnotes]
     res.elapsed = time.perf_counter() - t0
     return res

@@ -1,5 +1,6 @@
 """Identification outputs: the table beside Table 2, the coefficients YAML, the JSON summary
-and the validation figures (article Figs. 4-6).
+and the validation figures (article Figs. 4-6: measured against simulated with previous-work,
+current-work and estimated coefficients, on a fitted run and on a held-out one).
 
 Nothing here imports rospy.
 """
@@ -7,10 +8,8 @@ from __future__ import annotations
 
 import json
 import math
-import time
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterable, Mapping, Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
@@ -42,9 +41,40 @@ def _truth_from_manifest(paths: Sequence[str | Path]) -> dict[str, float] | None
     return None
 
 
-def summary(result: IdentificationResult, truth: Mapping[str, float] | None = None) -> dict[str, Any]:
+def manifest_truth(paths: Sequence[str | Path]) -> dict[str, Any] | None:
+    """What ``g500 ident-data`` flew (manifest.json beside the bags): ``coefficients``,
+    ``currents`` (bag stem -> (V_N, V_E)) and ``thruster_time_constant``; None without one."""
+    for p in paths:
+        m = Path(p).parent / "manifest.json"
+        if m.is_file():
+            try:
+                data = json.loads(m.read_text(encoding="utf-8"))
+                runs = data.get("runs", [])
+                cur = {Path(r["bag"]).stem: (float(r["current_ned"][0]), float(r["current_ned"][1]))
+                       for r in runs if isinstance(r, dict) and "current_ned" in r}
+                tc = data.get("thruster_time_constant")
+                return {"coefficients": _truth_from_manifest([p]), "currents": cur,
+                        "thruster_time_constant": None if tc is None else float(tc)}
+            except (OSError, ValueError, TypeError, KeyError, IndexError):
+                return None
+    return None
+
+
+def _current_dict(cur: Mapping[str, tuple[float, float]], se: Mapping[str, tuple[float, float]]) -> dict:
+    out = {}
+    for run, (vn, ve) in sorted(cur.items()):
+        s = se.get(run, (math.nan, math.nan))
+        out[run] = {"north": vn, "east": ve, "north_se": s[0], "east_se": s[1],
+                    "speed": math.hypot(vn, ve), "direction_deg": math.degrees(math.atan2(ve, vn)) % 360.0}
+    return out
+
+
+def summary(result: IdentificationResult, truth: Mapping[str, float] | None = None,
+            flown: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """The ``--json`` object: coefficients (12 keys, null if not identified), standard errors,
-    fit % per DOF and run, Table 2 columns, flags, and (with ``truth``) the errors."""
+    fit % per DOF and run (``fit``: fitted runs, ``validation``: held-out runs), the currents
+    and the thruster time constant with their standard errors, Table 2 columns, flags, and
+    (with ``truth``, and ``flown`` from :func:`manifest_truth`) the errors."""
     ref = reference_sets()
     coeffs = result.coefficients()
     ses = result.standard_errors()
@@ -67,6 +97,12 @@ def summary(result: IdentificationResult, truth: Mapping[str, float] | None = No
                                  "speed_range": list(est.speed_range), "initial_velocity": est.initial,
                                  "correlation": est.correlation, "evaluations": est.nfev}
                  for d, est in result.estimates.items()},
+        "currents": _current_dict(result.currents, result.current_se),
+        "thruster_time_constant": {"value": result.time_constant, "se": result.time_constant_se,
+                                   "estimated": result.time_constant_se is not None},
+        "validation": {f"{DOFS[d].label}/{run}": v for d, runs in result.validation.items()
+                       for run, v in runs.items()},
+        "validation_currents": _current_dict(result.validation_currents, {}),
         "elapsed": result.elapsed,
     }
     if truth is not None:
@@ -75,6 +111,14 @@ def summary(result: IdentificationResult, truth: Mapping[str, float] | None = No
                                      and truth[k] != 0.0 else None) for k in coeffs}
         out["damping_curve_error"] = {DOFS[d].label: damping_curve_error(coeffs, truth, d, est.speed_range)
                                       for d, est in result.estimates.items()}
+    if flown:
+        cur = flown.get("currents") or {}
+        out["current_error"] = {run: math.hypot(vn - cur[run][0], ve - cur[run][1])
+                                for run, (vn, ve) in result.currents.items() if run in cur}
+        tc = flown.get("thruster_time_constant")
+        if tc is not None:
+            out["thruster_time_constant"]["truth"] = tc
+            out["thruster_time_constant"]["error"] = result.time_constant - tc
     return out
 
 
@@ -108,6 +152,15 @@ def format_table(result: IdentificationResult, truth: Mapping[str, float] | None
         fits = ", ".join(f"{run} {v:.1f} %" for run, v in est.fit_percent.items())
         lines.append(f"{DOFS[d].label:5s} fit (NRMSE): {fits}; residual sigma {est.residual_sigma:.4g} "
                      f"{DOFS[d].unit}; speeds {est.speed_range[0]:.3f}-{est.speed_range[1]:.3f} {DOFS[d].unit}")
+    for d, runs in sorted(result.validation.items(), key=lambda kv: list(DOFS).index(kv[0])):
+        held = ", ".join(f"{run} {v:.1f} %" for run, v in runs.items())
+        lines.append(f"{DOFS[d].label:5s} held-out (NRMSE): {held}")
+    tse = result.time_constant_se
+    lines.append(f"thruster time constant: {result.time_constant:.3f} s"
+                 + (f" +- {tse:.3f} s (estimated)" if tse is not None else " (fixed, config/identification.yaml)"))
+    for run, c in _current_dict(result.currents, result.current_se).items():
+        lines.append(f"current {run}: north {c['north']:+.4f} +- {c['north_se']:.4f}, east {c['east']:+.4f} "
+                     f"+- {c['east_se']:.4f} m/s ({c['speed']:.3f} m/s towards {c['direction_deg']:.0f} deg)")
     for d, why in result.missing.items():
         lines.append(f"{DOFS[d].label:5s} NOT IDENTIFIED: {why}; missing "
                      f"{DOFS[d].linear}, {DOFS[d].added}, {DOFS[d].quadratic}")
@@ -135,8 +188,13 @@ def coefficients_yaml(result: IdentificationResult, prior: Mapping[str, float] |
     poor = result.poorly_determined()
     if poor:
         data["poorly_determined"] = poor
+    data["thruster_time_constant"] = float(result.time_constant)
+    if result.time_constant_se is not None:
+        data["thruster_time_constant_se"] = float(result.time_constant_se)
     head = ("# Hydrodynamic coefficients estimated by `g500 identify` (Eq. 12, bounded NLS).\n"
-            "# Units as config/coefficients_current.yaml. standard_errors: 1 sigma.\n")
+            "# Units as config/coefficients_current.yaml. standard_errors: 1 sigma.\n"
+            "# Loads as a plant (g500 simulate --coefficients FILE) and as the controller's model\n"
+            "# (VehicleParams.with_coefficients(params.load_coefficients(FILE))).\n")
     if missing:
         head += "# not_identified: no run excited these DOFs; the values are the prior (current work).\n"
     return head + yaml.safe_dump(data, sort_keys=False)
@@ -184,10 +242,12 @@ def _model_sets(result: IdentificationResult) -> dict[str, dict[str, float]]:
     return {"previous work": ref["previous"], "current work": ref["current"], "estimated": est}
 
 
-def _sim_with(rec: DofRecord, coeffs: Mapping[str, float], vehicle: VehicleParams, y0: float) -> np.ndarray:
+def _sim_with(rec: DofRecord, coeffs: Mapping[str, float], vehicle: VehicleParams, y0: float,
+              time_constant: float = 0.0, current: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
     spec = DOFS[rec.dof]
     return simulate_dof(rec, rigid_inertia(vehicle, rec.dof) - coeffs[spec.added], coeffs[spec.linear],
-                        coeffs[spec.quadratic], restoring_force(vehicle, rec.dof), y0)
+                        coeffs[spec.quadratic], restoring_force(vehicle, rec.dof), y0,
+                        time_constant=time_constant, current=current)
 
 
 _STYLES = {"previous work": dict(color="tab:red", ls="--", lw=1.2),
@@ -195,88 +255,132 @@ _STYLES = {"previous work": dict(color="tab:red", ls="--", lw=1.2),
            "estimated": dict(color="tab:blue", ls="-", lw=1.4)}
 
 
+class _Case:
+    """One record drawn in a figure: fitted or held out, with its nuisance parameters and NRMSE."""
+
+    def __init__(self, rec: DofRecord, held_out: bool, result: IdentificationResult) -> None:
+        self.rec = rec
+        self.held_out = held_out
+        if held_out:
+            self.y0 = result.validation_initial.get((rec.run, rec.dof), float(rec.y[0]))
+            self.current = result.validation_currents.get(rec.run, (0.0, 0.0))
+            self.nrmse = result.validation.get(rec.dof, {}).get(rec.run, math.nan)
+        else:
+            est = result.estimates.get(rec.dof)
+            self.y0 = est.initial.get(rec.run, float(rec.y[0])) if est else float(rec.y[0])
+            self.current = result.currents.get(rec.run, (0.0, 0.0))
+            self.nrmse = est.fit_percent.get(rec.run, math.nan) if est else math.nan
+        if rec.dof not in ("X", "Y"):
+            self.current = (0.0, 0.0)
+
+    @property
+    def tag(self) -> str:
+        return f"{'held out' if self.held_out else 'fitted'}, NRMSE {self.nrmse:.1f} %"
+
+
+def _cases(result: IdentificationResult, dof: str, pair: str | None = None) -> list[_Case]:
+    """The first fitted and the first held-out excited record of ``dof`` (of a run that also
+    excites ``pair``, when given)."""
+    out = []
+    for held, recs in ((False, result.records), (True, result.validation_records)):
+        runs_with_pair = {r.run for r in recs if r.excited and r.dof == pair} if pair else None
+        for r in recs:
+            if r.dof == dof and r.excited and (runs_with_pair is None or r.run in runs_with_pair):
+                out.append(_Case(r, held, result))
+                break
+    return out
+
+
+def _partner(result: IdentificationResult, case: _Case, dof: str) -> _Case | None:
+    recs = result.validation_records if case.held_out else result.records
+    rec = next((r for r in recs if r.run == case.rec.run and r.dof == dof and r.excited), None)
+    return _Case(rec, case.held_out, result) if rec is not None else None
+
+
 def write_figures(result: IdentificationResult, out: str | Path, vehicle: VehicleParams) -> list[str]:
     """Validation figures (Figs. 4-6): measured vs simulated with previous-work, current-work
-    and estimated coefficients. Returns the files written."""
+    and estimated coefficients (with the run's estimated current and the thruster lag), a
+    fitted run on the left and a held-out run on the right when there is one. Returns the
+    files written."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     outdir = Path(out)
     sets = _model_sets(result)
+    tc = result.time_constant
     written: list[str] = []
 
-    def init(rec: DofRecord) -> float:
-        est = result.estimates.get(rec.dof)
-        return est.initial.get(rec.run, float(rec.y[0])) if est else float(rec.y[0])
-
-    def panel(ax, rec: DofRecord, window: tuple[float, float] | None, ylabel: str, title: str) -> None:
+    def panel(ax, case: _Case, window: tuple[float, float] | None, ylabel: str, title: str) -> None:
+        rec = case.rec
         m = np.ones(len(rec.t), bool) if window is None else (rec.t >= window[0]) & (rec.t <= window[1])
         t0 = rec.t[0]
         ax.plot(rec.t[m] - t0, rec.y[m], ".", color="0.4", ms=2, label="measured")
         for name, c in sets.items():
-            ax.plot(rec.t[m] - t0, _sim_with(rec, c, vehicle, init(rec))[m], label=name, **_STYLES[name])
+            ax.plot(rec.t[m] - t0, _sim_with(rec, c, vehicle, case.y0, tc, case.current)[m], label=name,
+                    **_STYLES[name])
         ax.set_ylabel(ylabel)
-        ax.set_title(title, fontsize=10)
+        ax.set_title(f"{title} ({case.tag})", fontsize=9)
         ax.grid(True, alpha=0.3)
 
-    recs = result.records
-    runs_xn = [r for r in {rr.run for rr in recs} if {"X", "N"} <= {rr.dof for rr in recs if rr.run == r}]
-    # Fig. 4: the zig-zag (surge + yaw) and its thruster setpoints.
-    if runs_xn:
-        run = sorted(runs_xn)[0]
-        rx = next(r for r in recs if r.run == run and r.dof == "X")
-        rn = next(r for r in recs if r.run == run and r.dof == "N")
-        fig, axs = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
-        panel(axs[0], rx, None, "u [m/s]", f"(a) Surge, {run}")
-        panel(axs[1], rn, None, "r [rad/s]", "(b) Yaw rate")
-        axs[1].legend(loc="best", fontsize=8)
-        tc = rx.t_cmd - rx.t[0]
-        axs[2].step(tc, rx.tau_cmd, where="post", label="tau_X [N]")
-        axs[2].step(tc, rn.tau_cmd * 10.0, where="post", label="10 x tau_N [N m]")
-        axs[2].set_ylabel("thrust")
-        axs[2].set_xlabel("t [s]")
-        axs[2].set_title("(c) Commanded wrench from the thruster setpoints", fontsize=10)
-        axs[2].legend(fontsize=8)
-        axs[2].grid(True, alpha=0.3)
+    # Fig. 4: the zig-zag (surge + yaw) and its commanded wrench.
+    cases = _cases(result, "X", pair="N")
+    if cases:
+        fig, axs = plt.subplots(3, len(cases), figsize=(9 * len(cases), 9), sharex="col", squeeze=False)
+        for col, cx in enumerate(cases):
+            cn = _partner(result, cx, "N")
+            panel(axs[0, col], cx, None, "u [m/s]", f"(a) Surge, {cx.rec.run}")
+            if cn is not None:
+                panel(axs[1, col], cn, None, "r [rad/s]", "(b) Yaw rate")
+            tcmd = cx.rec.t_cmd - cx.rec.t[0]
+            axs[2, col].step(tcmd, cx.rec.tau_cmd, where="post", label="tau_X [N]")
+            if cn is not None:
+                axs[2, col].step(tcmd, cn.rec.tau_cmd * 10.0, where="post", label="10 x tau_N [N m]")
+            axs[2, col].set_ylabel("thrust")
+            axs[2, col].set_xlabel("t [s]")
+            axs[2, col].set_title("(c) Commanded wrench from the thruster setpoints", fontsize=9)
+            axs[2, col].legend(fontsize=8)
+            axs[2, col].grid(True, alpha=0.3)
+        axs[1, 0].legend(loc="best", fontsize=8)
         fig.tight_layout()
         f = outdir / "fig4_zigzag.png"
-        fig.savefig(f, dpi=110)
+        fig.savefig(f, dpi=100)
         plt.close(fig)
         written.append(str(f))
     for dof, fname, picks, ylab, titles in (
             ("Y", "fig5_sway.png", (("pos", 0), ("neg", 0)), "v [m/s]", ("(a) Sway, right side", "(b) Sway, left side")),
             ("Z", "fig6_heave.png", (("pos", 1), ("pos", 0)), "w [m/s]", ("(a) Heave, down", "(b) Heave, down"))):
-        rec = next((r for r in recs if r.dof == dof), None)
-        if rec is None:
+        cases = _cases(result, dof)
+        if not cases:
             continue
-        fig, axs = plt.subplots(len(picks), 1, figsize=(9, 7))
-        for ax, (pick, rank), title in zip(axs, picks, titles):
-            w = _window(rec, pick, rank)
-            if w is None:
-                w = _window(rec, pick, 0)
-            label = "" if not w else (f" (thruster setpoints {w[2]:+.2f})" if rec.setpoint_cmd is not None
-                                      else f" (tau = {w[2]:.1f} N)")
-            panel(ax, rec, (w[0], w[1]) if w else None, ylab, title + label)
-            ax.set_xlabel("t [s]")
-        axs[0].legend(loc="best", fontsize=8)
+        fig, axs = plt.subplots(len(picks), len(cases), figsize=(9 * len(cases), 7), squeeze=False)
+        for col, case in enumerate(cases):
+            rec = case.rec
+            for row, ((pick, rank), title) in enumerate(zip(picks, titles)):
+                w = _window(rec, pick, rank) or _window(rec, pick, 0)
+                label = "" if not w else (f", setpoints {w[2]:+.2f}" if rec.setpoint_cmd is not None
+                                          else f", tau = {w[2]:.1f} N")
+                panel(axs[row, col], case, (w[0], w[1]) if w else None, ylab, f"{title}{label}, {rec.run}")
+                axs[row, col].set_xlabel("t [s]")
+        axs[0, 0].legend(loc="best", fontsize=8)
         fig.tight_layout()
         f = outdir / fname
-        fig.savefig(f, dpi=110)
+        fig.savefig(f, dpi=100)
         plt.close(fig)
         written.append(str(f))
     return written
 
 
 def write_outputs(result: IdentificationResult, out: str | Path, vehicle: VehicleParams,
-                  truth: Mapping[str, float] | None = None, figures: bool = True) -> list[str]:
+                  truth: Mapping[str, float] | None = None, figures: bool = True,
+                  flown: Mapping[str, Any] | None = None) -> list[str]:
     """coefficients.yaml, identification.json, table.txt and the figures in ``out``."""
     outdir = Path(out)
     outdir.mkdir(parents=True, exist_ok=True)
     files = []
     (outdir / "coefficients.yaml").write_text(coefficients_yaml(result), encoding="utf-8")
     files.append(str(outdir / "coefficients.yaml"))
-    summ = summary(result, truth)
+    summ = summary(result, truth, flown)
     (outdir / "identification.json").write_text(json.dumps(json_safe(summ), indent=1), encoding="utf-8")
     files.append(str(outdir / "identification.json"))
     (outdir / "table.txt").write_text(format_table(result, truth) + "\n", encoding="utf-8")

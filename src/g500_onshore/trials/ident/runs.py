@@ -17,6 +17,14 @@ In the surge, sway and zig-zag runs the heave pair holds the constant thrust tha
 net buoyancy (what the depth controller would do); a constant wrench component is not an
 excitation, so those runs do not count as heave runs.
 
+Validation runs (``val_*``, :func:`validation_runs`) excite the same DOFs with other levels,
+orders and durations; ``g500 identify --validate`` simulates them with the fitted model.
+
+The runs can be flown in a constant current (each run's direction varied by the seed,
+:func:`run_currents`) and with a first-order lag of the thrusters (:class:`ThrusterLag`), so
+that the estimator can be checked on known truth. The vehicle starts each run drifting with
+the water (at rest relative to it), as it would after waiting at the start point.
+
 Nothing here imports rospy.
 """
 from __future__ import annotations
@@ -40,6 +48,9 @@ __all__ = [
     "ident_runs",
     "hover_setpoints",
     "fly_run",
+    "ThrusterLag",
+    "run_currents",
+    "validation_runs",
     "write_ident_data",
     "parse_noise",
 ]
@@ -75,6 +86,60 @@ class IdentRun:
     @property
     def duration(self) -> float:
         return float(sum(s.duration for s in self.segments))
+
+
+class ThrusterLag:
+    """First-order lag of every thruster's force, t_th f' = f_cmd - f, integrated exactly over a
+    step with f_cmd held; :meth:`step` returns the step's *mean* force (the exact impulse),
+    which the model's RK4 step then holds. With one time constant for all thrusters and T
+    linear, the lag acts on the wrench tau = T f exactly as on the forces, so the state is the
+    wrench (4 floats). The same scheme as the simulated plant's lag (vehicle/plant.py on the
+    robustness branch): this class is the one place to swap for it.
+
+    The lag starts in equilibrium with the first command it is given.
+    """
+
+    def __init__(self, time_constant: float) -> None:
+        tc = time_constant
+        if isinstance(tc, bool) or not isinstance(tc, (int, float)) or not math.isfinite(tc) or tc < 0:
+            raise ParameterError("thruster_time_constant", f"must be a number >= 0 [s], got {tc!r}")
+        self.time_constant = float(tc)
+        self.state: tuple[float, ...] | None = None
+        self._dt = math.nan
+        self._a = self._beta = 0.0
+
+    def step(self, command: Sequence[float], dt: float) -> tuple[float, ...]:
+        """The mean wrench over the next ``dt`` for the held ``command``; advances the state."""
+        cmd = tuple(float(c) for c in command)
+        if self.time_constant <= 0.0:
+            self.state = cmd
+            return cmd
+        if self.state is None:
+            self.state = cmd
+        if dt != self._dt:
+            a = math.exp(-dt / self.time_constant)
+            self._dt, self._a, self._beta = dt, a, self.time_constant / dt * (1.0 - a)
+        a, b = self._a, self._beta
+        e = [f - c for f, c in zip(self.state, cmd)]
+        self.state = tuple(c + a * d for c, d in zip(cmd, e))
+        return tuple(c + b * d for c, d in zip(cmd, e))
+
+
+def run_currents(speed: float, direction_deg: float, count: int, seed: int) -> list[tuple[float, float]]:
+    """The NED current (V_N, V_E) [m/s] of each of ``count`` runs: ``speed`` towards
+    ``direction_deg`` (clockwise from north) plus a per-run offset drawn uniformly in +-90 deg
+    from the ``seed`` (the current turns between runs, as in a harbour over a day)."""
+    for name, v in (("current.speed", speed), ("current.direction", direction_deg)):
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise ParameterError(name, f"must be a finite number, got {v!r}")
+    if speed < 0:
+        raise ParameterError("current.speed", f"must be >= 0 [m/s], got {speed!r}")
+    rng = np.random.default_rng([int(seed), 16])
+    out = []
+    for off in rng.uniform(-90.0, 90.0, size=count):
+        a = math.radians(direction_deg + off)
+        out.append((float(speed * math.cos(a)), float(speed * math.sin(a))))
+    return out
 
 
 def hover_setpoints(vehicle: VehicleParams, thrusters: Any = None) -> tuple[float, float]:
@@ -132,6 +197,15 @@ def ident_runs(vehicle: VehicleParams | None = None, hold: float = 30.0, coast: 
             IdentRun("ident_zigzag", ("X", "N"), tuple(zig))]
 
 
+def validation_runs(vehicle: VehicleParams | None = None) -> list[IdentRun]:
+    """Held-out runs (``val_surge``, ``val_sway``, ``val_heave``, ``val_zigzag``): the same DOFs
+    as :func:`ident_runs` at other setpoint levels (0.35, 0.65, 0.90), hold times and zig-zag
+    amplitudes, for validation with a model fitted on the others."""
+    runs = ident_runs(vehicle, hold=20.0, coast=10.0, levels=(0.35, 0.65, 0.90), zigzag_hold=15.0,
+                      zigzag_amplitudes=(0.15, 0.25), zigzag_surge=0.45, zigzag_cycles=1)
+    return [IdentRun(r.name.replace("ident_", "val_"), r.dofs, r.segments, r.start_depth) for r in runs]
+
+
 @dataclass
 class FlownRun:
     """A flown run: navigation samples, setpoint commands and the true states."""
@@ -144,20 +218,24 @@ class FlownRun:
 
 
 def fly_run(run: IdentRun, vehicle: VehicleParams, noise: NavigationNoise, seed: int,
-            start: Sequence[float] | None = None, t0: float = 0.0,
-            dt: float = 0.05) -> FlownRun:
+            start: Sequence[float] | None = None, t0: float = 0.0, dt: float = 0.05,
+            current_ned: Sequence[float] = (0.0, 0.0), thruster_time_constant: float = 0.0) -> FlownRun:
     """Fly ``run`` open loop: setpoints at 10 Hz (zero-order hold), navigation at 20 Hz.
 
-    ``start``: the initial state x (default: at rest at the run's ``start_depth``)."""
+    ``current_ned`` (V_N, V_E) [m/s]; ``thruster_time_constant`` [s] of :class:`ThrusterLag`.
+    ``start``: the initial state x (default: drifting with the water, heading north, at the
+    run's ``start_depth``)."""
+    vn, ve = (float(current_ned[0]), float(current_ned[1]))
     if start is None:
-        start = (0.0, 0.0, run.start_depth, 0.0, 0.0, 0.0, 0.0, 0.0)
+        start = (0.0, 0.0, run.start_depth, 0.0, vn, ve, 0.0, 0.0)
     from ...samples import Command
     from ...vehicle.model import Girona500Model
     from ...vehicle.sensors import NavigationSensor
     from ...vehicle.thrusters import ThrusterModel
 
-    model = Girona500Model(vehicle)
+    model = Girona500Model(vehicle, (vn, ve, 0.0))
     tm = ThrusterModel(vehicle.thrusters)
+    lag = ThrusterLag(thruster_time_constant) if thruster_time_constant else None
     sensor = NavigationSensor(noise, seed=seed)
     per_cmd = int(round(1.0 / (SETPOINT_RATE * dt)))
     x = tuple(float(v) for v in start)
@@ -174,7 +252,7 @@ def fly_run(run: IdentRun, vehicle: VehicleParams, noise: NavigationNoise, seed:
             nav.append(sensor.measure(t, x))
             tsam.append(sensor.truth(t, x))
             truth.append((t,) + x)
-            x = model.step_tuple(x, tau, dt)
+            x = model.step_tuple(x, tau if lag is None else lag.step(tau, dt), dt)
             k += 1
     t = t0 + k * dt
     nav.append(sensor.measure(t, x))
@@ -211,15 +289,33 @@ def parse_noise(spec: str | NavigationNoise | None) -> NavigationNoise:
 
 def write_ident_data(out: str | Path, coefficients: str | Path | HydroCoefficients | None = None,
                      noise: str | NavigationNoise | None = "realistic", seed: int = 1,
-                     runs: Sequence[IdentRun] | None = None) -> dict:
-    """Fly the runs and write one bag each plus ``manifest.json`` (the truth); returns the manifest."""
+                     runs: Sequence[IdentRun] | None = None, current: tuple[float, float] | None = None,
+                     thruster_time_constant: float = 0.0, validation: bool = True) -> dict:
+    """Fly the runs and write one bag each plus ``manifest.json`` (the truth); returns the manifest.
+
+    ``runs`` default: :func:`ident_runs`, and :func:`validation_runs` too when ``validation``.
+    ``current``: (speed [m/s], direction [deg]), each run's direction varied by the seed
+    (:func:`run_currents`); ``thruster_time_constant`` [s] of every thruster's lag."""
     from ..bags import BagWriter
 
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise ParameterError("seed", f"must be a non-negative integer, got {seed!r}")
     veh = load_vehicle(coefficients=coefficients) if coefficients is not None else load_vehicle()
     nz = parse_noise(noise)
-    runs = list(runs) if runs is not None else ident_runs(veh)
+    roles: list[str]
+    if runs is not None:
+        runs = list(runs)
+        roles = ["estimation"] * len(runs)
+    else:
+        runs = ident_runs(veh)
+        roles = ["estimation"] * len(runs)
+        if validation:
+            val = validation_runs(veh)
+            runs += val
+            roles += ["validation"] * len(val)
+    lag = ThrusterLag(thruster_time_constant).time_constant        # checks it
+    currents = (run_currents(float(current[0]), float(current[1]), len(runs), seed) if current is not None
+                else [(0.0, 0.0)] * len(runs))
     outdir = Path(out)
     outdir.mkdir(parents=True, exist_ok=True)
     manifest: dict[str, Any] = {
@@ -227,10 +323,13 @@ def write_ident_data(out: str | Path, coefficients: str | Path | HydroCoefficien
         and coefficients is not None else ("(given)" if coefficients is not None else "coefficients_current.yaml"),
         "coefficients": veh.coefficients.as_dict(),
         "mass": veh.mass, "inertia_z": veh.inertia_z, "net_buoyancy": veh.net_buoyancy,
-        "noise": asdict(nz), "seed": seed, "runs": [],
+        "noise": asdict(nz), "seed": seed, "thruster_time_constant": lag,
+        "current": None if current is None else {"speed": float(current[0]), "direction_deg": float(current[1])},
+        "runs": [],
     }
     for i, run in enumerate(runs):
-        flown = fly_run(run, veh, nz, seed=seed * 1000 + i + 1)
+        flown = fly_run(run, veh, nz, seed=seed * 1000 + i + 1, current_ned=currents[i],
+                        thruster_time_constant=lag)
         path = outdir / f"{run.name}.bag"
         if path.exists():
             path.unlink()
@@ -244,7 +343,8 @@ def write_ident_data(out: str | Path, coefficients: str | Path | HydroCoefficien
         tr = flown.truth
         vel = {k: (float(tr[:, 5 + j].min()), float(tr[:, 5 + j].max())) for j, k in enumerate("uvwr")}
         manifest["runs"].append({
-            "bag": path.name, "dofs": list(run.dofs), "duration": run.duration,
+            "bag": path.name, "role": roles[i], "dofs": list(run.dofs), "duration": run.duration,
+            "current_ned": list(currents[i]),
             "navigation_messages": len(flown.nav), "setpoint_messages": len(flown.commands),
             "velocity_range": vel,
             "segments": [{"duration": s.duration, "setpoints": list(s.setpoints), "label": s.label}

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from g500_onshore.cli import main
-from g500_onshore.params import HydroCoefficients, NavigationNoise, load_coefficients, load_vehicle
+from g500_onshore.params import HydroCoefficients, NavigationNoise, ParameterError, load_coefficients, load_vehicle
 from g500_onshore.samples import Command
 from g500_onshore.trials import ident as E
 from g500_onshore.trials import ident as R
@@ -194,3 +194,233 @@ def test_simulate_dof_matches_plant_and_nrmse():
     assert E.nrmse_fit(rec.y, y) == pytest.approx(100.0)
     assert E.nrmse_fit(rec.y, np.full(len(y), rec.y.mean())) == pytest.approx(0.0)
     assert math.isnan(E.nrmse_fit(np.ones(5), np.ones(5)))
+
+
+# --------------------------------------------------------------------------- current and lag
+
+from g500_onshore.trials.ident import model as M  # noqa: E402
+
+
+def fly_records(coeffs, noise, seed=1, currents=None, tc=0.0, runs=None, **kw):
+    veh = load_vehicle(coefficients=coeffs)
+    tm = ThrusterModel(veh.thrusters)
+    runs = runs if runs is not None else R.ident_runs(veh, **kw)
+    currents = currents or [(0.0, 0.0)] * len(runs)
+    recs = []
+    for i, run in enumerate(runs):
+        fl = R.fly_run(run, veh, noise, seed=seed * 1000 + i + 1, current_ned=currents[i], thruster_time_constant=tc)
+        recs += E.records_from_samples(run.name, fl.nav, fl.commands, tm)
+    return veh, recs
+
+
+def test_model_reproduces_the_plant_in_a_current_with_lag():
+    """The fit's 1-DOF model is the simulator's: water-relative damping, DVL over ground, lag."""
+    veh = load_vehicle()
+    tm = ThrusterModel(veh.thrusters)
+    runs = R.ident_runs(veh, hold=8.0, coast=5.0, levels=(0.5, 1.0), zigzag_hold=6.0, zigzag_cycles=1)
+    c = CURRENT
+    for i, run in enumerate(runs):
+        fl = R.fly_run(run, veh, NavigationNoise(), seed=1, current_ned=(0.06, -0.05), thruster_time_constant=0.15)
+        for rec in E.records_from_samples(run.name, fl.nav, fl.commands, tm):
+            spec = E.DOFS[rec.dof]
+            y = E.simulate_dof(rec, E.rigid_inertia(veh, rec.dof) - getattr(c, spec.added), getattr(c, spec.linear),
+                               getattr(c, spec.quadratic), E.restoring_force(veh, rec.dof),
+                               time_constant=0.15, current=(0.06, -0.05))
+            truth = fl.truth[:, 5 + "XYZN".index(rec.dof)]
+            assert np.max(np.abs(y - truth)) < 2e-5, (run.name, rec.dof)
+            if not rec.excited:
+                assert rec.dof in "XY"
+        # without the current, the drift is missed
+    y0 = E.simulate_dof(rec, 400.0, -20.0, -200.0)
+    assert np.max(np.abs(y0 - fl.truth[:, 5 + "XYZN".index(rec.dof)])) > 1e-3
+
+
+def test_sensitivities_are_the_derivatives_and_the_fast_path_matches_the_readable_one():
+    veh = load_vehicle()
+    tm = ThrusterModel(veh.thrusters)
+    run = R.ident_runs(veh, hold=6.0, coast=4.0, levels=(0.5, 1.0), zigzag_hold=5.0, zigzag_cycles=1)[3]
+    fl = R.fly_run(run, veh, R.REALISTIC_NOISE, seed=2, current_ned=(0.05, 0.03), thruster_time_constant=0.2)
+    rec = E.records_from_samples(run.name, fl.nav, fl.commands, tm)[0]          # surge of the zig-zag
+    p = np.array([400.0, -20.0, -200.0, 0.01, 0.2, 0.05, 0.03])
+
+    def sim(q):
+        return M.simulate_with_sensitivities(rec, q[0], q[1], q[2], 0.0, q[3], q[4], (q[5], q[6]))
+
+    y, J = sim(p)
+    for k in range(7):
+        e = np.zeros(7)
+        e[k] = 1e-6 * max(abs(p[k]), 1e-2)
+        fd = (sim(p + e)[0] - sim(p - e)[0]) / (2 * e[k])
+        assert np.max(np.abs(fd - J[:, k])) <= 1e-5 * np.max(np.abs(J[:, k])), M.SENSITIVITIES[k]
+    F, dF = M.lagged_force(rec.force, rec.h, 0.2)
+    pn, pe = M.current_projection("X", rec.yaw, len(rec.force))
+    ys, ss = M._rk4_sens(0.01, F.tolist(), dF.tolist(), pn.tolist(), pe.tolist(), 0.05, 0.03, rec.h, 400.0, -20.0,
+                         -200.0)
+    assert np.allclose(np.interp(rec.t, rec.grid, ys), y, rtol=0, atol=1e-12)
+    ref = np.column_stack([np.interp(rec.t, rec.grid, np.asarray(ss)[:, k]) for k in range(7)])
+    assert np.allclose(ref, J, rtol=1e-9, atol=1e-12 * np.max(np.abs(ref)))
+
+
+def test_noise_free_recovery_in_a_current_with_lag():
+    currents = R.run_currents(0.08, 40.0, 4, seed=5)
+    veh, recs = fly_records(PERTURBED, NavigationNoise(), currents=currents, tc=0.15, **SHORT)
+    res = E.identify_records(recs, veh, settings=E.FitSettings())
+    est, truth = res.coefficients(), PERTURBED.as_dict()
+    for k, v in truth.items():
+        assert est[k] == pytest.approx(v, rel=0.005), k
+    assert res.time_constant == pytest.approx(0.15, abs=1e-3)
+    for run, c in zip(("ident_surge", "ident_sway", "ident_heave", "ident_zigzag"), currents):
+        assert res.currents[run] == pytest.approx(c, abs=1e-3), run
+
+
+def test_noisy_runs_in_a_current_with_lag_meet_the_bars():
+    """Issue 16's bars on full-length runs: realistic noise, 0.08 m/s current, 0.15 s lag."""
+    currents = R.run_currents(0.08, 30.0, 4, seed=7)
+    veh, recs = fly_records(CURRENT, R.REALISTIC_NOISE, seed=7, currents=currents, tc=0.15)
+    res = E.identify_records(recs, veh, settings=E.FitSettings())
+    est, truth = res.coefficients(), CURRENT.as_dict()
+    for k in ADDED:
+        assert abs(est[k] - truth[k]) <= 0.10 * abs(truth[k]), k
+    for k in QUAD:
+        assert abs(est[k] - truth[k]) <= 0.05 * abs(truth[k]), k
+    for d, e in res.estimates.items():
+        assert E.damping_curve_error(est, truth, d, e.speed_range) <= 0.03, d
+    assert abs(res.time_constant - 0.15) <= 0.05 and 0 < res.time_constant_se < 0.05
+    for run, c in zip(("ident_surge", "ident_sway", "ident_heave", "ident_zigzag"), currents):
+        assert np.hypot(*np.subtract(res.currents[run], c)) <= 0.02, run
+        assert all(0 < s < 0.01 for s in res.current_se[run])
+
+
+def test_ignoring_the_current_and_lag_biases_the_estimate():
+    """The failure issue 16 reports: a still-water fit without lag on such runs is far off."""
+    currents = R.run_currents(0.08, 30.0, 4, seed=7)
+    veh, recs = fly_records(CURRENT, NavigationNoise(), currents=currents, tc=0.15, **SHORT)
+    naive = E.identify_records(recs, veh, settings=E.FitSettings(thruster_time_constant=0.0, estimate_current=False))
+    full = E.identify_records(recs, veh, settings=E.FitSettings())
+    t = CURRENT.as_dict()
+    worst = lambda r: max(abs(r.coefficients()[k] - t[k]) / abs(t[k]) for k in ADDED + QUAD)  # noqa: E731
+    assert worst(naive) > 0.05 > 0.005 > worst(full)
+
+
+def test_fixed_time_constant_and_settings_file(tmp_path):
+    veh, recs = fly_records(CURRENT, NavigationNoise(), tc=0.1, **SHORT)
+    res = E.identify_records(recs, veh, settings=E.FitSettings(thruster_time_constant=0.1))
+    assert res.time_constant == 0.1 and res.time_constant_se is None
+    assert res.coefficients()["X_udot"] == pytest.approx(CURRENT.X_udot, rel=0.005)
+    assert E.load_settings() == E.FitSettings()                      # config/identification.yaml: estimate both
+    f = tmp_path / "i.yaml"
+    f.write_text("thruster_time_constant: 0.2\nestimate_current: false\n")
+    assert E.load_settings(f) == E.FitSettings(0.2, False)
+    for text, key in (("thruster_time_constant: -1\n", "identification.thruster_time_constant"),
+                      ("estimate_current: maybe\n", "identification.estimate_current"),
+                      ("lag: 1\n", "identification.lag")):
+        f.write_text(text)
+        with pytest.raises(ParameterError, match=key):
+            E.load_settings(f)
+
+
+def test_validation_on_held_out_runs():
+    veh = load_vehicle()
+    currents = R.run_currents(0.08, 30.0, 8, seed=3)
+    _, recs = fly_records(CURRENT, R.REALISTIC_NOISE, seed=3, currents=currents[:4], tc=0.15, **SHORT)
+    val_runs = R.validation_runs(veh)
+    _, vrecs = fly_records(CURRENT, R.REALISTIC_NOISE, seed=4, currents=currents[4:], tc=0.15, runs=val_runs)
+    res = E.identify_records(recs, veh, settings=E.FitSettings(), validation=vrecs)
+    assert set(res.validation) == {"X", "Y", "Z", "N"}
+    assert set(res.validation["X"]) == {"val_surge", "val_zigzag"} and set(res.validation["N"]) == {"val_zigzag"}
+    for d, runs in res.validation.items():
+        for run, v in runs.items():
+            assert v > 80.0, (d, run, v)
+            assert v <= max(res.estimates[d].fit_percent.values()) + 2.0
+    for run, c in zip((r.name for r in val_runs), currents[4:]):
+        assert np.hypot(*np.subtract(res.validation_currents[run], c)) <= 0.02
+    # a wrong model validates worse: the previous-work coefficients on the same held-out runs
+    wrong = E.identify_records(recs, veh, settings=E.FitSettings())
+    prev = PREVIOUS.as_dict()
+    for d, est in wrong.estimates.items():
+        spec = E.DOFS[d]
+        est.coefficients.update({spec.added: prev[spec.added], spec.linear: prev[spec.linear],
+                                 spec.quadratic: prev[spec.quadratic]})
+        object.__setattr__(est, "mass", E.rigid_inertia(veh, d) - prev[spec.added])
+    E.validate(wrong, vrecs, veh, E.FitSettings())
+    assert all(wrong.validation[d][run] < res.validation[d][run] - 5.0 for d in ("X", "Y") for run in wrong.validation[d])
+
+
+@pytest.fixture(scope="module")
+def current_bags(tmp_path_factory):
+    d = tmp_path_factory.mktemp("ident_current")
+    assert main(["ident-data", "--out", str(d), "--current", "0.08,30", "--thruster-time-constant", "0.15",
+                 "--seed", "5", "--json"]) == 0
+    return d
+
+
+def test_identify_cli_current_lag_and_validation(current_bags, tmp_path, capsys):
+    capsys.readouterr()
+    bags = sorted(str(p) for p in current_bags.glob("ident_*.bag"))
+    held = sorted(str(p) for p in current_bags.glob("val_*.bag"))
+    out = tmp_path / "out"
+    assert main(["identify", *bags, "--validate", *held, "--out", str(out), "--json"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    man = json.loads((current_bags / "manifest.json").read_text())
+    truth = {r["bag"][:-4]: r["current_ned"] for r in man["runs"]}
+    assert set(res["currents"]) == {"ident_surge", "ident_sway", "ident_heave", "ident_zigzag"}
+    for run, c in res["currents"].items():
+        assert np.hypot(c["north"] - truth[run][0], c["east"] - truth[run][1]) <= 0.02
+        assert 0 < c["north_se"] < 0.01 and 0 < c["east_se"] < 0.01
+        assert res["current_error"][run] <= 0.02
+    tc = res["thruster_time_constant"]
+    assert tc["estimated"] and abs(tc["value"] - 0.15) <= 0.05 and tc["se"] > 0 and tc["truth"] == 0.15
+    assert set(res["validation"]) == {"surge/val_surge", "surge/val_zigzag", "sway/val_sway", "heave/val_heave",
+                                      "yaw/val_zigzag"}
+    assert all(v > 80.0 for v in res["validation"].values())
+    assert all(abs(res["relative_error"][k]) < 0.05 for k in ADDED + QUAD)
+    table = (out / "table.txt").read_text()
+    assert "held-out (NRMSE)" in table and "thruster time constant" in table and "current ident_sway" in table
+    for f in ("fig4_zigzag.png", "fig5_sway.png", "fig6_heave.png"):
+        assert (out / f).stat().st_size > 1000
+    # a known time constant, fixed on the command line
+    assert main(["identify", *bags, "--thruster-time-constant", "0.15", "--json"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert res["thruster_time_constant"] == {"value": 0.15, "se": None, "estimated": False, "truth": 0.15,
+                                             "error": 0.0}
+
+
+def test_identified_model_flies_the_mission_like_the_true_one(current_bags, tmp_path, capsys):
+    """identify -> coefficients YAML -> the controller's model; the truth is the plant."""
+    from g500_onshore.params import load_mission, load_scenario
+    from g500_onshore.trials.simulate import simulate_mission
+
+    bags = sorted(str(p) for p in current_bags.glob("ident_*.bag"))
+    out = tmp_path / "out"
+    assert main(["identify", *bags, "--out", str(out), "--json"]) == 0
+    capsys.readouterr()
+    truth = load_vehicle()
+    identified = truth.with_coefficients(load_coefficients(out / "coefficients.yaml"))
+    assert identified.coefficients != truth.coefficients
+    mission = load_mission()
+    for name in ("paper", "harsh"):
+        scenario = load_scenario(name)
+        ref = simulate_mission(mission, scenario, vehicle=truth, plant=truth).summary
+        got = simulate_mission(mission, scenario, vehicle=identified, plant=truth).summary
+        assert ref["completed"] and got["completed"]
+        assert abs(got["rmse"] - ref["rmse"]) <= 0.10 * ref["rmse"], (name, got["rmse"], ref["rmse"])
+    # and it loads as the plant of `g500 simulate`
+    assert main(["simulate", "--coefficients", str(out / "coefficients.yaml"), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["completed"]
+
+
+def test_bad_runs_say_which_and_why(tmp_path, capsys):
+    short = tmp_path / "short.bag"
+    _write_bag(short, seconds=0.6, step_at=0.2, step=(-0.5, -0.5, 0.0, 0.0, 0.0))
+    assert main(["identify", str(short)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "short: too few u samples" in err[0] and "surge" in err[0]
+    nav_only = tmp_path / "navonly.bag"
+    with BagWriter(nav_only) as bw:
+        from g500_onshore.samples import NavSample
+        for k in range(100):
+            bw.nav(k * 0.05, NavSample(stamp=k * 0.05, north=0.0, east=0.0, depth=5.0, yaw=0.0,
+                                       latitude=41.0, longitude=3.0))
+    assert main(["identify", str(nav_only)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "navonly" in err[0] and "thruster setpoints" in err[0]

@@ -80,7 +80,10 @@ def test_cli_ident_data_writes_bags_and_manifest(tmp_path, capsys):
     assert main(["ident-data", "--out", str(tmp_path), "--coefficients", "coefficients_previous.yaml",
                  "--seed", "4", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert sorted(out["bags"]) == ["ident_heave.bag", "ident_surge.bag", "ident_sway.bag", "ident_zigzag.bag"]
+    assert sorted(out["bags"]) == ["ident_heave.bag", "ident_surge.bag", "ident_sway.bag", "ident_zigzag.bag",
+                                   "val_heave.bag", "val_surge.bag", "val_sway.bag", "val_zigzag.bag"]
+    assert sorted(out["validation_bags"]) == ["val_heave.bag", "val_surge.bag", "val_sway.bag", "val_zigzag.bag"]
+    assert out["current"] is None and out["thruster_time_constant"] == 0.0
     man = json.loads((tmp_path / "manifest.json").read_text())
     assert man["coefficients"] == load_coefficients("config/coefficients_previous.yaml").as_dict()
     assert man["seed"] == 4 and man["noise"]["velocity"] == pytest.approx(0.015)
@@ -96,3 +99,59 @@ def test_cli_ident_data_bad_input(tmp_path, capsys):
     assert "noise" in capsys.readouterr().err
     assert main(["ident-data", "--out", str(tmp_path), "--coefficients", str(tmp_path / "nope.yaml")]) == 2
     assert "coefficients" in capsys.readouterr().err
+
+
+def test_thruster_lag_is_exact_and_matches_the_fit_model():
+    """The plant's lag (mean force over each step) against the closed form and the fit's lagged_force."""
+    from g500_onshore.trials.ident.model import lagged_force
+    lag = R.ThrusterLag(0.15)
+    dt = 0.05
+    cmds = [(0.0, 0.0, 10.0, 0.0)] * 3 + [(100.0, -20.0, 10.0, 5.0)] * 40
+    means = [lag.step(c, dt) for c in cmds]
+    # first-order step response: f(t) = 100 (1 - exp(-t / 0.15)); its mean over [k dt, (k+1) dt]
+    k = np.arange(40)
+    t0, t1 = k * dt, (k + 1) * dt
+    exact = 100.0 * (1.0 - 0.15 * (np.exp(-t0 / 0.15) - np.exp(-t1 / 0.15)) / dt)
+    assert np.allclose([m[0] for m in means[3:]], exact, rtol=0, atol=1e-9)
+    assert means[0] == (0.0, 0.0, 10.0, 0.0)                       # starts in equilibrium
+    fit_mean, _ = lagged_force(np.array([c[0] for c in cmds]), dt, 0.15)
+    assert np.allclose(fit_mean, [m[0] for m in means], rtol=0, atol=1e-9)
+    assert R.ThrusterLag(0.0).step((1.0, 2.0, 3.0, 4.0), dt) == (1.0, 2.0, 3.0, 4.0)
+    with pytest.raises(ParameterError, match="thruster_time_constant"):
+        R.ThrusterLag(-0.1)
+
+
+def test_run_currents_vary_by_seed(vehicle):
+    a = R.run_currents(0.08, 30.0, 8, seed=1)
+    assert a == R.run_currents(0.08, 30.0, 8, seed=1)               # seeded
+    assert a != R.run_currents(0.08, 30.0, 8, seed=2)
+    speeds = [np.hypot(*c) for c in a]
+    assert np.allclose(speeds, 0.08)
+    dirs = np.degrees(np.arctan2([c[1] for c in a], [c[0] for c in a]))
+    off = (dirs - 30.0 + 180.0) % 360.0 - 180.0
+    assert np.all(np.abs(off) <= 90.0) and np.ptp(off) > 20.0     # varied, around the given direction
+    with pytest.raises(ParameterError, match="current.speed"):
+        R.run_currents(-0.1, 0.0, 2, seed=1)
+
+
+def test_flown_in_a_current_the_vehicle_drifts_with_the_water(vehicle):
+    run = R.ident_runs(vehicle, hold=5, coast=3, levels=(1.0,))[2]      # heave: no surge/sway thrust
+    flown = R.fly_run(run, vehicle, NavigationNoise(), seed=1, current_ned=(0.06, -0.03),
+                      thruster_time_constant=0.15)
+    assert np.allclose(flown.truth[:, 5], 0.06) and np.allclose(flown.truth[:, 6], -0.03)
+    assert np.max(np.abs(flown.truth[:, 7])) > 0.3                      # heave still moves
+
+
+def test_cli_ident_data_current_and_lag(tmp_path, capsys):
+    assert main(["ident-data", "--out", str(tmp_path), "--current", "0.08,-30", "--thruster-time-constant",
+                 "0.15", "--no-validation", "--seed", "3", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert len(out["bags"]) == 4 and out["validation_bags"] == []
+    man = json.loads((tmp_path / "manifest.json").read_text())
+    assert man["thruster_time_constant"] == 0.15 and man["current"] == {"speed": 0.08, "direction_deg": -30.0}
+    cur = [tuple(r["current_ned"]) for r in man["runs"]]
+    assert cur == [pytest.approx(c) for c in R.run_currents(0.08, -30.0, 4, seed=3)]
+    assert main(["ident-data", "--out", str(tmp_path), "--current", "-0.1,0"]) == 2
+    assert "current.speed" in capsys.readouterr().err
+    assert main(["ident-data", "--out", str(tmp_path), "--thruster-time-constant", "-1"]) == 2
+    assert "thruster_time_constant" in capsys.readouterr().err
