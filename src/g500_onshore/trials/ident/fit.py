@@ -312,7 +312,7 @@ def _joint_fit(records: Sequence[DofRecord], rigid: Mapping[str, float], bias: M
     # the same cost, gradient and Gauss-Newton model as the full one (so the same steps), but
     # its SVD is of a (p+1) x p matrix instead of an n x p one.
     sol = least_squares(lambda x: evaluate(x)[2], x0, jac=lambda x: evaluate(x)[3], bounds=(lo, hi),
-                        method="trf", x_scale="jac", xtol=1e-10, ftol=1e-10, gtol=1e-10, max_nfev=200)
+                        method="trf", x_scale="jac", xtol=1e-8, ftol=1e-9, gtol=1e-8, max_nfev=200)
     x = sol.x
     r, Js, _, _ = evaluate(x)
     J = Js.toarray()
