@@ -19,6 +19,9 @@ from ...params import VehicleParams
 from ...vehicle.cola2 import SETPOINT_TIMEOUT
 from .model import DOFS, DofRecord, IdentificationError
 
+#: samples per integration step of a drift record (a DOF the run does not excite)
+DRIFT_STEPS = 4
+
 def excited_dofs(wrench: np.ndarray) -> list[str]:
     """DOFs whose commanded wrench component changes during a run (``wrench``: (n, 4)).
 
@@ -92,6 +95,10 @@ def records_from_arrays(run: str, t_nav: np.ndarray, velocities: Mapping[str, np
             raise IdentificationError(f"{run}: too few {spec.velocity} samples ({len(t)}) to identify "
                                       f"{spec.label}")
         step = float(h) if h is not None else float(min(0.05, np.median(np.diff(t))))
+        if not excited:
+            # no thrust in this DOF: the drift follows the current's slow projection, which
+            # RK4 at DRIFT_STEPS samples per step integrates far inside the noise
+            step *= DRIFT_STEPS
         n = int(math.ceil((t[-1] - t[0]) / step - 1e-9))
         mids = t[0] + step * (np.arange(n) + 0.5)
         force = _hold(t_cmd, wrench[:, spec.row], mids, timeout)
