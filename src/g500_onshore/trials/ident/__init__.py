@@ -4,6 +4,7 @@
 * :mod:`.data`: one run's measured velocities and commanded wrench, per DOF (from bags or
   in-memory samples);
 * :mod:`.fit`: the bounded least squares (Eq. 12) and the standard errors;
+* :mod:`.identify`: runs -> result (what could not be identified, held-out validation);
 * :mod:`.runs`: the identification runs flown by the simulator (``g500 ident-data``);
 * :mod:`.report`: the table, the coefficients YAML, the JSON summary and Figures 4-6.
 
@@ -12,8 +13,8 @@ Nothing here imports rospy.
 from __future__ import annotations
 
 from .data import excited_dofs, load_bag_records, records_from_arrays, records_from_samples
-from .fit import (DofEstimate, FitSettings, IdentificationResult, damping_curve_error, fit_dof, identify_bags,
-                  identify_records, load_settings, nrmse_fit, validate)
+from .fit import DofEstimate, FitSettings, damping_curve_error, fit_dof, load_settings, nrmse_fit
+from .identify import IdentificationResult, identify_bags, identify_records, validate
 from .model import (DOFS, DofRecord, DofSpec, IdentificationError, lagged_force, restoring_force, rigid_inertia,
                     simulate_dof)
 from .report import coefficients_yaml, format_table, reference_sets, summary, write_figures, write_outputs

@@ -8,7 +8,8 @@ from dataclasses import replace
 from pathlib import Path
 
 from ...params import ParameterError, config_path, load_coefficients, load_vehicle
-from .fit import identify_bags, load_settings
+from .fit import load_settings
+from .identify import identify_bags
 from .model import DOFS, IdentificationError
 from .report import _truth_from_manifest, format_table, manifest_truth, summary, write_outputs
 from .runs import write_ident_data

@@ -26,16 +26,14 @@ sigma^2 (J^T J)^-1 and a Newey-West (Bartlett kernel) sandwich that accounts for
 autocorrelation. A coefficient whose standard error is large beside its value (or that sits
 on a bound) is reported as *poorly determined* rather than with false precision.
 
-Validation (:func:`validate`): held-out runs are simulated with the fitted coefficients and
-time constant; only their nuisance parameters (their current and initial velocities) are
-fitted on them. The held-out NRMSE is reported beside the fitted one.
+The runs -> result layer (:mod:`.identify`) calls the same problem for validation, with the
+coefficients and the time constant fixed.
 
 Nothing here imports rospy.
 """
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping, Sequence
@@ -44,13 +42,13 @@ import numpy as np
 from scipy.optimize import least_squares
 from scipy.sparse import csr_matrix
 
-from ...params import CONFIG_DIR, HydroCoefficients, ParameterError, VehicleParams, load_vehicle, load_yaml
-from .data import load_bag_records
+from ...params import CONFIG_DIR, ParameterError, load_yaml
 from .model import (DOFS, DofRecord, IdentificationError, current_projection, restoring_force, rigid_inertia,
-                    simulate_dof, simulate_with_sensitivities)
+                    simulate_with_sensitivities)
 
-__all__ = ["FitSettings", "load_settings", "DofEstimate", "IdentificationResult", "nrmse_fit", "fit_dof",
-           "identify_records", "identify_bags", "validate", "damping_curve_error", "CURRENT_PRIOR"]
+__all__ = ["FitSettings", "load_settings", "DofEstimate", "nrmse_fit", "fit_dof", "damping_curve_error",
+           "CURRENT_PRIOR", "noise_sigma", "joint_fit", "JointFit", "dof_estimate",
+           "shared_parameters"]
 
 #: standard deviation [m/s] of the weak prior on each current component (see the docstring)
 CURRENT_PRIOR = 2.0
@@ -164,7 +162,7 @@ def noise_sigma(y: np.ndarray) -> float:
 # --------------------------------------------------------------------------- the joint problem
 
 @dataclass
-class _Joint:
+class JointFit:
     """The solution of one joint fit (internal)."""
 
     x: np.ndarray
@@ -200,9 +198,9 @@ class _Layout:
         self.size = i + len(self.records)
 
 
-def _joint_fit(records: Sequence[DofRecord], rigid: Mapping[str, float], bias: Mapping[str, float],
+def joint_fit(records: Sequence[DofRecord], rigid: Mapping[str, float], bias: Mapping[str, float],
                settings: FitSettings, fixed: Mapping[str, tuple[float, float, float]] | None = None,
-               time_constant: float | None = None, weights: Mapping[str, float] | None = None) -> _Joint:
+               time_constant: float | None = None, weights: Mapping[str, float] | None = None) -> JointFit:
     """Fit the coefficients of the DOFs not in ``fixed`` (m_a, d1, d2), the currents, the time
     constant (unless ``time_constant`` or the settings fix it) and the initial velocities."""
     fixed = dict(fixed or {})
@@ -334,7 +332,7 @@ def _joint_fit(records: Sequence[DofRecord], rigid: Mapping[str, float], bias: M
     cov = np.where(np.diag(cov_iid)[:, None] >= np.diag(cov_hac)[:, None], cov_iid, cov_hac)
     se = np.sqrt(np.maximum(np.maximum(np.diag(cov_iid), np.diag(cov_hac)), 0.0))
     sim = [r[offs[k]:offs[k + 1]] / weights[rec.dof] + rec.y for k, rec in enumerate(recs)]
-    return _Joint(x, se, cov, sim, lay, float(sol.cost), int(sol.nfev), dict(weights))
+    return JointFit(x, se, cov, sim, lay, float(sol.cost), int(sol.nfev), dict(weights))
 
 
 def _compress(J: Any, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -355,7 +353,7 @@ def _compress(J: Any, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.concatenate((qtr, [math.sqrt(rest)])), np.vstack((R, np.zeros((1, R.shape[1]))))
 
 
-def _shared(j: _Joint, tc_fixed: float | None) -> tuple[float, float | None, dict, dict]:
+def shared_parameters(j: JointFit, tc_fixed: float | None) -> tuple[float, float | None, dict, dict]:
     lay = j.layout
     tc = float(j.x[lay.tc]) if lay.tc is not None else float(tc_fixed or 0.0)
     tc_se = float(j.se[lay.tc]) if lay.tc is not None else None
@@ -364,7 +362,7 @@ def _shared(j: _Joint, tc_fixed: float | None) -> tuple[float, float | None, dic
     return tc, tc_se, cur, cur_se
 
 
-def _dof_estimate(j: _Joint, d: str, rigid: float, settings: FitSettings) -> DofEstimate:
+def dof_estimate(j: JointFit, d: str, rigid: float, settings: FitSettings) -> DofEstimate:
     spec = DOFS[d]
     lay = j.layout
     i = lay.coef[d]
@@ -381,7 +379,7 @@ def _dof_estimate(j: _Joint, d: str, rigid: float, settings: FitSettings) -> Dof
         at_bound.append(spec.quadratic)
     poor = tuple(k for k in (spec.linear, spec.added, spec.quadratic)
                  if k in at_bound or ses[k] > settings.poor_relative_se * max(abs(coeffs[k]), 1e-12))
-    tc, tc_se, cur, cur_se = _shared(j, settings.thruster_time_constant)
+    tc, tc_se, cur, cur_se = shared_parameters(j, settings.thruster_time_constant)
     fits, init, speeds, resid = {}, {}, [], []
     for k, rec in enumerate(lay.records):
         if rec.dof != d or not rec.excited:
@@ -412,8 +410,8 @@ def fit_dof(records: Sequence[DofRecord], rigid: float, bias: float = 0.0,
     if not recs:
         raise IdentificationError("no data to fit")
     d = recs[0].dof
-    j = _joint_fit(recs, {d: rigid}, {d: bias}, st)
-    return _dof_estimate(j, d, rigid, st)
+    j = joint_fit(recs, {d: rigid}, {d: bias}, st)
+    return dof_estimate(j, d, rigid, st)
 
 
 def damping_curve_error(estimated: Mapping[str, float], truth: Mapping[str, float], dof: str,
@@ -429,143 +427,3 @@ def damping_curve_error(estimated: Mapping[str, float], truth: Mapping[str, floa
     ft = truth[spec.linear] * y + truth[spec.quadratic] * y * y
     den = float(np.sqrt(np.mean(ft ** 2)))
     return float(np.sqrt(np.mean((fe - ft) ** 2)) / den) if den > 0 else float("nan")
-
-
-# --------------------------------------------------------------------------- runs -> result
-
-@dataclass
-class IdentificationResult:
-    """All DOFs' estimates, the records they came from, and what could not be identified.
-
-    ``currents``/``current_se``: run -> (V_N, V_E) [m/s] and their standard errors;
-    ``time_constant``/``time_constant_se`` [s] (se None when fixed by the settings);
-    ``validation``: DOF -> held-out run -> NRMSE fit % (see :func:`validate`), with the
-    held-out records and their simulated samples in ``validation_records``/``validation_sim``.
-    """
-
-    estimates: dict[str, DofEstimate]
-    records: list[DofRecord]
-    missing: dict[str, str]                 # dof -> reason
-    runs: dict[str, list[str]]              # run -> excited DOFs
-    elapsed: float = 0.0
-    notes: list[str] = field(default_factory=list)   # per-bag messages (no excitation, ...)
-    currents: dict[str, tuple[float, float]] = field(default_factory=dict)
-    current_se: dict[str, tuple[float, float]] = field(default_factory=dict)
-    time_constant: float = 0.0
-    time_constant_se: float | None = None
-    validation: dict[str, dict[str, float]] = field(default_factory=dict)
-    validation_records: list[DofRecord] = field(default_factory=list)
-    validation_sim: list[np.ndarray] = field(default_factory=list)
-    validation_currents: dict[str, tuple[float, float]] = field(default_factory=dict)
-    validation_initial: dict[tuple[str, str], float] = field(default_factory=dict)
-
-    def coefficients(self) -> dict[str, float | None]:
-        out: dict[str, float | None] = {k: None for k in HydroCoefficients.keys()}
-        for est in self.estimates.values():
-            out.update(est.coefficients)
-        return out
-
-    def standard_errors(self) -> dict[str, float | None]:
-        out: dict[str, float | None] = {k: None for k in HydroCoefficients.keys()}
-        for est in self.estimates.values():
-            out.update(est.standard_errors)
-        return out
-
-    def missing_coefficients(self) -> list[str]:
-        return [k for k, v in self.coefficients().items() if v is None]
-
-    def poorly_determined(self) -> list[str]:
-        return [k for est in self.estimates.values() for k in est.poorly_determined]
-
-
-def identify_records(records: Sequence[DofRecord], vehicle: VehicleParams,
-                     runs: Mapping[str, list[str]] | None = None, settings: FitSettings | None = None,
-                     validation: Sequence[DofRecord] = ()) -> IdentificationResult:
-    """Fit every DOF excited in ``records`` in one problem (see the module docstring); with
-    ``validation`` records (held-out runs), their NRMSE with the fitted model too."""
-    st = settings if settings is not None else load_settings()
-    t0 = time.perf_counter()
-    missing: dict[str, str] = {}
-    excited = {r.dof for r in records if r.excited}
-    for key, spec in DOFS.items():
-        if key not in excited:
-            missing[key] = f"{spec.label} ({key}) not excited in any run: no thruster moved it"
-    if not excited:
-        raise IdentificationError("nothing identifiable: no record excites any DOF")
-    rigid = {d: rigid_inertia(vehicle, d) for d in DOFS}
-    bias = {d: restoring_force(vehicle, d) for d in DOFS}
-    j = _joint_fit(records, rigid, bias, st)
-    estimates = {d: _dof_estimate(j, d, rigid[d], st) for d in DOFS if d in j.layout.coef}
-    tc, tc_se, cur, cur_se = _shared(j, st.thruster_time_constant)
-    res = IdentificationResult(estimates, list(j.layout.records), missing, dict(runs or {}), 0.0, [],
-                               cur, cur_se, tc, tc_se)
-    if validation:
-        validate(res, validation, vehicle, st, weights=j.weights)
-    res.elapsed = time.perf_counter() - t0
-    return res
-
-
-def validate(result: IdentificationResult, records: Sequence[DofRecord], vehicle: VehicleParams,
-             settings: FitSettings | None = None, weights: Mapping[str, float] | None = None) -> dict:
-    """Held-out NRMSE per DOF and run: ``records`` simulated with the result's coefficients and
-    time constant; only their currents and initial velocities are fitted on them. Stores the
-    figures in ``result.validation`` (and returns them)."""
-    st = settings if settings is not None else load_settings()
-    fixed = {d: (est.mass, est.coefficients[DOFS[d].linear], est.coefficients[DOFS[d].quadratic])
-             for d, est in result.estimates.items()}
-    recs = [r for r in records if r.dof in fixed]
-    out: dict[str, dict[str, float]] = {}
-    if not recs:
-        return out
-    w = dict(weights or {})
-    for d in {r.dof for r in recs}:
-        if d not in w:
-            w[d] = 1.0 / max(float(np.median([noise_sigma(r.y) for r in recs if r.dof == d])), 1e-9)
-    rigid = {d: rigid_inertia(vehicle, d) for d in DOFS}
-    bias = {d: restoring_force(vehicle, d) for d in DOFS}
-    j = _joint_fit(recs, rigid, bias, st, fixed=fixed, time_constant=result.time_constant, weights=w)
-    result.validation_records = list(j.layout.records)
-    result.validation_sim = list(j.sim)
-    _, _, cur, _ = _shared(j, result.time_constant)
-    result.validation_currents = cur
-    for k, rec in enumerate(j.layout.records):
-        result.validation_initial[(rec.run, rec.dof)] = float(j.x[j.layout.y0[k]])
-        if rec.excited:
-            out.setdefault(rec.dof, {})[rec.run] = nrmse_fit(rec.y, j.sim[k])
-    result.validation = out
-    return out
-
-
-def _load_runs(paths: Sequence[str | Path], veh: VehicleParams, tm: Any
-               ) -> tuple[list[DofRecord], dict[str, list[str]], list[str]]:
-    records: list[DofRecord] = []
-    runs: dict[str, list[str]] = {}
-    notes: list[str] = []
-    for p in paths:
-        recs, dofs, note = load_bag_records(p, veh, tm)
-        runs[Path(p).stem] = dofs
-        records.extend(recs)
-        if note:
-            notes.append(note)
-    return records, runs, notes
-
-
-def identify_bags(paths: Sequence[str | Path], vehicle: VehicleParams | None = None,
-                  settings: FitSettings | None = None, validation: Sequence[str | Path] = ()
-                  ) -> IdentificationResult:
-    """Identify from bags (one run each), validate on the ``validation`` bags; raises
-    IdentificationError if nothing is identifiable."""
-    veh = vehicle if vehicle is not None else load_vehicle()
-    from ...vehicle.thrusters import ThrusterModel
-
-    tm = ThrusterModel(veh.thrusters)
-    t0 = time.perf_counter()
-    records, runs, notes = _load_runs(paths, veh, tm)
-    if not any(r.excited for r in records):
-        raise IdentificationError("nothing identifiable: " + "; ".join(notes or ["no data"]) +
-                                  "; surge (X), sway (Y), heave (Z) and yaw (N) could not be identified")
-    val, _, vnotes = _load_runs(validation, veh, tm)
-    res = identify_records(records, veh, runs, settings, val)
-    res.notes = notes + [f"validation {n}" for n in vnotes]
-    res.elapsed = time.perf_counter() - t0
-    return res

@@ -15,7 +15,8 @@ import numpy as np
 
 from ...jsonsafe import json_safe
 from ...params import CONFIG_DIR, HydroCoefficients, VehicleParams, load_coefficients
-from .fit import IdentificationResult, damping_curve_error
+from .fit import damping_curve_error
+from .identify import IdentificationResult
 from .model import DOFS, DofRecord, restoring_force, rigid_inertia, simulate_dof
 
 # --------------------------------------------------------------------------- outputs
