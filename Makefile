@@ -8,6 +8,7 @@ SHELL := /bin/bash
 VENV     := $(CURDIR)/.venv
 PY       := $(VENV)/bin/python
 STAMP    := $(VENV)/.g500-setup
+COLA2_MSGS := $(CURDIR)/build/cola2_msgs
 # Debian's rospy only imports under Debian's /usr/bin/python3: the venv is made from it and
 # comes first on PATH, /usr/bin next (catkin's PYTHON_EXECUTABLE trap).
 export PATH := $(VENV)/bin:/usr/bin:$(PATH)
@@ -32,6 +33,9 @@ $(STAMP): requirements.txt setup.py tools/debian-packages.txt tools/install-debi
 	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt
 	$(PY) -m pip install -q --disable-pip-version-check --no-build-isolation --no-deps -e .
 	@mkdir -p $(ROS_HOME)
+	@# the operator's rostopic/rosmsg/rqt_plot on the COLA2 topics: a cola2_msgs package built
+	@# from the shipped definitions, only where no real cola2_msgs is installed
+	/usr/bin/python3 -c "import cola2_msgs.msg" 2>/dev/null || $(PY) -m g500_onshore.interfaces.package $(COLA2_MSGS)
 	touch $@
 
 test: setup
