@@ -53,3 +53,11 @@ joystick:                    # sensor_msgs/Joy mapping (defaults for a common ga
   deadband: 0.05             # |axis| below this reads 0; above, rescaled so that full deflection = 1
   max_wrench: {surge: 150.0, sway: 80.0, heave: 150.0, yaw: 40.0}  # [N, N, N, N m] at full deflection
   buttons: {take_control: 0, stop: 1}
+
+viz:                         # the operator's view in RViz (config/onshore.rviz; SPEC section 11)
+  world_frame: world_ned     # x = North, y = East, z = depth; origin the NavSts origin
+  base_frame: girona500/onshore/base_link   # the bridge's estimate: never the vehicle's girona500/base_link
+  track_spacing: 0.5         # [m] a track point when the estimate moved this far ...
+  track_interval: 10.0       # [s] ... or this long passed
+  track_max_points: 2000     # older half thinned out beyond this (the whole track stays visible)
+  track_period: 1.0          # [s] the track topic is re-published at most this often

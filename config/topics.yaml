@@ -10,3 +10,7 @@ cross_track_error: /girona500/onshore/cross_track_error # std_msgs/Float64 [m], 
 desired_yaw: /girona500/onshore/desired_yaw             # std_msgs/Float64 [rad], Eq. 13
 path: /girona500/onshore/path                           # nav_msgs/Path (latched waypoints)
 mission: /girona500/onshore/mission                     # std_msgs/String (latched): the mission, as JSON
+odometry: /girona500/onshore/odometry                   # nav_msgs/Odometry: the bridge's filter estimate (world_ned)
+markers: /girona500/onshore/markers                     # visualization_msgs/MarkerArray (latched): the mission scene
+track: /girona500/onshore/track                         # nav_msgs/Path: the estimated track flown, decimated
+tf: /tf                                                 # tf2_msgs/TFMessage: world_ned -> girona500/onshore/base_link

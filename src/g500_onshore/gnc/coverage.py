@@ -141,6 +141,21 @@ def coverage_path(spec: params.CoverageSpec, *, prefix: str = "coverage.") -> Co
     return CoveragePath(tuple(wps), length, alpha, lanes, spacing)
 
 
+def coverage_rectangle(spec: params.CoverageSpec) -> list[tuple[float, float]]:
+    """The four (N, E) corners of the coverage rectangle (Section 3.3, Fig. 7): corner 1,
+    corner 2 and the two at signed width W (W < 0: on the left of corner 1 -> corner 2).
+
+    >>> coverage_rectangle(params.CoverageSpec((0.0, 0.0), (10.0, 0.0), -4.0, 1.0))
+    [(0.0, 0.0), (10.0, 0.0), (10.0, -4.0), (0.0, -4.0)]
+    """
+    (n1, e1), (n2, e2) = spec.corner1, spec.corner2
+    length = math.hypot(n2 - n1, e2 - e1)
+    if not length > 0.0:
+        raise ParameterError("coverage.corner2", "must differ from corner1")
+    rn, re = -(e2 - e1) / length * spec.width, (n2 - n1) / length * spec.width   # W along the right normal
+    return [(n1, e1), (n2, e2), (n2 + rn, e2 + re), (n1 + rn, e1 + re)]
+
+
 def mission_waypoints(spec: params.MissionSpec) -> list[tuple[float, float, float]]:
     """Waypoints of a mission: the coverage path of its rectangle, or its explicit list."""
     if spec.coverage is not None:

@@ -241,6 +241,7 @@ class OnshoreNode:
             rospy.Service("~resume", Trigger, lambda req: self._trigger("resume")),
             rospy.Service("~abort", Trigger, lambda req: self._trigger("abort")),
         ]
+        self.viz = self._make_viz(get)
         self.pub_path.publish(waypoints_to_path(self.waypoints, max(0.0, rospy.get_time())))
         self.pub_mission.publish(String(data=json.dumps(P.mission_to_mapping(self.mission), separators=(",", ":"))))
         rospy.on_shutdown(self._on_shutdown)
@@ -253,6 +254,26 @@ class OnshoreNode:
             f"{'autostart' if self.autostart and not self.restored else 'waiting for the start/resume service'}")
 
     # ------------------------------------------------------------------ helpers
+    def _make_viz(self, get: Any) -> Any:
+        """The RViz topics (odometry, /tf, markers, track): ``ros/viz.py``, settings from the
+        ``viz`` section of the bridge file."""
+        from ..gnc.coverage import coverage_rectangle, mission_tolerances
+        from .viz import VizPublisher, VizSettings
+
+        bridge_data, _ = RP.file_section(get, "bridge", "bridge.yaml")
+        settings = VizSettings(bridge_data.get("viz"))
+        cov = self.mission.coverage
+        radii, _ = mission_tolerances(self.mission)
+        return VizPublisher(self.rospy.Publisher, self.topics, settings, self.waypoints, radii,
+                            rectangle=coverage_rectangle(cov) if cov is not None else None,
+                            rectangle_depth=cov.depth if cov is not None else 0.0)
+
+    def _publish_viz(self, now: float, result: Any) -> None:
+        g = result.guidance
+        active = result.progress.get("active_waypoint")
+        leg = (g.start, g.target) if g is not None and g.phase != "done" else None
+        self.viz.publish(now, result.estimate, active if isinstance(active, int) else None, leg)
+
     @staticmethod
     def _describe(snapshot: Mapping[str, Any]) -> str:
         g = snapshot.get("guidance") if isinstance(snapshot.get("guidance"), Mapping) else snapshot
@@ -422,6 +443,7 @@ class OnshoreNode:
             self.pub_xte.publish(Float64(data=float(result.cross_track)))
         if math.isfinite(result.psi_d):
             self.pub_psi.publish(Float64(data=float(result.psi_d)))
+        self._publish_viz(now, result)
         if now - self._last_diag >= self.diag_period or now < self._last_diag:
             self._last_diag = now
             diag = getattr(self.cycle, "diagnostics", None)

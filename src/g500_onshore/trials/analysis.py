@@ -92,14 +92,10 @@ def indicators(err: np.ndarray) -> dict[str, float]:
 
 
 def coverage_rectangle(spec: CoverageSpec) -> np.ndarray:
-    """The four (N, E) corners of the coverage rectangle (Section 3.3): corner 1, corner 2 and
-    the two at signed width W (negative: on the left of corner 1 -> corner 2)."""
-    c1, c2 = np.asarray(spec.corner1, float), np.asarray(spec.corner2, float)
-    d = c2 - c1
-    u = d / np.linalg.norm(d)
-    right = np.array([-u[1], u[0]])
-    off = right * spec.width            # W > 0: right, W < 0: left
-    return np.array([c1, c2, c2 + off, c1 + off])
+    """The four (N, E) corners of the coverage rectangle as an array (``gnc.coverage``)."""
+    from ..gnc.coverage import coverage_rectangle as corners
+
+    return np.array(corners(spec), dtype=float)
 
 
 def coverage_completeness(spec: CoverageSpec, north: np.ndarray, east: np.ndarray,

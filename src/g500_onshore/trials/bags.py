@@ -93,6 +93,10 @@ class Topics:
     desired_yaw: str = "/girona500/onshore/desired_yaw"
     path: str = "/girona500/onshore/path"
     mission: str = "/girona500/onshore/mission"
+    odometry: str = "/girona500/onshore/odometry"
+    markers: str = "/girona500/onshore/markers"
+    track: str = "/girona500/onshore/track"
+    tf: str = "/tf"
 
 
 def load_topics(path: str | os.PathLike[str] | None = None) -> Topics:
