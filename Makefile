@@ -17,13 +17,14 @@ export ROS_HOME ?= $(CURDIR)/build/ros_home
 export PYTHONDONTWRITEBYTECODE := 1
 export MPLBACKEND := Agg
 
-.PHONY: help setup test test-unit test-ros demo onshore bench clean
+.PHONY: help setup test test-unit test-ros demo onshore rviz bench clean
 
 help:
 	@echo "make demo    - run the simulated harbour mission through ROS and write its report"
 	@echo "make test    - run the whole test suite"
 	@echo "make bench   - print the performance figures against the spec's bars"
 	@echo "make onshore - start the onshore bridge against \$$ROS_MASTER_URI"
+	@echo "make rviz    - the operator's view (RViz, config/onshore.rviz) against \$$ROS_MASTER_URI"
 
 setup: $(STAMP)
 
@@ -55,6 +56,10 @@ demo: setup
 
 onshore: setup
 	roslaunch $(CURDIR)/launch_xml/onshore.launch
+
+rviz: setup
+	@[ -n "$$ROS_MASTER_URI" ] || { echo "make rviz: set ROS_MASTER_URI (the vehicle's master, or the one make demo prints)"; exit 2; }
+	roslaunch $(CURDIR)/launch_xml/rviz.launch
 
 bench: setup
 	$(PY) -m g500_onshore.bench

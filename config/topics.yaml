@@ -14,3 +14,4 @@ odometry: /girona500/onshore/odometry                   # nav_msgs/Odometry: the
 markers: /girona500/onshore/markers                     # visualization_msgs/MarkerArray (latched): the mission scene
 track: /girona500/onshore/track                         # nav_msgs/Path: the estimated track flown, decimated
 tf: /tf                                                 # tf2_msgs/TFMessage: world_ned -> girona500/onshore/base_link
+navigator_odometry: /girona500/navigator/odometry      # nav_msgs/Odometry of COLA2's own navigator (vehicle side; shown in RViz)

@@ -97,6 +97,7 @@ class Topics:
     markers: str = "/girona500/onshore/markers"
     track: str = "/girona500/onshore/track"
     tf: str = "/tf"
+    navigator_odometry: str = "/girona500/navigator/odometry"
 
 
 def load_topics(path: str | os.PathLike[str] | None = None) -> Topics:

@@ -1,0 +1,61 @@
+"""RViz (Debian's rviz) with config/onshore.rviz under a virtual X server (Debian's xvfb), on a
+live simulated mission: it must come up, stay up and log no error (issue 13 part 2)."""
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+import time
+from pathlib import Path
+
+import pytest
+
+from g500_onshore.ros.processes import PACKAGE_ROOT, free_port, ros_env, stop_group
+from g500_onshore.ros.rviz import start_xvfb
+
+pytestmark = pytest.mark.rostest
+
+
+def test_rviz_stays_up_without_errors(tmp_path: Path) -> None:
+    for exe in ("rviz", "Xvfb", "roslaunch"):
+        assert shutil.which(exe, path=ros_env(tmp_path)["PATH"]), f"{exe} is not installed (make setup installs it)"
+    port = free_port()
+    env = ros_env(tmp_path / "ros_home", f"http://127.0.0.1:{port}", "127.0.0.1")
+    xvfb, display = start_xvfb(tmp_path)
+    env["DISPLAY"] = display
+    sim_log = open(tmp_path / "sim.log", "w")
+    sim = subprocess.Popen(["roslaunch", "-p", str(port), str(PACKAGE_ROOT / "launch_xml" / "sim.launch"),
+                            "scenario:=harsh", "time_factor:=2", "bridge_output:=log"], env=env,
+                           stdout=sim_log, stderr=subprocess.STDOUT, start_new_session=True)
+    rviz = None
+    try:
+        deadline = time.monotonic() + 60.0
+        while subprocess.run(["rostopic", "list"], env=env, capture_output=True, text=True,
+                             timeout=30).stdout.find("/girona500/onshore/odometry") < 0:
+            assert sim.poll() is None, "the simulated graph ended early"
+            assert time.monotonic() < deadline, "the simulated graph did not come up"
+            time.sleep(0.5)
+        rviz = subprocess.Popen(["roslaunch", str(PACKAGE_ROOT / "launch_xml" / "rviz.launch")], env=env,
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                                start_new_session=True)
+        # RViz subscribes to the config's topics once it is up: wait for its subscription
+        deadline = time.monotonic() + 60.0
+        while True:
+            info = subprocess.run(["rostopic", "info", "/girona500/onshore/markers"], env=env, capture_output=True,
+                                  text=True, timeout=30).stdout
+            if "g500_onshore_rviz" in info:
+                break
+            assert rviz.poll() is None, f"RViz exited at start (exit {rviz.returncode}): {rviz.stdout.read()[-3000:]}"
+            assert time.monotonic() < deadline, "RViz did not subscribe within 60 s"
+            time.sleep(0.5)
+        time.sleep(10.0)          # let it render the live mission for a while
+        assert rviz.poll() is None, f"RViz died (exit {rviz.returncode})"
+    finally:
+        if rviz is not None:
+            stop_group(rviz, grace=10.0)
+        stop_group(sim, grace=10.0)
+        stop_group(xvfb, grace=5.0)
+        sim_log.close()
+    out = rviz.stdout.read() if rviz is not None and rviz.stdout else ""
+    errors = [ln for ln in out.splitlines() if re.search(r"\[\s*ERROR\]|\bERROR\b", ln)]
+    assert not errors, "RViz logged errors:\n" + "\n".join(errors[:20])
