@@ -82,3 +82,35 @@ def test_rostopic_echo_during_a_simulated_mission(cola2_env: dict[str, str], tmp
     finally:
         stop_group(proc, grace=10.0)
         log.close()
+
+
+def test_monitor_json_on_a_live_graph(tmp_path: Path) -> None:
+    """``g500 monitor --json`` on a running simulated mission: one JSON object per refresh."""
+    import json
+    import sys
+
+    port = free_port()
+    env = ros_env(tmp_path / "ros_home", f"http://127.0.0.1:{port}", "127.0.0.1")
+    log = open(tmp_path / "roslaunch.log", "w")
+    proc = subprocess.Popen(["roslaunch", "-p", str(port), str(PACKAGE_ROOT / "launch_xml" / "sim.launch"),
+                             "scenario:=paper", "link:=false", "time_factor:=2", "bridge_output:=log"],
+                            env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 60.0
+        while "/girona500/onshore/odometry" not in subprocess.run(["rostopic", "list"], env=env, capture_output=True,
+                                                                  text=True, timeout=30).stdout:
+            assert proc.poll() is None and time.monotonic() < deadline, "the simulated graph did not come up"
+            time.sleep(0.5)
+        out = subprocess.run([sys.executable, "-m", "g500_onshore.cli", "monitor", "--json", "--count", "6"],
+                             env=env, capture_output=True, text=True, timeout=120)
+    finally:
+        stop_group(proc, grace=10.0)
+        log.close()
+    assert out.returncode == 0, out.stderr
+    lines = [json.loads(ln) for ln in out.stdout.splitlines()]
+    assert len(lines) == 6
+    last = lines[-1]
+    assert last["driver"] == "autonomy" and last["n_waypoints"] == 4 and 1 <= last["waypoint"] <= 4
+    assert 15.0 < last["nav_rate"] < 25.0 and 7.0 < last["setpoint_rate"] < 13.0   # 20 Hz / 10 Hz of ROS time
+    assert last["nav_age"] < 0.5 and last["link_loss"] < 0.02
+    assert last["depth_error"] is not None and last["cross_track"] is not None

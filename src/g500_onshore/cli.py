@@ -69,6 +69,7 @@ COMMANDS: dict[str, str] = {
     "ident-data": "g500_onshore.trials.estimation:cli_ident_data",
     "identify": "g500_onshore.trials.estimation:cli_identify",
     "demo": "g500_onshore.ros.demo:cli_demo",
+    "monitor": "g500_onshore.cli:cli_monitor",
 }
 
 
@@ -125,12 +126,38 @@ def build_parser() -> argparse.ArgumentParser:
     i.add_argument("--out", metavar="DIR", help="write coefficients.yaml, the table and figures here")
     i.add_argument("--json", action="store_true")
 
+    mo = sub.add_parser("monitor", help="live one-screen summary of a running bridge (from the ROS graph)",
+                        description="Follow a running bridge at $ROS_MASTER_URI: who drives, waypoint k/n, errors, "
+                                    "ETA, navigation age and rate, setpoint rate, link loss, saturation, safety.")
+    mo.add_argument("--json", action="store_true", help="one JSON object per line instead of the screen")
+    mo.add_argument("--period", type=finite_float, default=1.0, help="seconds between refreshes (default 1)")
+    mo.add_argument("--count", type=int, default=None, help="stop after this many refreshes (default: Ctrl-C)")
+    mo.add_argument("--navigation-topic", default=None, help="the navigation the bridge receives "
+                    "(default from config/topics.yaml)")
+    mo.add_argument("--setpoints-topic", default=None, help="the setpoints the bridge sends (default from config/topics.yaml)")
+
     m = sub.add_parser("demo", help="the harbour mission through ROS, analysed (what `make demo` runs)")
     m.add_argument("--scenario", default="harsh", metavar="NAME|FILE",
                    help="built-in scenario (paper, harsh) or a scenario YAML (default harsh)")
     m.add_argument("--out", metavar="DIR", help="run folder (default runs/<timestamp>)")
     m.add_argument("--time-factor", type=float, default=10.0, help="simulated seconds per wall second")
     return p
+
+
+def cli_monitor(args: argparse.Namespace) -> int:
+    """``g500 monitor``: see :mod:`g500_onshore.ros.monitor`."""
+    from .ros.monitor import MasterUnreachable, run_monitor
+
+    if not args.period > 0:
+        raise CommandError(f"--period must be > 0, got {args.period!r}")
+    if args.count is not None and args.count < 1:
+        raise CommandError(f"--count must be >= 1, got {args.count!r}")
+    try:
+        run_monitor(json_lines=args.json, period=args.period, count=args.count,
+                    navigation_topic=args.navigation_topic, setpoints_topic=args.setpoints_topic)
+    except MasterUnreachable as exc:
+        raise CommandError(str(exc)) from None
+    return 0
 
 
 def _resolve(spec: str) -> Callable[[argparse.Namespace], int]:

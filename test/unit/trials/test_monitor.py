@@ -1,0 +1,70 @@
+"""The live summary of ``g500 monitor`` (trials/monitor.py), fed synthetic streams."""
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from g500_onshore.trials.monitor import LiveMonitor, mission_fraction, render
+
+
+def _progress(t, k=2, n=4, driver="autonomy", reason="", saturated=False, along=5.0):
+    return {"t": t, "active_waypoint": k, "n_waypoints": n, "phase": "tracking", "source": driver,
+            "mode": driver, "reason": reason, "cross_track": 0.12, "start": [0.0, 0.0, 4.0],
+            "target": [10.0, 0.0, 4.0], "along_track": along, "saturated": saturated}
+
+
+def test_rates_age_waypoint_and_errors() -> None:
+    m = LiveMonitor(window=10.0)
+    for k in range(400):                      # 20 s of a 20 Hz navigator, fixes 0.15 s old on arrival
+        t = 0.05 * k
+        m.on_navigation(t + 0.15, t)
+    for k in range(200):
+        t = 0.1 * k
+        m.on_setpoints(t)
+        m.on_progress(t, _progress(t, saturated=(k % 4 == 0)))
+    m.on_estimate(19.9, 4.3)
+    s = m.summary(20.15)
+    assert s.nav_rate == pytest.approx(20.0, rel=0.02)
+    assert s.setpoint_rate == pytest.approx(10.0, rel=0.02)
+    assert s.nav_age == pytest.approx(0.2, abs=1e-9)
+    assert s.link_loss == 0.0
+    assert (s.waypoint, s.n_waypoints, s.driver) == (3, 4, "autonomy")   # 1-based, as the operator counts
+    assert s.cross_track == 0.12 and s.depth_error == pytest.approx(0.3)
+    assert s.saturation == pytest.approx(0.25, abs=0.02)
+    assert s.elapsed == pytest.approx(19.9) and s.eta is not None and s.eta > 0
+
+
+def test_link_loss_from_missing_stamps() -> None:
+    m = LiveMonitor(window=100.0)
+    kept = [k for k in range(1000) if k % 10 != 3]          # 10 % of the fixes lost
+    for k in kept:
+        m.on_navigation(0.05 * k + 0.1, 0.05 * k)
+    assert m.summary(50.0).link_loss == pytest.approx(0.10, abs=0.005)
+
+
+def test_safety_reason_kept_and_nothing_before_data() -> None:
+    m = LiveMonitor()
+    s0 = m.summary(1.0)
+    assert s0.driver is None and s0.nav_rate is None and s0.link_loss is None and s0.waypoint is None
+    assert "--" in render(s0)
+    m.on_progress(5.0, _progress(5.0, driver="safety", reason="safety: navigation stale (1.20 s > 1 s)"))
+    m.on_progress(6.0, _progress(6.0))
+    s = m.summary(6.0)
+    assert s.safety_reason == "safety: navigation stale (1.20 s > 1 s)" and s.safety_at == 5.0
+    assert s.driver == "autonomy"
+    text = render(s)
+    assert "navigation stale" in text and "3/4" in text
+
+
+def test_fraction() -> None:
+    assert mission_fraction({"phase": "done"}) == 1.0
+    assert mission_fraction({"active_waypoint": 1, "n_waypoints": 3, "start": [0, 0], "target": [10, 0],
+                             "along_track": 5.0}) == pytest.approx(0.25)
+    assert mission_fraction({"active_waypoint": "x"}) == 0.0
+    with pytest.raises(ValueError):
+        LiveMonitor(window=0.0)
+    m = LiveMonitor()
+    m.on_navigation(math.nan, 1.0)
+    m.on_estimate(1.0, math.inf)
+    assert m.summary(2.0).nav_rate is None
