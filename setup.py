@@ -13,6 +13,8 @@ kwargs = dict(
         "g500_onshore.gnc",
         "g500_onshore.trials",
         "g500_onshore.ros",
+        "g500_onshore.cli",
+        "g500_onshore.bench",
     ],
     package_dir={"": "src"},
     package_data={"g500_onshore.interfaces": ["msg/*.msg"]},

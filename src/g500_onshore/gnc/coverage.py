@@ -34,7 +34,6 @@ alternate direction. Every waypoint carries the mission depth.
 """
 from __future__ import annotations
 
-import argparse
 import math
 from dataclasses import dataclass
 from typing import Sequence
@@ -47,7 +46,6 @@ __all__ = [
     "coverage_path",
     "mission_waypoints",
     "mission_tolerances",
-    "cli_coverage",
 ]
 
 # Relative slack when counting lanes, so that m / (2R) == 2 exactly (up to rounding) gives 2
@@ -98,7 +96,7 @@ def coverage_path(spec: params.CoverageSpec, *, prefix: str = "coverage.") -> Co
     """Lay the back-and-forth coverage path of ``spec`` (Section 3.3; see the module text).
 
     ``prefix`` is prepended to the field name in a :class:`ParameterError`
-    (``"coverage.width"``; the CLI uses ``"--"`` so the message names ``--width``).
+    (``"coverage.width"``; a mission file's rectangle uses ``"mission.coverage."``).
     """
     n1, e1 = _pair(f"{prefix}corner1", spec.corner1)
     n2, e2 = _pair(f"{prefix}corner2", spec.corner2)
@@ -185,29 +183,3 @@ def mission_tolerances(spec: params.MissionSpec) -> tuple[list[float], list[floa
             raise ParameterError(f"mission.yaw_tolerance_deg[{i}]", f"must be in (0, 180], got {t!r}")
     return [float(r) for r in radii], [math.radians(t) for t in tols_deg]
 
-
-def cli_coverage(args: argparse.Namespace) -> int:
-    """``g500 coverage``: print the coverage path (JSON with ``--json``, else a table)."""
-    from ..cli import emit_json
-
-    spec = params.CoverageSpec(tuple(args.corner1), tuple(args.corner2), args.width, args.radius,
-                               args.depth)
-    path = coverage_path(spec, prefix="--")
-    if getattr(args, "json", False):
-        emit_json({
-            "waypoints": [list(w) for w in path.waypoints],
-            "length": path.length,
-            "angle": path.angle,
-            "lanes": path.lanes,
-            "spacing": path.spacing,
-            "path_length": path.path_length,
-        })
-        return 0
-    print(f"coverage area: L_area {path.length:.3f} m, alpha_area {math.degrees(path.angle):.3f} deg "
-          f"({path.angle:.6f} rad), width {spec.width:g} m ({'left' if spec.width < 0 else 'right'})")
-    print(f"{path.lanes} lane(s), spacing {path.spacing:.3f} m, R_AUV {spec.radius:g} m, "
-          f"path length {path.path_length:.3f} m")
-    print(f"{'#':>3} {'N [m]':>12} {'E [m]':>12} {'D [m]':>8}")
-    for i, (n, e, d) in enumerate(path.waypoints):
-        print(f"{i:>3} {n:>12.3f} {e:>12.3f} {d:>8.3f}")
-    return 0

@@ -25,7 +25,7 @@ from ..params import CONFIG_DIR, load_mission
 from ..trials.indicators import ARTICLE_TABLE4
 from .processes import free_port, ros_env, stop_group
 
-__all__ = ["run_demo", "cli_demo"]
+__all__ = ["run_demo"]
 
 PACKAGE_DIR = CONFIG_DIR.parent
 LAUNCH = PACKAGE_DIR / "launch_xml" / "demo.launch"
@@ -161,6 +161,3 @@ def run_demo(scenario: str = "paper", out: str | None = None, time_factor: float
     print(f"report: {report.resolve()}")
     return 0 if m.get("completed") else 1
 
-
-def cli_demo(args: Any) -> int:
-    return run_demo(args.scenario, args.out, args.time_factor)

@@ -2,7 +2,7 @@
 
 :func:`analyse_trial` turns a :class:`~g500_onshore.trials.bags.TrialData` into a flat dict
 of indicators plus a ``"series"`` entry (NumPy arrays for the figures of ``report.py``);
-:func:`metrics` strips the series (JSON-ready). ``g500 analyse`` is :func:`cli_analyse`.
+:func:`metrics` strips the series (JSON-ready). ``g500 analyse`` is :mod:`g500_onshore.cli.analyse`.
 
 Rules (documented here once; the report repeats them):
 
@@ -45,10 +45,8 @@ unless named ``*_abs``.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import math
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -59,7 +57,7 @@ from .bags import TELEOP_FRAMES, BagError, NavSeries, TrialData, read_trial
 from .indicators import ARTICLE_TABLE4, DEPTH_REACHED_TOLERANCE, depth_indicators, table4
 
 __all__ = ["analyse_trial", "metrics", "cross_track", "indicators", "coverage_rectangle",
-           "coverage_completeness", "cli_analyse", "ARTICLE_TABLE4", "benchmarks"]
+           "coverage_completeness", "ARTICLE_TABLE4", "benchmarks"]
 
 SATURATION_LEVEL = 0.999
 PROGRESS_MAX_AGE = 1.0      # s: a progress record older than this gives no leg
@@ -465,60 +463,6 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
 def metrics(result: dict[str, Any]) -> dict[str, Any]:
     """The indicators of :func:`analyse_trial` without the figure series (JSON-ready)."""
     return {k: v for k, v in result.items() if k != "series"}
-
-
-# --------------------------------------------------------------------------- CLI
-
-def _summary(m: dict[str, Any]) -> str:
-    def f(x: Any, unit: str = "", nd: int = 4) -> str:
-        return "n/a" if x is None or (isinstance(x, float) and not math.isfinite(x)) else f"{x:.{nd}f}{unit}"
-
-    basis = "true position (simulator ground truth)" if m["basis"] == "ground_truth" else "navigation"
-    lines = [f"bag: {m['bag']}  ({m['messages']} messages, {m['duration']:.1f} s)",
-             f"legs from: {m['leg_source']}",
-             f"cross-track error on the {basis}: RMSE {f(m['rmse'], ' m')}  MAE {f(m['mae'], ' m')}  "
-             f"SD {f(m['sd'], ' m')}  max |e| {f(m['max_abs'], ' m')}  ({m['samples']} samples)"]
-    if m["basis"] == "ground_truth":
-        lines.append(f"  on the navigation: RMSE {f(m['nav_rmse'], ' m')}  MAE {f(m['nav_mae'], ' m')}  "
-                     f"SD {f(m['nav_sd'], ' m')}  max |e| {f(m['nav_max_abs'], ' m')}")
-    a = m["article_table4"]
-    lines.append(f"  article Table 4 (Girona500 at sea): RMSE {a['rmse']} m  MAE {a['mae']} m  SD {a['sd']} m")
-    lines.append(f"yaw error: RMS {f(m['yaw_rmse_deg'], ' deg', 2)}  max {f(m['yaw_max_abs_deg'], ' deg', 2)}")
-    lines.append(f"mission: {'completed' if m['completed'] else 'NOT completed'} in {f(m['mission_time'], ' s', 1)}, "
-                 f"{m['waypoints_reached']} of {m['n_waypoints']} waypoints reached")
-    lines.append(f"depth error RMS {f(m['depth_rmse'], ' m', 3)}; saturation share {f(m['saturation_share'], '', 3)}; "
-                 f"coverage {f(m['coverage_completeness'], ' %', 1)}")
-    lines.append(f"navigation: {f(m['nav_rate_hz'], ' Hz', 1)}, max gap {f(m['nav_max_gap'], ' s', 2)}, "
-                 f"{m['nav_gaps_over']} gaps > {m['nav_gap_threshold']} s; joystick {len(m['joystick_intervals'])} "
-                 f"override(s), {m['joystick_time']:.1f} s")
-    for w in m["warnings"]:
-        lines.append(f"warning: {w}")
-    return "\n".join(lines)
-
-
-def cli_analyse(args: argparse.Namespace) -> int:
-    """``g500 analyse BAG [--mission FILE] [--out DIR] [--json] [--navigation-topic T]``."""
-    from ..cli import CommandError, emit_json
-
-    mission = load_mission(args.mission) if getattr(args, "mission", None) else None
-    try:
-        data = read_trial(args.bag, navigation_topic=getattr(args, "navigation_topic", None),
-                          recover=bool(getattr(args, "recover", False)))
-        result = analyse_trial(data, mission)
-    except BagError as exc:
-        raise CommandError(str(exc)) from None
-    m = metrics(result)
-    out = getattr(args, "out", None)
-    if out:
-        from .report import write_report
-
-        html = write_report(result, out)
-        print(f"report: {html}", file=sys.stderr)
-    if getattr(args, "json", False):
-        emit_json(m)
-    else:
-        print(_summary(m))
-    return 0
 
 
 def benchmarks() -> list[dict[str, Any]]:

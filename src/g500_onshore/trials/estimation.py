@@ -27,10 +27,8 @@ Nothing here imports rospy.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import math
-import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -59,8 +57,6 @@ __all__ = [
     "damping_curve_error",
     "coefficients_yaml",
     "write_outputs",
-    "cli_identify",
-    "cli_ident_data",
     "benchmarks",
 ]
 
@@ -845,50 +841,6 @@ def write_outputs(result: IdentificationResult, out: str | Path, vehicle: Vehicl
     if figures:
         files += write_figures(result, outdir, vehicle)
     return files
-
-
-# --------------------------------------------------------------------------- CLI
-
-def cli_identify(args: argparse.Namespace) -> int:
-    """``g500 identify BAG... [--out DIR] [--json]``."""
-    from ..cli import CommandError, emit_json
-    from .bags import BagError
-
-    paths = [Path(p) for p in args.bags]
-    for p in paths:
-        if not p.is_file():
-            raise CommandError(f"{p}: no such bag")
-    vehicle = load_vehicle()
-    try:
-        result = identify_bags(paths, vehicle)
-    except (IdentificationError, BagError) as exc:
-        raise CommandError(str(exc)) from None
-    truth = _truth_from_manifest(paths)
-    files: list[str] = []
-    if getattr(args, "out", None):
-        files = write_outputs(result, args.out, vehicle, truth)
-    missing = result.missing_coefficients()
-    if missing:
-        for d, why in result.missing.items():
-            print(f"g500 identify: {why}: {DOFS[d].linear}, {DOFS[d].added}, {DOFS[d].quadratic} "
-                  f"not identified", file=sys.stderr)
-    for note in result.notes:
-        print(f"g500 identify: {note}", file=sys.stderr)
-    if getattr(args, "json", False):
-        summ = summary(result, truth)
-        summ["files"] = files
-        emit_json(summ)
-    else:
-        print(format_table(result, truth))
-        for f in files:
-            print(f"wrote {f}")
-    return 0
-
-
-def cli_ident_data(args: argparse.Namespace) -> int:
-    """``g500 ident-data`` (implemented in :mod:`g500_onshore.trials.identruns`)."""
-    from .identruns import cli_ident_data as impl
-    return impl(args)
 
 
 # --------------------------------------------------------------------------- benchmarks

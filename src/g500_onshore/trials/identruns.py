@@ -21,7 +21,6 @@ Nothing here imports rospy.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import math
 from dataclasses import asdict, dataclass
@@ -30,8 +29,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from ..params import (HydroCoefficients, NavigationNoise, ParameterError, VehicleParams,
-                      load_coefficients, load_vehicle, load_yaml, config_path)
+from ..params import HydroCoefficients, NavigationNoise, ParameterError, VehicleParams, load_vehicle, load_yaml
 
 __all__ = [
     "Segment",
@@ -43,7 +41,6 @@ __all__ = [
     "fly_run",
     "write_ident_data",
     "parse_noise",
-    "cli_ident_data",
 ]
 
 #: The article's constant setpoint levels.
@@ -255,23 +252,3 @@ def write_ident_data(out: str | Path, coefficients: str | Path | HydroCoefficien
     (outdir / "manifest.json").write_text(json.dumps(manifest, indent=1), encoding="utf-8")
     return manifest
 
-
-def cli_ident_data(args: argparse.Namespace) -> int:
-    """``g500 ident-data --out DIR [--coefficients FILE] [--noise none|realistic|FILE] [--seed N] [--json]``."""
-    coeffs = getattr(args, "coefficients", None)
-    if coeffs is not None:
-        coeffs = config_path(coeffs)
-        load_coefficients(coeffs)   # clear ParameterError before any flying
-    man = write_ident_data(args.out, coeffs, getattr(args, "noise", "realistic"), int(getattr(args, "seed", 1)))
-    if getattr(args, "json", False):
-        from ..cli import emit_json
-        emit_json({"out": str(Path(args.out)), "bags": [r["bag"] for r in man["runs"]],
-                   "manifest": str(Path(args.out) / "manifest.json"), "coefficients": man["coefficients"],
-                   "noise": man["noise"], "seed": man["seed"],
-                   "duration": sum(r["duration"] for r in man["runs"])})
-    else:
-        for r in man["runs"]:
-            print(f"{Path(args.out) / r['bag']}: {', '.join(r['dofs'])}, {r['duration']:.0f} s, "
-                  f"{r['navigation_messages']} navigation / {r['setpoint_messages']} setpoint messages")
-        print(f"{Path(args.out) / 'manifest.json'}: truth coefficients and noise")
-    return 0

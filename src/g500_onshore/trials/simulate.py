@@ -18,7 +18,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field, replace
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -27,7 +26,7 @@ from ..gnc.coverage import mission_waypoints
 from ..gnc.cycle import ControlCycle
 from ..gnc.settings import BridgeSettings, load_bridge
 from ..params import (ControllerParams, MissionSpec, ParameterError, ScenarioParams, VehicleParams,
-                      load_controller, load_coefficients, load_mission, load_scenario, load_vehicle)
+                      load_controller, load_mission, load_scenario, load_vehicle)
 from ..vehicle.cola2 import SetpointWatchdog
 from ..vehicle.link import LinkModel
 from ..vehicle.model import DEFAULT_DT, Girona500Model
@@ -35,7 +34,7 @@ from ..vehicle.sensors import NavigationSensor
 from ..vehicle.thrusters import ThrusterModel
 from .indicators import depth_indicators, table4
 
-__all__ = ["SimulationResult", "initial_state", "simulate_mission", "cycle_times", "cli_simulate", "benchmarks"]
+__all__ = ["SimulationResult", "initial_state", "simulate_mission", "cycle_times", "benchmarks"]
 
 NAV_RATE_HZ = 20.0
 
@@ -209,47 +208,6 @@ def simulate_mission(
     summary["wall_time"] = wall
     summary["real_time_factor"] = sim_time / wall if wall > 0 else math.inf
     return SimulationResult(summary, {k: np.asarray(v) for k, v in series.items()} if keep_series else {})
-
-
-def cli_simulate(args: Any) -> int:
-    """``g500 simulate``: headless closed loop; prints a summary (or one JSON object)."""
-    from ..cli import emit_json
-
-    mission = load_mission(args.mission)
-    scenario = load_scenario(args.scenario)
-    if args.mode:
-        scenario = replace(scenario, mode=args.mode)
-    if args.seed is not None:
-        scenario = replace(scenario, seed=int(args.seed))
-    vehicle = load_vehicle()
-    plant = vehicle.with_coefficients(load_coefficients(args.coefficients)) if args.coefficients else vehicle
-    if args.bag:
-        from .bags import BagWriter
-
-        with BagWriter(args.bag, overwrite=True) as rec:
-            res = simulate_mission(mission, scenario, vehicle=vehicle, plant=plant, recorder=rec)
-    else:
-        res = simulate_mission(mission, scenario, vehicle=vehicle, plant=plant)
-    s = res.summary
-    if args.bag:
-        s["bag"] = str(Path(args.bag))
-    if args.json:
-        emit_json(s)
-    else:
-        print(f"scenario {s['scenario']} (mode {s['mode']}): "
-              f"{'completed' if s['completed'] else 'NOT completed'} in {s['mission_time']:.1f} s, "
-              f"waypoint {s['final_waypoint'] + 1}/{s['waypoints']}")
-        print(f"  cross-track (true position): RMSE {s['rmse']:.4f} m  MAE {s['mae']:.4f} m  "
-              f"SD {s['sd']:.4f} m  max {s['max_abs']:.4f} m  ({s['samples']} samples)")
-        print(f"  cross-track (navigation):    RMSE {s['nav_rmse']:.4f} m  MAE {s['nav_mae']:.4f} m  "
-              f"SD {s['nav_sd']:.4f} m")
-        dr = s.get("depth_rmse")
-        print(f"  depth RMS error after reaching depth: {dr:.3f} m" if dr is not None and math.isfinite(dr)
-              else "  depth: mission depth never reached")
-        print(f"  {s['real_time_factor']:.0f}x real time ({s['wall_time']:.2f} s wall)")
-        if args.bag:
-            print(f"  bag: {args.bag}")
-    return 0 if s["completed"] else 1
 
 
 class _NavCollector:

@@ -1,0 +1,55 @@
+"""The ``g500`` command (SPEC section 7): one module per sub-command.
+
+Each module of :data:`COMMANDS` owns its argparse sub-parser and its printing:
+``register(subparsers)`` adds the sub-parser (and sets ``run`` as its default), ``run(args)
+-> int`` calls the domain functions with typed arguments and prints what they return. The
+domain packages never import this package. Conventions (see :mod:`.common`): ``--json``
+prints exactly one JSON object on stdout; bad input prints ``g500 <cmd>: error: <what is
+wrong>`` on stderr and exits with status 2, never a traceback.
+
+A command module imports its domain modules inside ``run``, so that ``g500 simulate`` does
+not pay for importing what ``g500 identify`` needs.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from typing import Sequence
+
+from ..params import ParameterError
+from .common import CommandError, emit_json, finite_float, join_pair_values, parse_pair
+
+__all__ = ["main", "build_parser", "CommandError", "emit_json", "parse_pair", "finite_float",
+           "join_pair_values", "COMMANDS"]
+
+#: The sub-command modules (``g500_onshore.cli.<module>``), in the order ``--help`` lists them.
+COMMANDS: tuple[str, ...] = ("coverage", "simulate", "analyse", "ident_data", "identify", "monitor", "demo")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="g500",
+        description="Onshore GNC tools for the Girona500 AUV (Villa et al. 2021).",
+    )
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name in COMMANDS:
+        importlib.import_module(f"{__name__}.{name}").register(sub)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(join_pair_values(sys.argv[1:] if argv is None else list(argv)))
+    try:
+        return int(args.run(args) or 0)
+    except (ParameterError, CommandError, FileNotFoundError) as exc:
+        print(f"g500 {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"g500 {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,78 @@
+"""``g500 analyse BAG``: Table 4 indicators and the report of a trial bag."""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from typing import Any
+
+from .common import CommandError, emit_json
+
+
+def register(subparsers: Any) -> argparse.ArgumentParser:
+    a = subparsers.add_parser("analyse", help="Table 4 indicators and report from a trial bag",
+                              description="Analyse a trial bag (bridge, rosbag record on a vehicle, or simulator).")
+    a.add_argument("bag", metavar="BAG")
+    a.add_argument("--mission", metavar="FILE", help="mission YAML, used when the bag has no mission progress")
+    a.add_argument("--out", metavar="DIR", help="write report.html, figures and metrics.json here")
+    a.add_argument("--navigation-topic", default=None, help="NavSts topic (default from config/topics.yaml)")
+    a.add_argument("--recover", action="store_true",
+                   help="analyse what can be recovered from a truncated bag (the report says so)")
+    a.add_argument("--json", action="store_true", help="print the indicators as one JSON object")
+    a.set_defaults(run=run)
+    return a
+
+
+def summary_text(m: dict[str, Any]) -> str:
+    """The human-readable summary of :func:`~g500_onshore.trials.analysis.metrics`."""
+    def f(x: Any, unit: str = "", nd: int = 4) -> str:
+        return "n/a" if x is None or (isinstance(x, float) and not math.isfinite(x)) else f"{x:.{nd}f}{unit}"
+
+    basis = "true position (simulator ground truth)" if m["basis"] == "ground_truth" else "navigation"
+    lines = [f"bag: {m['bag']}  ({m['messages']} messages, {m['duration']:.1f} s)",
+             f"legs from: {m['leg_source']}",
+             f"cross-track error on the {basis}: RMSE {f(m['rmse'], ' m')}  MAE {f(m['mae'], ' m')}  "
+             f"SD {f(m['sd'], ' m')}  max |e| {f(m['max_abs'], ' m')}  ({m['samples']} samples)"]
+    if m["basis"] == "ground_truth":
+        lines.append(f"  on the navigation: RMSE {f(m['nav_rmse'], ' m')}  MAE {f(m['nav_mae'], ' m')}  "
+                     f"SD {f(m['nav_sd'], ' m')}  max |e| {f(m['nav_max_abs'], ' m')}")
+    a = m["article_table4"]
+    lines.append(f"  article Table 4 (Girona500 at sea): RMSE {a['rmse']} m  MAE {a['mae']} m  SD {a['sd']} m")
+    lines.append(f"yaw error: RMS {f(m['yaw_rmse_deg'], ' deg', 2)}  max {f(m['yaw_max_abs_deg'], ' deg', 2)}")
+    lines.append(f"mission: {'completed' if m['completed'] else 'NOT completed'} in {f(m['mission_time'], ' s', 1)}, "
+                 f"{m['waypoints_reached']} of {m['n_waypoints']} waypoints reached")
+    lines.append(f"depth error RMS {f(m['depth_rmse'], ' m', 3)}; saturation share {f(m['saturation_share'], '', 3)}; "
+                 f"coverage {f(m['coverage_completeness'], ' %', 1)}")
+    lines.append(f"navigation: {f(m['nav_rate_hz'], ' Hz', 1)}, max gap {f(m['nav_max_gap'], ' s', 2)}, "
+                 f"{m['nav_gaps_over']} gaps > {m['nav_gap_threshold']} s; joystick {len(m['joystick_intervals'])} "
+                 f"override(s), {m['joystick_time']:.1f} s")
+    for w in m["warnings"]:
+        lines.append(f"warning: {w}")
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    """``g500 analyse BAG [--mission FILE] [--out DIR] [--json] [--navigation-topic T]``."""
+    from ..params import load_mission
+    from ..trials.analysis import analyse_trial, metrics
+    from ..trials.bags import BagError, read_trial
+
+    mission = load_mission(args.mission) if getattr(args, "mission", None) else None
+    try:
+        data = read_trial(args.bag, navigation_topic=getattr(args, "navigation_topic", None),
+                          recover=bool(getattr(args, "recover", False)))
+        result = analyse_trial(data, mission)
+    except BagError as exc:
+        raise CommandError(str(exc)) from None
+    m = metrics(result)
+    out = getattr(args, "out", None)
+    if out:
+        from ..trials.report import write_report
+
+        html = write_report(result, out)
+        print(f"report: {html}", file=sys.stderr)
+    if getattr(args, "json", False):
+        emit_json(m)
+    else:
+        print(summary_text(m))
+    return 0
