@@ -24,7 +24,6 @@ Time is passed in by the caller (seconds on any clock); nothing here reads a clo
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import asdict, dataclass
 from typing import Any, Mapping, Sequence
 
@@ -38,7 +37,6 @@ __all__ = [
     "LosGuidance",
     "GuidanceOutput",
     "PathGuidance",
-    "benchmarks",
 ]
 
 Point3 = tuple[float, float, float]
@@ -419,28 +417,3 @@ class PathGuidance:
                 switched = True
                 # The new leg's target may already hold (very short leg): handled next cycle.
         return self._output(n, e, d, psi, t, switched)
-
-
-def benchmarks() -> list[dict[str, Any]]:
-    """Cost of one :meth:`PathGuidance.update` on the default coverage mission."""
-    from .. import params
-    from .coverage import mission_tolerances, mission_waypoints
-
-    spec = params.load_mission()
-    wps = mission_waypoints(spec)
-    radii, tols = mission_tolerances(spec)
-    g = PathGuidance(wps, PidGains(kp=0.0333, ki=0.001), radii, tols)
-    g.start((wps[0][0] - 3.0, wps[0][1], 0.0), 0.0)
-    samples = []
-    a, b = wps[0], wps[1]
-    for k in range(20000):
-        f = (k % 1000) / 1000.0
-        n = a[0] + f * (b[0] - a[0]) + 0.3
-        e = a[1] + f * (b[1] - a[1]) - 0.2
-        t0 = time.perf_counter()
-        g.update(0.1 * k, n, e, 4.0, 0.4)
-        samples.append(time.perf_counter() - t0)
-    samples.sort()
-    p99 = samples[int(0.99 * (len(samples) - 1))] * 1e6
-    return [{"name": "guidance.update_p99", "value": p99, "unit": "us", "bar": 100.0,
-             "holds": p99 <= 100.0}]

@@ -1,6 +1,6 @@
 """ROS end-to-end latency of the onshore bridge, for ``make bench`` (SPEC section 8, issue 8).
 
-:func:`benchmarks` starts, in subprocesses that it always stops again (by PID / own process
+:func:`measure` starts, in subprocesses that it always stops again (by PID / own process
 group, also on error):
 
 1. ``roscore`` on a free port of 127.0.0.1 (its own ``ROS_HOME`` in a temporary folder);
@@ -34,6 +34,7 @@ event-driven one) + cycle + publish + transport back; (b) the bridge's processin
 ``tr - stamp`` (cycle step + conversions + publish + TCPROS back to a subscriber) and the
 control thread's wake-up lateness ``stamp - tick`` (ticks are multiples of 0.1 s); (c) the
 transport ``ta - tp``; plus the cycle time the running node reports on ``/diagnostics``.
+Their bars and figures are in :mod:`g500_onshore.bench.latency` (``make bench``).
 """
 from __future__ import annotations
 
@@ -52,21 +53,13 @@ from typing import Any
 
 from .processes import PACKAGE_ROOT, free_port, ros_env, stop_group
 
-__all__ = ["benchmarks", "measure", "main"]
+__all__ = ["measure", "analyse", "main"]
 
 ROOT = PACKAGE_ROOT
 ONSHORE_LAUNCH = ROOT / "launch_xml" / "onshore.launch"
 ECHO_TOPIC = "/latency_bench/navigation_echo"
 NAV_TOPIC = "/girona500/navigator/navigation"
 SP_TOPIC = "/girona500/controller/thruster_setpoints"
-
-#: Bars (stated before measuring; see the figures' names).
-E2E_MEDIAN_BAR_MS = 60.0      # half a 10 Hz cycle (mean phase wait 50 ms) + 10 ms
-E2E_P99_BAR_MS = 110.0        # one 10 Hz cycle + 10 ms
-PROCESSING_P99_BAR_MS = 10.0  # cycle (<= 1 ms, SPEC 8) + rospy publish + loopback, with margin
-LATENESS_P99_BAR_MS = 10.0    # the control thread wakes within 10 ms of its tick
-TRANSPORT_P99_BAR_MS = 5.0    # TCPROS loopback with tcp_nodelay
-CYCLE_P99_BAR_MS = 1.0        # SPEC 8: one control cycle <= 1 ms at the 99th percentile
 
 DEFAULT_DURATION = 20.0       # [s] of measurement (about 400 NavSts)
 DEFAULT_WARMUP = 2.0          # [s] published before measuring (connections, EKF start)
@@ -207,51 +200,6 @@ def measure(duration: float = DEFAULT_DURATION, warmup: float = DEFAULT_WARMUP,
     return res
 
 
-def benchmarks(duration: float = DEFAULT_DURATION) -> list[dict[str, Any]]:
-    """The latency figures with their bars (see the module docstring for what each one is).
-
-    Each row also carries ``detail`` (what exactly was timed), ``samples`` and ``wall_time``.
-    """
-    r = measure(duration=duration)
-    e2e, pr, la, tr = r["e2e"], r["processing"], r["lateness"], r["transport"]
-    extra = {"wall_time": round(r["wall_time"], 1)}
-    e2e_detail = ("wall time from a NavSts publish (rospy, tcp_nodelay) to the receipt (tcp_nodelay) of "
-                  "the Setpoints of the first bridge cycle after the NavSts arrived; loopback TCPROS; "
-                  "includes the wait for the next tick of the 10 Hz cycle (uniform 0-100 ms, "
-                  f"median {r['wait']['median']:.1f} ms, p99 {r['wait']['p99']:.1f} ms)")
-    rows = [
-        {"name": "ros e2e NavSts publish -> Setpoints it causes, received, median",
-         "value": e2e["median"], "unit": "ms", "bar": f"<= {E2E_MEDIAN_BAR_MS:g} (half cycle+10)",
-         "holds": e2e["median"] <= E2E_MEDIAN_BAR_MS, "detail": e2e_detail, "samples": e2e["n"]},
-        {"name": "ros e2e NavSts publish -> Setpoints it causes, received, p99",
-         "value": e2e["p99"], "unit": "ms", "bar": f"<= {E2E_P99_BAR_MS:g} (1 cycle+10)",
-         "holds": e2e["p99"] <= E2E_P99_BAR_MS, "detail": e2e_detail, "samples": e2e["n"]},
-        {"name": "ros bridge processing: cycle tick -> Setpoints received, p99",
-         "value": pr["p99"], "unit": "ms", "bar": f"<= {PROCESSING_P99_BAR_MS:g}",
-         "holds": pr["p99"] <= PROCESSING_P99_BAR_MS, "samples": pr["n"],
-         "detail": "Setpoints header.stamp (the ROS time the bridge's cycle ran at) to its receipt: "
-                   "cycle step + conversion + rospy publish + TCPROS back to a subscriber"},
-        {"name": "ros bridge control thread wake-up lateness after its tick, p99",
-         "value": la["p99"], "unit": "ms", "bar": f"<= {LATENESS_P99_BAR_MS:g}",
-         "holds": la["p99"] <= LATENESS_P99_BAR_MS, "samples": la["n"],
-         "detail": "Setpoints header.stamp minus the multiple of the 0.1 s period it belongs to"},
-        {"name": "ros transport NavSts publish -> subscriber callback (echo node), p99",
-         "value": tr["p99"], "unit": "ms", "bar": f"<= {TRANSPORT_P99_BAR_MS:g}",
-         "holds": tr["p99"] <= TRANSPORT_P99_BAR_MS, "samples": tr["n"],
-         "detail": "a second subscriber of the navigation topic in its own rospy process (the bridge does "
-                   "not expose its callback time): publish call to callback start, loopback, tcp_nodelay"},
-    ]
-    cyc = r.get("node_cycle_ms_p99")
-    rows.append({"name": "ros bridge node's own control cycle time p99 (/diagnostics)",
-                 "value": cyc, "unit": "ms", "bar": f"<= {CYCLE_P99_BAR_MS:g} (SPEC 8)",
-                 "holds": cyc is not None and math.isfinite(cyc) and cyc <= CYCLE_P99_BAR_MS,
-                 "detail": "cycle_ms_p99 the running bridge reports (EKF + guidance + control + allocation "
-                           "+ arbiter, its last 1000 cycles) while the latency was measured"})
-    for row in rows:
-        row.update(extra)
-    return rows
-
-
 # --------------------------------------------------------------------------- the nodes
 def _echo() -> int:
     import rospy
@@ -361,28 +309,17 @@ def _client(duration: float, warmup: float, start_timeout: float, out: str, seed
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m g500_onshore.ros.latency_bench",
                                 description="ROS end-to-end latency of the onshore bridge")
-    sub = p.add_subparsers(dest="what")
+    sub = p.add_subparsers(dest="what", required=True)
     sub.add_parser("echo", help="(internal) echo the NavSts arrival times")
     c = sub.add_parser("client", help="(internal) publish NavSts, time the Setpoints")
     c.add_argument("--duration", type=float, default=DEFAULT_DURATION)
     c.add_argument("--warmup", type=float, default=DEFAULT_WARMUP)
     c.add_argument("--start-timeout", type=float, default=15.0)
     c.add_argument("--out", required=True)
-    r = sub.add_parser("run", help="run the benchmark and print its figures (the default)")
-    r.add_argument("--duration", type=float, default=DEFAULT_DURATION)
     a = p.parse_args(argv)
     if a.what == "echo":
         return _echo()
-    if a.what == "client":
-        return _client(a.duration, a.warmup, a.start_timeout, a.out)
-    rows = benchmarks(getattr(a, "duration", DEFAULT_DURATION))
-    for row in rows:
-        v = row["value"]
-        print(f"{row['name']}: {v if v is None else format(v, '.3f')} {row['unit']} (bar {row['bar']}: "
-              f"{'holds' if row['holds'] else 'FAILS'})")
-        if row.get("detail"):
-            print(f"    {row['detail']}")
-    return 0
+    return _client(a.duration, a.warmup, a.start_timeout, a.out)
 
 
 if __name__ == "__main__":

@@ -47,17 +47,16 @@ from __future__ import annotations
 
 import json
 import math
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from ..params import CoverageSpec, MissionSpec, load_controller, load_mission, parse_mission
-from .bags import TELEOP_FRAMES, BagError, NavSeries, TrialData, read_trial
+from .bags import TELEOP_FRAMES, BagError, NavSeries, TrialData
 from .indicators import ARTICLE_TABLE4, DEPTH_REACHED_TOLERANCE, depth_indicators, table4
 
 __all__ = ["analyse_trial", "metrics", "cross_track", "indicators", "coverage_rectangle",
-           "coverage_completeness", "ARTICLE_TABLE4", "benchmarks"]
+           "coverage_completeness", "ARTICLE_TABLE4"]
 
 SATURATION_LEVEL = 0.999
 PROGRESS_MAX_AGE = 1.0      # s: a progress record older than this gives no leg
@@ -463,24 +462,3 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
 def metrics(result: dict[str, Any]) -> dict[str, Any]:
     """The indicators of :func:`analyse_trial` without the figure series (JSON-ready)."""
     return {k: v for k, v in result.items() if k != "series"}
-
-
-def benchmarks() -> list[dict[str, Any]]:
-    """End-to-end analysis speed (read_trial + analyse_trial) on a one-hour generated bag."""
-    import tempfile
-    import time
-
-    from .bags import _synthetic_trial_bag
-
-    with tempfile.TemporaryDirectory() as d:
-        bag = Path(d) / "hour.bag"
-        _synthetic_trial_bag(bag)
-        best = math.inf
-        for _ in range(2):
-            t0 = time.perf_counter()
-            data = read_trial(bag, progress=False)
-            analyse_trial(data)
-            best = min(best, time.perf_counter() - t0)
-    rate = data.messages / best
-    return [{"name": "analysis.end_to_end_rate", "value": rate, "unit": "msg/s", "bar": ">= 150000",
-             "holds": rate >= 150_000}]

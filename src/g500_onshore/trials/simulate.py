@@ -26,7 +26,7 @@ from ..gnc.coverage import mission_waypoints
 from ..gnc.cycle import ControlCycle
 from ..gnc.settings import BridgeSettings, load_bridge
 from ..params import (ControllerParams, MissionSpec, ParameterError, ScenarioParams, VehicleParams,
-                      load_controller, load_mission, load_scenario, load_vehicle)
+                      load_controller, load_vehicle)
 from ..vehicle.cola2 import SetpointWatchdog
 from ..vehicle.link import LinkModel
 from ..vehicle.model import DEFAULT_DT, Girona500Model
@@ -34,7 +34,7 @@ from ..vehicle.sensors import NavigationSensor
 from ..vehicle.thrusters import ThrusterModel
 from .indicators import depth_indicators, table4
 
-__all__ = ["SimulationResult", "initial_state", "simulate_mission", "cycle_times", "benchmarks"]
+__all__ = ["SimulationResult", "initial_state", "simulate_mission"]
 
 NAV_RATE_HZ = 20.0
 
@@ -208,87 +208,3 @@ def simulate_mission(
     summary["wall_time"] = wall
     summary["real_time_factor"] = sim_time / wall if wall > 0 else math.inf
     return SimulationResult(summary, {k: np.asarray(v) for k, v in series.items()} if keep_series else {})
-
-
-class _NavCollector:
-    """A recorder that keeps only the navigation as the bridge received it."""
-
-    def __init__(self) -> None:
-        self.nav_in: list[tuple[float, Any]] = []
-
-    def nav(self, t: float, sample: Any) -> None:
-        self.nav_in.append((t, sample))
-
-    def __getattr__(self, name: str) -> Any:      # path, ground_truth, setpoints, ... ignored
-        return lambda *a, **k: None
-
-
-def cycle_times(scenario: str = "harsh") -> np.ndarray:
-    """Wall time [s] of each bridge control cycle on a recorded mission's navigation stream.
-
-    One cycle = the EKF gating/update of the navigation messages that arrived since the last
-    cycle + ``ControlCycle.step`` (estimate, guidance, control, allocation, arbiter): what the
-    bridge node does every 0.1 s. The stream is recorded from a headless run, then replayed
-    into a fresh cycle (open loop: the work per cycle is the same).
-    """
-    mission = load_mission()
-    sc = load_scenario(scenario)
-    rec = _NavCollector()
-    simulate_mission(mission, sc, recorder=rec)
-    controller = load_controller(mode=sc.mode)
-    cyc = ControlCycle(vehicle=load_vehicle(), controller=controller, mission=mission, settings=load_bridge(),
-                       autostart=True)
-    period = 1.0 / controller.rate_hz
-    out = []
-    i, n = 0, len(rec.nav_in)
-    clock = time.perf_counter
-    t_end = rec.nav_in[-1][0] if n else 0.0
-    k = 0
-    while k * period <= t_end + 1e-9:
-        now = k * period
-        t0 = clock()
-        while i < n and rec.nav_in[i][0] <= now + 1e-9:
-            cyc.on_navigation(rec.nav_in[i][1], rec.nav_in[i][0])
-            i += 1
-        cyc.step(now)
-        out.append(clock() - t0)
-        k += 1
-    return np.asarray(out)
-
-
-def benchmarks() -> list[dict[str, Any]]:
-    """Headless default mission: real-time factor and the Table 4 bars (SPEC section 8)."""
-    out = []
-    mission = load_mission()
-    for name, mode, bar_rmse in (("paper", "paper", 0.03), ("harsh", "pathframe", 0.10), ("harsh", "paper", None)):
-        sc = replace(load_scenario(name), mode=mode)
-        s = simulate_mission(mission, sc).summary
-        tag = f"{name}/{mode}"
-        if bar_rmse is not None:
-            out.append({"name": f"headless {tag}: cross-track RMSE (true)", "value": s["rmse"], "unit": "m",
-                        "bar": f"<= {bar_rmse}", "holds": bool(s["completed"] and s["rmse"] <= bar_rmse)})
-        else:
-            out.append({"name": f"headless {tag}: cross-track RMSE (true, for comparison)", "value": s["rmse"],
-                        "unit": "m", "bar": "report", "holds": True})
-        if name == "harsh":
-            out.append({"name": f"headless {tag}: mission time", "value": s["mission_time"], "unit": "s",
-                        "bar": "<= 300" if mode == "pathframe" else "report",
-                        "holds": bool(s["completed"] and s["mission_time"] <= 300) if mode == "pathframe" else True})
-            out.append({"name": f"headless {tag}: depth RMS after reaching depth", "value": s["depth_rmse"],
-                        "unit": "m", "bar": "<= 0.2" if mode == "pathframe" else "report",
-                        "holds": bool(s["depth_rmse"] <= 0.2) if mode == "pathframe" else True})
-        if tag == "paper/paper":
-            out.append({"name": "headless default mission: real-time factor", "value": s["real_time_factor"],
-                        "unit": "x", "bar": ">= 1000", "holds": bool(s["real_time_factor"] >= 1000)})
-        elif tag == "harsh/pathframe":
-            out.append({"name": f"headless {tag}: real-time factor", "value": s["real_time_factor"],
-                        "unit": "x", "bar": ">= 1000", "holds": bool(s["real_time_factor"] >= 1000)})
-    ct = cycle_times("harsh") * 1e3
-    for q in (50, 90, 99, 99.9):
-        v = float(np.percentile(ct, q))
-        bar = "<= 1.0" if q == 99 else "report"
-        out.append({"name": f"bridge control cycle (EKF + guidance + control + allocation), p{q:g}", "value": v,
-                    "unit": "ms", "bar": bar, "holds": bool(v <= 1.0) if q == 99 else True})
-    out.append({"name": "bridge control cycle, max", "value": float(ct.max()), "unit": "ms", "bar": "report",
-                "holds": True})
-    return out

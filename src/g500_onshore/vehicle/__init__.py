@@ -18,9 +18,3 @@ __all__ = [
     "NavigationSensor", "ned_to_latlon", "latlon_to_ned",
     "LinkModel",
 ]
-
-
-def benchmarks() -> list[dict]:
-    """Performance figures of the vehicle layer (model, integrator, thrusters, sensor)."""
-    from . import model, thrusters, sensors
-    return model.benchmarks() + thrusters.benchmarks() + sensors.benchmarks()

@@ -43,7 +43,6 @@ in a 0.2 m/s current) by ~1e-6 m (bar: < 1 mm; see :func:`convergence_error` and
 from __future__ import annotations
 
 import math
-import time
 from typing import Callable, Sequence
 
 import numpy as np
@@ -51,7 +50,7 @@ from numpy.typing import ArrayLike
 
 from ..params import HydroCoefficients, ParameterError, VehicleParams
 
-__all__ = ["Girona500Model", "STATE_NAMES", "DOFS", "DEFAULT_DT", "convergence_error", "benchmarks"]
+__all__ = ["Girona500Model", "STATE_NAMES", "DOFS", "DEFAULT_DT", "convergence_error"]
 
 #: Names of the 8 state entries, in order (Eq. 2).
 STATE_NAMES = ("N", "E", "D", "psi", "u", "v", "w", "r")
@@ -369,7 +368,7 @@ class Girona500Model:
         return math.inf if d <= 0.0 else self.mass_terms[i] / d
 
 
-# ---------------------------------------------------------------------- verification, benchmarks
+# ---------------------------------------------------------------------- verification
 
 def _test_manoeuvre(t: float, x: np.ndarray) -> tuple[float, float, float, float]:
     """A demanding 60 s input: full surge, yaw moment reversing every 10 s, sway and heave steps."""
@@ -393,60 +392,3 @@ def convergence_error(params: VehicleParams, dt: float = DEFAULT_DT, duration: f
     if X2c.shape != X1.shape or not np.allclose(t2[::2], t1):
         raise RuntimeError("dt does not divide the duration")
     return float(np.max(np.linalg.norm(X1[:, :3] - X2c[:, :3], axis=1)))
-
-
-def benchmarks() -> list[dict]:
-    """Model + integrator speed at :data:`DEFAULT_DT`, and the step-halving error.
-
-    Bar reasoning: the closed loop must run >= 1000x real time, i.e. one simulated second in
-    <= 1 ms for 20 navigation samples, 10 control cycles (EKF + guidance + control +
-    allocation) and 20 model steps. Giving the plant at most 10 % of that budget means
-    20 RK4 steps in <= 0.1 ms: >= 200 000 steps/s, and an open-loop real-time factor
-    >= 10 000 for a 180 s run.
-    """
-    from ..params import load_vehicle
-
-    params = load_vehicle()
-    model = Girona500Model(params, (0.1, 0.1732, 0.0))
-    dt = DEFAULT_DT
-    out: list[dict] = []
-
-    x: tuple[float, ...] = (0.0,) * 8
-    tau = (100.0, 20.0, 50.0, 10.0)
-    n = 20000
-    t0 = time.perf_counter()
-    for _ in range(n):
-        x = model.step_tuple(x, tau, dt)
-    el = time.perf_counter() - t0
-    out.append({"name": "model RK4 step_tuple", "value": n / el, "unit": "steps/s",
-                "bar": 200000.0, "holds": n / el >= 200000.0})
-
-    xa = np.zeros(8)
-    ta = np.array(tau)
-    t0 = time.perf_counter()
-    for _ in range(n):
-        xa = model.step(xa, ta, dt)
-    el = time.perf_counter() - t0
-    out.append({"name": "model RK4 step (numpy in/out)", "value": n / el, "unit": "steps/s",
-                "bar": 100000.0, "holds": n / el >= 100000.0})
-
-    # 180 s open loop through simulate() (tau_fn call + recording each step) and advance().
-    best = math.inf
-    for _ in range(3):
-        t0 = time.perf_counter()
-        model.simulate(np.zeros(8), _test_manoeuvre, 180.0, dt)
-        best = min(best, time.perf_counter() - t0)
-    out.append({"name": "model 180 s open-loop simulate() real-time factor", "value": 180.0 / best,
-                "unit": "x real time", "bar": 10000.0, "holds": 180.0 / best >= 10000.0})
-    best = math.inf
-    for _ in range(3):
-        t0 = time.perf_counter()
-        model.advance(np.zeros(8), tau, 180.0, dt)
-        best = min(best, time.perf_counter() - t0)
-    out.append({"name": "model 180 s open-loop advance() real-time factor", "value": 180.0 / best,
-                "unit": "x real time", "bar": 10000.0, "holds": 180.0 / best >= 10000.0})
-
-    err = convergence_error(params, dt)
-    out.append({"name": f"model step-halving error, 60 s manoeuvre at dt={dt}", "value": err,
-                "unit": "m", "bar": 1e-3, "holds": err < 1e-3})
-    return out

@@ -189,31 +189,3 @@ class NavigationSensor:
         if not math.isfinite(t):
             raise ValueError(f"t must be finite, got {t!r}")
         return self._sample(t, self._state(x), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
-
-
-def benchmarks() -> list[dict]:
-    """Cost of one noisy navigation sample.
-
-    Bar reasoning: the headless closed loop at >= 1000x real time spends <= 1 ms per simulated
-    second; 20 samples a second at <= 10 us each keep the sensor within 20 % of it.
-    """
-    import time
-
-    sensor = NavigationSensor(NavigationNoise(0.1, 0.05, 0.5, 0.02, 0.1), seed=1)
-    x = np.array([10.0, 5.0, 4.0, 0.3, 0.5, 0.1, 0.0, 0.02])
-    n = 20000
-    t0 = time.perf_counter()
-    for k in range(n):
-        sensor.measure(k * 0.05, x)
-    us = (time.perf_counter() - t0) / n * 1e6
-    xs = tuple(x.tolist())
-    t0 = time.perf_counter()
-    for k in range(n):
-        sensor.measure_unchecked(k * 0.05, xs)
-    us_fast = (time.perf_counter() - t0) / n * 1e6
-    # measure_unchecked is the simulator's path: <= 5 us keeps 20 samples a second at <= 10 %
-    # of the ~1 ms per simulated second the closed loop may spend (>= 1000x real time).
-    return [{"name": "sensors NavigationSensor.measure()", "value": us, "unit": "us/call",
-             "bar": 10.0, "holds": us <= 10.0},
-            {"name": "sensors NavigationSensor.measure_unchecked() (simulator path)", "value": us_fast,
-             "unit": "us/call", "bar": 5.0, "holds": us_fast <= 5.0}]

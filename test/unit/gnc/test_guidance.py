@@ -7,7 +7,7 @@ import math
 import pytest
 
 from g500_onshore.gnc.guidance import (GuidanceOutput, LosGuidance, PathGuidance, along_track,
-                                       benchmarks, cross_track_error, path_angle)
+                                       cross_track_error, path_angle)
 from g500_onshore.params import PidGains
 from g500_onshore.samples import wrap_angle
 
@@ -307,8 +307,3 @@ def test_closed_loop_kinematic_follows_the_square():
     assert sorted(set(seen)) == [0, 1, 2, 3]
     assert seen == sorted(seen)            # progress is monotone
     assert max_e < 0.1
-
-
-def test_benchmarks_shape():
-    res = benchmarks()
-    assert res and {"name", "value", "unit", "bar", "holds"} <= set(res[0])
