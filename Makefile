@@ -1,6 +1,7 @@
 # g500_onshore: the two commands of the README, and the rest.
 #   make demo   simulated harbour mission through ROS, analysed, with its report
-#   make test   the whole test suite (pytest on the core + rostests on real ROS graphs)
+#   make test   the whole test suite (pytest on the core in parallel, then the rostests on
+#               real ROS graphs one at a time); make test-unit: the core part alone
 # Both install what is missing first (Debian packages, the virtual environment, PyPI pins).
 SHELL := /bin/bash
 .DEFAULT_GOAL := help
@@ -39,14 +40,22 @@ $(STAMP): requirements.txt setup.py tools/debian-packages.txt tools/install-debi
 	/usr/bin/python3 -c "import cola2_msgs.msg" 2>/dev/null || $(PY) -m g500_onshore.interfaces.package $(COLA2_MSGS)
 	touch $@
 
+# The unit part runs on 2 processes (pytest-xdist, tests dealt out one by one: a module-scoped
+# fixture may be built once per process); the ROS part one test at a time, since each rostest,
+# netns and catkin test starts its own master and several nodes. `make test` runs both and
+# fails if either fails.
+UNIT_TESTS := -m "not rostest" -n 2
+ROS_TESTS  := -m rostest -p no:xdist
+
 test: setup
-	$(PY) -m pytest
+	@$(PY) -m pytest $(UNIT_TESTS); unit=$$?; $(PY) -m pytest $(ROS_TESTS); ros=$$?; \
+	  echo "make test: unit part exit $$unit, ROS part exit $$ros"; [ $$unit -eq 0 ] && [ $$ros -eq 0 ]
 
 test-unit: setup
-	$(PY) -m pytest -m "not rostest"
+	$(PY) -m pytest $(UNIT_TESTS)
 
 test-ros: setup
-	$(PY) -m pytest -m rostest
+	$(PY) -m pytest $(ROS_TESTS)
 
 SCENARIO ?= harsh
 TIME_FACTOR ?= 10

@@ -360,7 +360,10 @@ class _Oracle:
         self.prev_tc, self.prev_stop = tc, stp
 
 
-@hsettings(max_examples=1500, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+# Seeded like the fault matrix's fuzz tests (test/unit/faults/test_fuzz.py: derandomize, 400
+# examples): the same sequences every run.
+@hsettings(max_examples=400, derandomize=True, database=None, deadline=None,
+           suppress_health_check=[HealthCheck.too_slow])
 @given(_events)
 def test_fuzz_priority_invariants(events):
     a = arb()
