@@ -140,17 +140,18 @@ def peer_path(root: Path = REPO_ROOT) -> Path | None:
     return None
 
 
-def process_real_time_factor(args: tuple[str, ...] = ()) -> tuple[float, float, float]:
-    """Run ``g500 simulate --json`` (default mission) as its own process:
-    (mission time [s], process wall time [s], their ratio)."""
+def process_real_time_factor(args: tuple[str, ...] = ()) -> tuple[float, float, float, float]:
+    """Run ``g500 simulate --json`` (default mission) as its own process: (mission time [s],
+    process wall time [s], their ratio, the loop's own real-time factor from the summary)."""
     cmd = [sys.executable, "-m", "g500_onshore.cli", "simulate", "--json", *args]
     t0 = time.perf_counter()
     done = subprocess.run(cmd, cwd=str(REPO_ROOT), capture_output=True, text=True, check=False)
     wall = time.perf_counter() - t0
     if done.returncode != 0:
         raise RuntimeError(f"g500 simulate exited with {done.returncode}: {done.stderr.strip()[-300:]}")
-    mission_time = float(json.loads(done.stdout.strip().splitlines()[-1])["mission_time"])
-    return mission_time, wall, mission_time / wall
+    summary = json.loads(done.stdout.strip().splitlines()[-1])
+    mission_time = float(summary["mission_time"])
+    return mission_time, wall, mission_time / wall, float(summary["real_time_factor"])
 
 
 def peer_real_time_factor(path: Path) -> float:
@@ -166,17 +167,19 @@ def peer_real_time_factor(path: Path) -> float:
 def peer_figures(repeats: int = 2) -> list[Figure]:
     """Ours (whole process) and the peer (its loop), interleaved, the best of ``repeats`` each."""
     peer = peer_path()
-    ours, theirs = [], []
+    ours, loops, theirs = [], [], []
     mission_time = wall = float("nan")
     for _ in range(repeats):
-        mt, w, rtf = process_real_time_factor()
+        mt, w, rtf, loop = process_real_time_factor()
         if not ours or rtf > max(ours):
             mission_time, wall = mt, w
         ours.append(rtf)
+        loops.append(loop)
         if peer is not None:
             theirs.append(peer_real_time_factor(peer))
-    name = "g500 simulate process, default mission: real-time factor (mission time / process wall, start-up included)"
-    note = f"{mission_time:.1f} s mission in {wall:.2f} s wall, best of {repeats}"
+    name = "g500 simulate whole process (default mission, start-up included): real-time factor"
+    note = (f"{mission_time:.1f} s mission in {wall:.2f} s wall (its loop alone {max(loops):.0f}x), "
+            f"best of {repeats}")
     if peer is None:
         return [Figure(name, max(ours), "x", note=note + f"; peer not found ({PEER_RELATIVE} beside the "
                                                          "repository): ratio not measured")]
@@ -185,8 +188,10 @@ def peer_figures(repeats: int = 2) -> list[Figure]:
         Figure(name, max(ours), "x", note=note),
         Figure("PythonVehicleSimulator remus100, its own loop: real-time factor (peer)", max(theirs), "x",
                note=f"3000 steps of 0.02 s, best of {repeats}, same run"),
-        Figure("g500 simulate process vs PythonVehicleSimulator: real-time factor ratio", ratio, "x",
+        Figure("g500 simulate whole process vs PythonVehicleSimulator: real-time factor ratio", ratio, "x",
                Bar(">=", PEER_RATIO_BAR), note="SPEC 8"),
+        Figure("g500 simulate loop alone vs PythonVehicleSimulator: real-time factor ratio", max(loops) / max(theirs),
+               "x", note="start-up excluded, for comparison"),
     ]
 
 

@@ -70,15 +70,17 @@ def test_peer_path_is_beside_the_repository(tmp_path: Path) -> None:
 
 def test_peer_figures_without_the_peer_report_ours_alone(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(bsim, "peer_path", lambda: None)
-    monkeypatch.setattr(bsim, "process_real_time_factor", lambda: (200.0, 4.0, 50.0))
+    monkeypatch.setattr(bsim, "process_real_time_factor", lambda: (200.0, 4.0, 50.0, 900.0))
     (fig,) = bsim.peer_figures(repeats=1)
     assert fig.value == 50.0 and fig.bar is None and "peer not found" in fig.note
 
 
 def test_peer_ratio_against_the_spec_bar(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
     monkeypatch.setattr(bsim, "peer_path", lambda: tmp_path)
-    monkeypatch.setattr(bsim, "process_real_time_factor", lambda: (200.0, 4.0, 50.0))
+    runs = iter([(200.0, 5.0, 40.0, 800.0), (200.0, 4.0, 50.0, 900.0)])
+    monkeypatch.setattr(bsim, "process_real_time_factor", lambda: next(runs))
     monkeypatch.setattr(bsim, "peer_real_time_factor", lambda path: 10.0)
-    ours, peer, ratio = bsim.peer_figures(repeats=2)
-    assert ours.value == 50.0 and peer.value == 10.0 and peer.holds is None
+    ours, peer, ratio, loop = bsim.peer_figures(repeats=2)
+    assert ours.value == 50.0 and "4.00 s wall" in ours.note and peer.value == 10.0 and peer.holds is None
     assert ratio.value == pytest.approx(5.0) and ratio.bar.limit == 10.0 and ratio.holds is False
+    assert loop.value == pytest.approx(90.0) and loop.holds is None
