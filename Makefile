@@ -42,10 +42,11 @@ $(STAMP): requirements.txt setup.py tools/debian-packages.txt tools/install-debi
 
 # The unit part runs on 2 processes (pytest-xdist, tests dealt out one by one: a module-scoped
 # fixture may be built once per process); the ROS part one test at a time, since each rostest,
-# netns and catkin test starts its own master and several nodes. `make test` runs both and
-# fails if either fails.
+# netns and catkin test starts its own master and several nodes; they live in test/, never in
+# test/unit/ (test/unit/conftest.py checks). `make test` runs both parts and fails if either fails.
 UNIT_TESTS := -m "not rostest" -n 2
-ROS_TESTS  := -m rostest -p no:xdist
+# (the ROS part does not collect test/unit/ nor the doctests: ~6 s of CPU less)
+ROS_TESTS  := -m rostest -p no:xdist test --ignore=test/unit
 
 test: setup
 	@$(PY) -m pytest $(UNIT_TESTS); unit=$$?; $(PY) -m pytest $(ROS_TESTS); ros=$$?; \
