@@ -20,7 +20,6 @@ navigation_filter:
   reinit_gap: 5.0            # [s] no accepted fix for this long -> the next valid fix re-initialises
   frozen_after: 2.0          # [s] identical content with new stamps for longer -> "frozen stream" (null: off)
   max_position_sigma: 5.0    # [m] estimate reported unhealthy above this horizontal 1-sigma
-  backend: sparse            # sparse (own EKF, fast, default) | dense (numpy) | kf | ekf (filterpy; same numbers, slower)
   sigma_floor:               # measurement sigmas used when NavSts reports no (or a smaller) variance
     north: 0.1               # [m]
     east: 0.1                # [m]

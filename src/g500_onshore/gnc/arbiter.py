@@ -43,26 +43,26 @@ controller frame by default, so that it never outranks the vehicle's own COLA2 s
 layer (e.g. an emergency surfacing) or radio teleoperation. All configurable
 (``config/bridge.yaml``, ``arbiter.frame_ids``).
 
-Malformed joystick messages (too few axes/buttons, non-finite or |axis| > 1, bad stamp)
-are ignored -- counted, with the last warning kept -- and never raise; they do not refresh
-the joystick timeout, so a stream of garbage ends in "joystick lost".
+The joystick's messages are checked, mapped to a wrench and turned into button presses by
+:class:`g500_onshore.gnc.joystick.JoystickInput` (malformed ones are ignored, counted, and do
+not refresh the joystick timeout, so a stream of garbage ends in "joystick lost").
 
 Nothing here reads a clock: times are passed in.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Callable, NamedTuple, Sequence
 
-from g500_onshore.gnc.settings import ArbiterSettings
 from g500_onshore.samples import Command, JoySample, SafetySample
 
-__all__ = ["SOURCES", "MODES", "NavStatus", "AutonomyCommand", "Decision", "PriorityArbiter",
-           "Allocator", "joystick_wrench", "benchmarks"]
+from .joystick import JoystickInput
+from .settings import ArbiterSettings
+
+__all__ = ["SOURCES", "NavStatus", "AutonomyCommand", "Decision", "PriorityArbiter", "Allocator"]
 
 SOURCES = ("joystick", "stop", "safety", "autonomy", "idle")
-MODES = ("idle", "running", "paused", "aborted", "completed")
 _RECOVERY_NAMES = {0: "NONE", 1: "INFORMATIVE", 2: "ABORT", 3: "ABORT_AND_SURFACE", 4: "EMERGENCY_SURFACE",
                    5: "DROP_WEIGHT"}
 
@@ -113,50 +113,11 @@ class Decision:
     mode: str = "idle"
     safety_reason: str = ""
 
-    @property
-    def thrust_withheld(self) -> bool:
-        return bool(self.reason)
-
     def command(self, saturated: bool = False) -> Command:
         """The :class:`~g500_onshore.samples.Command` to publish; ``saturated`` (e.g. the
         allocation behind autonomy setpoints saturated) is or-ed with :attr:`saturated`."""
         return Command(self.stamp, self.setpoints, self.frame_id, self.source, self.saturated or saturated,
                        self.reason, self.wrench, {"owner": self.owner, "mode": self.mode, "safety": self.safety_reason})
-
-
-def _deadband(a: float, db: float) -> float:
-    m = abs(a)
-    if m <= db:
-        return 0.0
-    return math.copysign((m - db) / (1.0 - db), a)
-
-
-def joystick_wrench(axes: Sequence[float], settings: Any) -> tuple[float, float, float, float]:
-    """Body wrench [X, Y, Z, N] from Joy axes (``settings``: a JoystickSettings).
-
-    Each of surge/sway/heave/yaw: sign * max_wrench * deadband(axes[index]). The caller has
-    checked the axes (finite, |a| <= 1, enough of them).
-    """
-    db = settings.deadband
-    sg = settings.signs
-    mw = settings.max_wrench
-    ix = settings.axes
-    # "+ 0.0" turns -0.0 into 0.0
-    return (sg[0] * mw[0] * _deadband(axes[ix[0]], db) + 0.0, sg[1] * mw[1] * _deadband(axes[ix[1]], db) + 0.0,
-            sg[2] * mw[2] * _deadband(axes[ix[2]], db) + 0.0, sg[3] * mw[3] * _deadband(axes[ix[3]], db) + 0.0)
-
-
-@dataclass
-class _JoyState:
-    last_stamp: float = -math.inf       # stamp of the newest message looked at (valid or not)
-    valid_stamp: float | None = None    # stamp of the newest valid message
-    wrench: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
-    take_control_prev: bool | None = None   # None: never seen (unknown)
-    stop_prev: bool | None = None
-    stop_held: bool = False
-    malformed: int = 0
-    last_warning: str = ""
-    events: list[str] = field(default_factory=list)
 
 
 class PriorityArbiter:
@@ -185,8 +146,7 @@ class PriorityArbiter:
         self._abort_latch = ""          # supervisor abort reason, latched until resume()
         self._nav_latch = ""            # navigation lost for too long, latched until resume()
         self._nav_bad_since: float | None = None
-        self._joy = _JoyState()
-        self._last_joy_obj: Any = None
+        self._joy = JoystickInput(self.settings.joystick)
         self._safety: SafetySample | None = None
         self._safety_seen_at: float | None = None
         self._safety_requests_abort = False
@@ -310,66 +270,13 @@ class PriorityArbiter:
         """Process a safety supervisor status as it arrives (``now``: arrival time)."""
         self._process_safety(now, status)
 
-    def _warn_joy(self, text: str) -> None:
-        j = self._joy
-        j.malformed += 1
-        j.last_warning = "joystick message ignored: " + text
-
     def _process_joy(self, joy: Any) -> None:
-        js = self.settings.joystick
-        j = self._joy
-        if joy is self._last_joy_obj:
-            return                      # the same message object again
-        self._last_joy_obj = joy
-        try:
-            stamp = float(joy.stamp)
-            axes = joy.axes
-            buttons = joy.buttons
-        except (AttributeError, TypeError, ValueError):
-            self._warn_joy("not a joystick sample")
+        presses = self._joy.feed(joy)
+        if presses is None:
             return
-        if stamp == j.last_stamp:
-            return                      # the same message again: nothing new
-        if not _isfinite(stamp):
-            self._warn_joy(f"non-finite stamp {stamp!r}")
-            return
-        if stamp < j.last_stamp:
-            self._warn_joy(f"stamp {stamp:.3f} older than the previous {j.last_stamp:.3f}")
-            return
-        j.last_stamp = stamp
-        try:
-            n_axes, n_buttons = len(axes), len(buttons)
-        except TypeError:
-            self._warn_joy("axes/buttons are not sequences")
-            return
-        if n_axes < js.min_axes or n_buttons < js.min_buttons:
-            self._warn_joy(f"{n_axes} axes / {n_buttons} buttons, need at least {js.min_axes} / {js.min_buttons}")
-            return
-        try:
-            vals = [float(a) for a in axes]
-            pressed = [bool(b) for b in buttons]
-        except (TypeError, ValueError):
-            self._warn_joy("axes or buttons are not numbers")
-            return
-        for i, a in enumerate(vals):
-            if not _isfinite(a):
-                self._warn_joy(f"axis {i} is {a!r}")
-                return
-            if abs(a) > 1.0:
-                self._warn_joy(f"axis {i} = {a:g} outside [-1, 1]")
-                return
-        j.valid_stamp = stamp
-        j.wrench = joystick_wrench(vals, js)
-        tc = pressed[js.button_take_control]
-        st = pressed[js.button_stop]
-        # Edges: stop counts a first-ever message with the button down as a press (stopping is
-        # always safe); take-control needs to have seen the button released first.
-        stop_edge = st and j.stop_prev is not True
-        tc_edge = tc and j.take_control_prev is False
-        j.stop_prev, j.take_control_prev, j.stop_held = st, tc, st
-        if stop_edge:
+        if presses.stop:
             self._stop = True
-        elif tc_edge:
+        elif presses.take_control:
             self._owner = "joystick"
             self._stop = False
 
@@ -571,30 +478,3 @@ class PriorityArbiter:
             return self._decision(now, "idle", f"unknown mission state {mission_state!r}", safety_reason)
         return self._autonomy(now, autonomy, safety_reason)
 
-
-def benchmarks() -> list[dict]:
-    """Time one arbiter cycle (running mission, fresh navigation, autonomy setpoints, a new
-    joystick message every other cycle). Bar: p99 <= 100 us, a small share of the 1 ms
-    control-cycle bar of SPEC section 8."""
-    import time
-
-    import numpy as np
-
-    a = PriorityArbiter(ArbiterSettings(), lambda w: (0.0,) * 5)
-    a.start()
-    nav = NavStatus(True, 0.1, "ok")
-    cmd = (0.1, 0.1, -0.2, -0.2, 0.0)
-    pc = time.perf_counter_ns
-    times = []
-    for k in range(5000):
-        now = 0.1 * k
-        joy = JoySample(now, (0.0,) * 6, (0, 0)) if k % 2 == 0 else None
-        t0 = pc()
-        a.step(now, joy=joy, nav=nav, autonomy=cmd)
-        times.append(pc() - t0)
-    us = np.asarray(times, float) / 1e3
-    mean, p99 = float(us.mean()), float(np.percentile(us, 99))
-    return [
-        {"name": "arbiter.step mean", "value": round(mean, 2), "unit": "us", "bar": "reference", "holds": True},
-        {"name": "arbiter.step p99", "value": round(p99, 2), "unit": "us", "bar": "<= 100", "holds": p99 <= 100.0},
-    ]

@@ -35,7 +35,6 @@ __all__ = [
 ]
 
 _P = "bridge"
-_BACKENDS = ("sparse", "dense", "kf", "ekf")   # navigation.BACKENDS (kept here to avoid an import cycle)
 
 
 @dataclass(frozen=True)
@@ -71,9 +70,7 @@ class NavFilterSettings:
 
     ``gate_threshold`` is the chi-square (3 degrees of freedom) quantile of
     ``gate_probability``; it is derived, not read. ``frozen_after = None`` disables the
-    frozen-stream check (e.g. for a noise-free simulated navigator at rest). ``backend``:
-    "sparse" (default: the package's own EKF written for the model's sparsity), "dense" (the
-    same with numpy matrices), "kf" or "ekf" (filterpy), see ``navigation.BACKENDS``.
+    frozen-stream check (e.g. for a noise-free simulated navigator at rest).
     """
 
     max_age: float = 1.0
@@ -86,7 +83,6 @@ class NavFilterSettings:
     reinit_gap: float = 5.0
     frozen_after: float | None = 2.0
     max_position_sigma: float = 5.0
-    backend: str = "sparse"
     sigma_floor: SigmaFloors = SigmaFloors()
     process_noise: ProcessNoise = ProcessNoise()
     gate_threshold: float = field(init=False, repr=False, compare=False, default=0.0)
@@ -98,9 +94,6 @@ class NavFilterSettings:
         if not (0.0 < self.gate_probability < 1.0):
             raise ParameterError(f"{_P}.navigation_filter.gate_probability",
                                  f"must lie in (0, 1), got {self.gate_probability!r}")
-        if self.backend not in _BACKENDS:
-            raise ParameterError(f"{_P}.navigation_filter.backend",
-                                 f"must be one of {', '.join(_BACKENDS)}, got {self.backend!r}")
         object.__setattr__(self, "gate_threshold", float(chi2.ppf(self.gate_probability, 3)))
         object.__setattr__(self, "gate_threshold_component", float(chi2.ppf(self.gate_probability, 1)))
 
@@ -218,7 +211,7 @@ def _parse_filter(m: Mapping[str, Any]) -> NavFilterSettings:
     d = NavFilterSettings()
     _check_keys(n, m, {"max_age", "future_tolerance", "duplicate_tolerance", "reject_zero_latlon",
                        "gate_probability", "reinit_after", "reinit_consistency", "reinit_gap",
-                       "frozen_after", "max_position_sigma", "backend", "sigma_floor", "process_noise"})
+                       "frozen_after", "max_position_sigma", "sigma_floor", "process_noise"})
     sf = _mapping(f"{n}.sigma_floor", m.get("sigma_floor"))
     _check_keys(f"{n}.sigma_floor", sf, {"north", "east", "depth", "yaw_deg", "velocity", "yaw_rate_deg"})
     ds = d.sigma_floor
@@ -265,7 +258,6 @@ def _parse_filter(m: Mapping[str, Any]) -> NavFilterSettings:
         frozen_after=_optional(f"{n}.frozen_after", m.get("frozen_after", d.frozen_after), positive=True),
         max_position_sigma=_number(f"{n}.max_position_sigma", m.get("max_position_sigma", d.max_position_sigma),
                                    positive=True),
-        backend=str(m.get("backend", d.backend)),
         sigma_floor=floors,
         process_noise=noise,
     )

@@ -25,7 +25,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from sensor_msgs.msg import Joy
 
 from fault_helpers import BRIDGE, NAV_TIMEOUT, is_zero, nav_at, straight_cycle, well_formed
-from g500_onshore.gnc.arbiter import joystick_wrench
+from g500_onshore.gnc.joystick import joystick_wrench
 from g500_onshore.gnc.navigation import Reason
 from g500_onshore.interfaces import rospy_class
 from g500_onshore.ros.convert import (ConversionError, command_to_setpoints, joy_to_sample, navsts_to_sample,

@@ -11,7 +11,7 @@ import math
 import pytest
 
 from fault_helpers import CYCLE, JOY_TIMEOUT, drive, is_zero, straight_cycle, well_formed
-from g500_onshore.gnc.arbiter import joystick_wrench
+from g500_onshore.gnc.joystick import joystick_wrench
 from g500_onshore.samples import JoySample
 
 JS = straight_cycle().settings.arbiter.joystick

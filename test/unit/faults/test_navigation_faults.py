@@ -216,7 +216,7 @@ def test_yaw_wrapping_across_pi():
 
 
 # ------------------------------------------- spikes the position gate cannot see, absurd fixes
-# (found by this matrix, fixed in gnc/navigation.py: the per-component gate on yaw, DVL and
+# (found by this matrix, fixed in gnc/navigation/ (gates.py): the per-component gate on yaw, DVL and
 # gyro innovations, and the plausibility limits)
 
 SPIKES = {

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings as hsettings, strategies as st
 
-from g500_onshore.gnc.arbiter import AutonomyCommand, NavStatus, PriorityArbiter, joystick_wrench
+from g500_onshore.gnc.arbiter import AutonomyCommand, NavStatus, PriorityArbiter
+from g500_onshore.gnc.joystick import joystick_wrench
 from g500_onshore.gnc.settings import ArbiterSettings, JoystickSettings, load_bridge
 from g500_onshore.samples import JoySample, SafetySample
 

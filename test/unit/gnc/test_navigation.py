@@ -1,4 +1,7 @@
-"""Navigation filter: gates, timing, yaw wrap, persistent jumps, frozen streams, back-ends."""
+"""Navigation filter: gates, timing, yaw wrap, persistent jumps, frozen streams, noise.
+
+Its agreement with the reference implementations (filterpy, dense numpy) is in
+``navigation/test_agreement.py``."""
 from __future__ import annotations
 
 import math
@@ -7,8 +10,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from g500_onshore.gnc import navigation as nav
-from g500_onshore.gnc.navigation import BACKENDS, NavigationFilter, Reason
+from g500_onshore.gnc.navigation import NavigationFilter, Reason
 from g500_onshore.gnc.settings import NavFilterSettings, load_bridge, parse_bridge
 from g500_onshore.params import ParameterError
 from g500_onshore.samples import NavSample
@@ -53,7 +55,7 @@ def test_default_settings_load_and_gate_threshold():
     ("navigation_filter.max_age", -1.0, "bridge.navigation_filter.max_age"),
     ("navigation_filter.sigma_floor.north", 0.0, "bridge.navigation_filter.sigma_floor.north"),
     ("navigation_filter.reinit_after", 0, "bridge.navigation_filter.reinit_after"),
-    ("navigation_filter.backend", "cuda", "bridge.navigation_filter.backend"),
+    ("navigation_filter.backend", "dense", "bridge.navigation_filter.backend"),   # removed: one filter
     ("navigation_filter.bogus", 1, "bridge.navigation_filter.bogus"),
     ("timeouts.joystick", "soon", "bridge.timeouts.joystick"),
     ("joystick.axes.surge", 0, "bridge.joystick.axes"),
@@ -260,7 +262,7 @@ def test_frozen_check_can_be_disabled():
     assert all(v.accepted for v in feed(f, [sample(0.05 * k) for k in range(100)]))
 
 
-# ------------------------------------------------------------------ noise and back-ends
+# ------------------------------------------------------------------ noise
 
 def test_reported_variance_used_and_nan_variance_ignored():
     f = NavigationFilter()
@@ -272,40 +274,6 @@ def test_reported_variance_used_and_nan_variance_ignored():
     assert g.health()["variance_ignored"] == 1
 
 
-def test_jacobian_matches_finite_differences():
-    x = [1.0, 2.0, 3.0, 0.7, 0.8, -0.3, 0.1, 0.2]
-    dt = 0.3
-    F = np.eye(8)
-    nav._fill_jacobian(F, x, dt)
-    num = np.zeros((8, 8))
-    for j in range(8):
-        h = 1e-6
-        xp, xm = list(x), list(x)
-        xp[j] += h
-        xm[j] -= h
-        num[:, j] = (np.array(nav._propagate(xp, dt)[0]) - np.array(nav._propagate(xm, dt)[0])) / (2 * h)
-    assert np.allclose(F, num, atol=1e-7)
-
-
-@pytest.mark.parametrize("backend", [b for b in BACKENDS if b != "sparse"])
-def test_backends_agree(backend):
-    ref, other = NavigationFilter(backend="sparse"), NavigationFilter(backend=backend)
-    rng = np.random.default_rng(5)
-    for k in range(200):
-        t = 0.05 * k
-        s = sample(t, t * 0.4 + rng.normal(0, 0.1), 0.1 * t + rng.normal(0, 0.1), yaw=math.remainder(3.0 + 0.1 * t, 2 * math.pi),
-                   u=0.4, r=0.1)
-        assert ref.update(s, t + 0.1).reason == other.update(s, t + 0.1).reason
-    a, b = ref.estimate(10.2), other.estimate(10.2)
-    assert np.allclose(a[1:9], b[1:9], atol=1e-9)
-    assert np.allclose(a.covariance, b.covariance, rtol=1e-7, atol=1e-12)
-
-
-def test_unknown_backend_rejected():
-    with pytest.raises(ValueError, match="backend"):
-        NavigationFilter(backend="magic")
-
-
 def test_health_counts_every_reason():
     f = NavigationFilter()
     h = f.health()
@@ -314,114 +282,6 @@ def test_health_counts_every_reason():
     f.update(sample(0.0), 0.0)
     f.reset()
     assert not f.initialised and f.health()["accepted"] == 0
-
-
-def test_benchmarks_shape():
-    rows = nav.benchmarks()
-    assert {"name", "value", "unit", "bar", "holds"} <= set(rows[0])
-    assert any(r["name"].endswith("p99") for r in rows)
-
-
-# --------------------------------------------------------------------------- default back-end
-
-def harsh_stream(duration=60.0, seed=11):
-    """Navigation as the shore receives it in the harsh scenario: the harsh sensor noise on a
-    turning lawnmower-like track, through the harsh WiFi link (delay, jitter, 5 % loss).
-    Returns (sample, arrival time) pairs in arrival order."""
-    from g500_onshore.params import load_scenario
-    from g500_onshore.vehicle.link import LinkModel
-    from g500_onshore.vehicle.sensors import NavigationSensor
-
-    sc = load_scenario("harsh")
-    sensor = NavigationSensor(sc.navigation_noise, seed=seed)
-    link = LinkModel(sc.link, seed=seed + 1)
-    out = []
-    x = [0.0, 0.0, 4.0, 2.5, 0.5, 0.05, 0.0, 0.0]
-    dt = 0.05
-    for k in range(int(duration / dt)):
-        t = k * dt
-        x[7] = 0.15 * math.sin(0.1 * t)       # a turn now and then, crossing +-pi
-        x[3] += x[7] * dt
-        c, s = math.cos(x[3]), math.sin(x[3])
-        x[0] += (x[4] * c - x[5] * s) * dt
-        x[1] += (x[4] * s + x[5] * c) * dt
-        link.send(t, sensor.measure(t, x))
-        out.extend((smp, t) for smp in link.receive(t))
-    return out
-
-
-@pytest.mark.parametrize("reference", ["ekf", "dense"])
-def test_default_backend_matches_full_ekf_on_harsh_stream(reference):
-    """The default back-end (structure-exploiting, not filterpy) is the full EKF: on the
-    harsh-scenario stream its verdicts equal, and its estimates and covariances agree with,
-    filterpy's ExtendedKalmanFilter and the dense numpy implementation, at every cycle."""
-    stream = harsh_stream()
-    assert len(stream) > 1000
-    d, ref = NavigationFilter(), NavigationFilter(backend=reference)
-    assert d.backend == "sparse"
-    worst = 0.0
-    for k, (smp, now) in enumerate(stream):
-        va, vb = d.update(smp, now), ref.update(smp, now)
-        assert va.reason == vb.reason
-        assert va.d2 == pytest.approx(vb.d2, rel=1e-9, abs=1e-12, nan_ok=True)
-        if k % 2 == 0:
-            a, b = d.estimate(now + 0.02), ref.estimate(now + 0.02)
-            worst = max(worst, float(np.max(np.abs(np.subtract(a[1:9], b[1:9])))))
-            assert np.allclose(a.covariance, b.covariance, rtol=1e-8, atol=1e-15)
-            assert a.healthy == b.healthy and a.status == b.status
-    assert worst < 1e-9
-    assert np.allclose(d.covariance, ref.covariance, rtol=1e-8, atol=1e-15)
-    assert d.health()["accepted"] == ref.health()["accepted"]
-
-
-def test_covariance_is_block_diagonal_and_symmetric():
-    f = NavigationFilter()
-    for smp, now in harsh_stream(10.0):
-        f.update(smp, now)
-    P = f.covariance
-    assert np.array_equal(P, P.T)
-    a = [0, 1, 3, 4, 5, 7]
-    b = [2, 6]
-    assert not P[np.ix_(a, b)].any()            # [N, E, psi, u, v, r] vs [D, w]: exactly zero
-    assert np.all(np.linalg.eigvalsh(P) > 0.0)
-
-
-def test_estimate_covariance_is_diagonal_of_F_P_Ft_plus_Q():
-    f = NavigationFilter()
-    for smp, now in harsh_stream(10.0):
-        f.update(smp, now)
-    for dt in (0.13, -0.04):                 # forwards and (a stamp ahead of the clock) backwards
-        est = f.estimate(f.last_stamp + dt)
-        F, Q = np.eye(8), np.zeros((8, 8))
-        nav._fill_jacobian(F, f._xl, dt)
-        f._fill_process_noise(Q, f._xl[3], abs(dt))
-        expected = np.diag(F @ f.covariance @ F.T + Q)
-        # Q's position/velocity cross terms do not reach the diagonal; its diagonal is |dt|'s
-        assert np.allclose(est.covariance, expected, rtol=1e-12, atol=1e-18)
-
-
-def test_spd6_inverse():
-    rng = np.random.default_rng(2)
-    iu = np.triu_indices(6)
-    for _ in range(20):
-        A = rng.normal(size=(6, 6))
-        S = A @ A.T + 0.05 * np.eye(6)
-        inv = nav._spd6_inv(tuple(S[iu].tolist()))
-        assert np.allclose(inv, np.linalg.inv(S)[iu], rtol=1e-9, atol=1e-12)
-    S = np.eye(6)
-    S[4, 4] = -1.0
-    assert nav._spd6_inv(tuple(S[iu].tolist())) is None          # not positive definite
-    S[4, 4] = math.nan
-    assert nav._spd6_inv(tuple(S[iu].tolist())) is None
-
-
-def test_numpy_scalars_in_samples_give_the_same_estimates():
-    a, b = NavigationFilter(), NavigationFilter()
-    for smp, now in harsh_stream(5.0):
-        a.update(smp, now)
-        npsmp = replace(smp, north=np.float64(smp.north), yaw=np.float64(smp.yaw), u=np.float64(smp.u))
-        b.update(npsmp, now)
-    assert np.allclose(a.estimate(5.1)[1:9], b.estimate(5.1)[1:9], rtol=0, atol=1e-12)
 
 
 def test_variance_change_between_samples_is_used():
