@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """rostest (d): joystick override. The test node is the operator's joystick driver
-(sensor_msgs/Joy at 10 Hz of simulated time)."""
+(sensor_msgs/Joy at 10 Hz of simulated time); its first message ever carries take-control
+down, and the thrusters follow the stick within one cycle."""
 from __future__ import annotations
 
 import sys
@@ -77,11 +78,13 @@ class Joystick(unittest.TestCase):
 
         g.wait_autonomy(after=10.0, sim_timeout=40.0)
         joy = JoyDriver(g)
-        joy.start()
         g.rec.wait_for(lambda: joy.pub.get_num_connections() > 0, 10.0, what="the bridge to subscribe Joy")
-        g.rec.wait_sim(1.0)                      # released buttons first (take-control is an edge)
-        # ---- take control with the surge stick forward
+        g.rec.wait_sim(0.5)                      # the connection is up on both sides
+        # ---- take control with the surge stick forward: the first joystick message ever
+        # carries the press (the driver publishes on change; issue 14, item 1)
         t_take = joy.set(axes={1: 1.0}, buttons={0: 1})
+        self.assertEqual(len(joy.sent), 1, "the press is the first joystick message")
+        joy.start()                              # then autorepeat at 10 Hz
         want = expected(joy.axes)
         self.assertTrue(want[0] < -0.1 and want[1] < -0.1, f"forward = negative surge setpoints: {want}")
 

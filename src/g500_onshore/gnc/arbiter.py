@@ -14,8 +14,8 @@ Sources, in priority order:
     The operator pressed the stop button (button 1 by default): zero thrust, latched until
     the operator takes control (button 0) or ``resume()`` is called.
 ``"joystick"``
-    The operator took control (button 0, edge-triggered: a button held down does not
-    re-trigger). The axes drive through the injected allocator (body wrench -> setpoints).
+    The operator took control (button 0, on a press: the button down in the first message
+    ever or after one with it up; a button held down does not re-trigger). The axes drive through the injected allocator (body wrench -> setpoints).
     If no valid joystick message arrives for ``joystick.timeout`` the output is zero
     ("joystick lost") while the joystick keeps control. Safety does not block the operator.
 ``"safety"``

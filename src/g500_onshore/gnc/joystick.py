@@ -75,8 +75,9 @@ class JoystickInput:
         self.wrench: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
         self.malformed = 0
         self.last_warning = ""
-        self._take_control_prev: bool | None = None     # None: never seen
-        self._stop_prev: bool | None = None
+        # as if released before the first message: a first message with a button down presses it
+        self._take_control_prev = False
+        self._stop_prev = False
         self._last_obj: Any = None
 
     def _warn(self, text: str) -> None:
@@ -130,8 +131,6 @@ class JoystickInput:
                 return None
         self.valid_stamp = stamp
         self.wrench = joystick_wrench(vals, js)
-        # stop counts a first-ever message with the button down as a press (stopping is always
-        # safe); take-control needs to have seen the button released first
-        presses = Presses(tc and self._take_control_prev is False, st and self._stop_prev is not True)
+        presses = Presses(tc and not self._take_control_prev, st and not self._stop_prev)
         self._take_control_prev, self._stop_prev = tc, st
         return presses if presses.take_control or presses.stop else _NONE

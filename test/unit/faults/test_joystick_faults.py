@@ -122,15 +122,30 @@ def test_joystick_commands_are_joystick_derived():
           f"frame {out[0].command.frame_id}")
 
 
-def test_stuck_take_control_button_from_the_start_never_takes_control():
-    """Button 0 held down from the first message on (stuck): take-control is edge-triggered
-    and needs to have seen the button released, so autonomy keeps driving."""
+def test_stuck_take_control_button_from_the_start_takes_control_once():
+    """Button 0 held down from the first message on (stuck, or the operator's first message
+    already carrying the press): the first message takes control (issue 14, item 1), once;
+    the neutral axes command zero thrust, the safe direction."""
     c = straight_cycle()
-    out = drive(c, 0.0, 5.0, joy=lambda now: joy(now, take=1))
+    out = drive(c, 0.0, 5.0, joy=lambda now: joy(now, take=1, axes=(0.0,) * 6))
     print(f"\n[joy stuck take-control from start] owner={c.arbiter.owner}; sources "
           f"{sorted({r.command.source for r in out})}")
-    assert c.arbiter.owner == "autonomy"
-    assert all(r.command.source == "autonomy" for r in out)
+    assert c.arbiter.owner == "joystick"
+    assert all(r.command.source == "joystick" and is_zero(r.command.setpoints) for r in out)
+    assert c.resume(5.0)[0]
+    out = drive(c, 5.0, 7.0, joy=lambda now: joy(now, take=1, axes=(0.0,) * 6))
+    assert all(r.command.source == "autonomy" for r in out)          # held: not again
+
+
+def test_first_joystick_message_pressed_drives_within_one_cycle():
+    """Autonomy drives; the operator's first joystick message ever carries take-control down
+    and the stick forward: the next cycle's setpoints are the joystick's."""
+    c = straight_cycle()
+    drive(c, 0.0, 5.0)
+    c.on_joystick(joy(5.02, take=1), 5.02)
+    r = c.step(5.1)
+    assert r.command.source == "joystick" and r.command.frame_id == "open_loop"
+    assert r.command.setpoints == pytest.approx(c._allocate_setpoints(joystick_wrench(FWD, JS)), abs=1e-12)
 
 
 def test_stuck_take_control_button_after_resume_does_not_retrigger():

@@ -231,18 +231,56 @@ def test_stop_button_latches_until_take_control_or_resume():
     assert a.step(0.6, joy=joy(0.6, tc=1), nav=GOOD, autonomy=CMD).source == "autonomy"   # tc held: no retrigger
 
 
-def test_stuck_take_control_button_does_not_retrigger():
+def test_first_message_pressed_takes_control():
+    """The joystick driver publishes on change: the operator's first message may carry the
+    press (issue 14, item 1). It takes control at once, with that message's axes."""
     a = running()
-    for k in range(20):                                                   # held from the first message
+    assert a.step(0.0, nav=GOOD, autonomy=CMD).source == "autonomy"
+    d = a.step(0.1, joy=joy(0.1, (0.0, 1.0, 0, 0, 0, 0), tc=1), nav=GOOD, autonomy=CMD)
+    assert a.owner == "joystick" and d.source == "joystick"
+    assert d.wrench[0] > 0.0 and d.setpoints != (0.0,) * 5          # the stick forward: surge
+
+
+def test_first_message_pressed_between_cycles_takes_control():
+    a = running()
+    a.step(0.0, nav=GOOD, autonomy=CMD)
+    a.feed_joystick(joy(0.05, tc=1))                                   # arrives between two cycles
+    assert a.step(0.1, nav=GOOD, autonomy=CMD).source == "joystick"
+
+
+def test_pressed_from_the_start_and_held_takes_control_once():
+    """Held down from the first message on (also a stuck button: the safe direction, neutral
+    axes mean zero thrust): one take-over; after resume the held button does not take control
+    again."""
+    a = running()
+    for k in range(20):
         t = 0.05 * k
         d = a.step(t, joy=joy(t, tc=1), nav=GOOD, autonomy=CMD)
-        assert d.source == "autonomy"
-    take_control(a, 2.0)
+        assert d.source == "joystick" and d.setpoints == (0.0,) * 5   # neutral axes: zero thrust
+    ok, msg = a.resume()
+    assert ok and "joystick override" in msg
+    for k in range(20):                                                   # still held after resume
+        t = 1.0 + 0.05 * k
+        assert a.step(t, joy=joy(t, tc=1), nav=GOOD, autonomy=CMD).source == "autonomy"
+    assert a.owner == "autonomy"
+
+
+def test_press_release_press():
+    a = running()
+    a.step(0.0, joy=joy(0.0, tc=1), nav=GOOD, autonomy=CMD)
     assert a.owner == "joystick"
     assert a.resume()[0]
-    for k in range(20):                                                   # held down after resume
-        t = 3.0 + 0.05 * k
-        assert a.step(t, joy=joy(t, tc=1), nav=GOOD, autonomy=CMD).source == "autonomy"
+    assert a.step(0.1, joy=joy(0.1, tc=0), nav=GOOD, autonomy=CMD).source == "autonomy"   # released
+    assert a.step(0.2, joy=joy(0.2, tc=1), nav=GOOD, autonomy=CMD).source == "joystick"   # pressed again
+    assert a.resume()[0]
+    assert a.step(0.3, joy=joy(0.3, tc=1), nav=GOOD, autonomy=CMD).source == "autonomy"   # held: no retrigger
+
+
+def test_malformed_first_message_pressed_does_not_count_but_the_next_valid_does():
+    a = running()
+    a.step(0.0, joy=JoySample(0.0, (0.0,) * 3, (1, 0)), nav=GOOD, autonomy=CMD)      # too few axes
+    assert a.owner == "autonomy" and a.malformed_joystick == 1
+    assert a.step(0.1, joy=joy(0.1, tc=1), nav=GOOD, autonomy=CMD).source == "joystick"
 
 
 def test_same_message_passed_again_does_not_retrigger():
