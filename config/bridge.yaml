@@ -34,6 +34,17 @@ navigation_filter:
     position: 0.01           # [m/sqrt(s)] random walk on N, E, D (model error)
     yaw_deg: 0.1             # [deg/sqrt(s)] random walk on yaw
 
+clock:                       # navigation stamps against this computer's clock (gnc/clock.py; node: ~clock_offset)
+  offset: 0                  # 0: strict, stamps as they are (a stale/future rejection names the measured offset);
+                             # auto: stamps corrected by the measured offset; or a fixed correction [s]
+  window: 30.0               # [s] measured over the newest this-many seconds of arrivals ...
+  bin: 1.0                   # [s] ... as the median of the per-bin minima of arrival - stamp
+  tolerance: 0.5             # [s] a measured |offset + minimum link delay| beyond this is reported (auto: corrected)
+
+access:                      # who may drive (gnc/access.py): ROS node names (node: ~joystick_publishers, ~service_callers)
+  joystick_publishers: []    # joystick messages only from these (empty: the first publisher seen; others reported)
+  service_callers: []        # start/pause/resume/abort only from these (empty: anyone)
+
 arbiter:
   abort_level: 2             # supervisor recovery_action >= this (RecoveryAction.ABORT) latches autonomy off
   frame_ids:                 # COLA2 setpoint selector key per source (radio_open_loop > open_loop > safety > other)

@@ -160,6 +160,7 @@ class OnshoreNode:
         self.mission = RP.load_mission_params(get)
         self.settings = RP.load_bridge_settings(get)
         self.topics = RP.topic_names(get)
+        self._init_clock_and_access(get)
         self.autostart = RP.get_bool(get, "autostart", True)
         self.diag_period = RP.get_number(get, "diagnostics_period", 1.0, positive=True)
         self.hardware_id = RP.get_str(get, "hardware_id", "girona500")
@@ -236,10 +237,10 @@ class OnshoreNode:
             self.subs.append(rospy.Subscriber(t["safety_status"], rospy_class("SafetySupervisorStatus"),
                                               self._on_safety, queue_size=10, tcp_nodelay=True))
         self.services = [
-            rospy.Service("~start", Trigger, lambda req: self._trigger("start")),
-            rospy.Service("~pause", Trigger, lambda req: self._trigger("pause")),
-            rospy.Service("~resume", Trigger, lambda req: self._trigger("resume")),
-            rospy.Service("~abort", Trigger, lambda req: self._trigger("abort")),
+            rospy.Service("~start", Trigger, lambda req: self._trigger("start", req)),
+            rospy.Service("~pause", Trigger, lambda req: self._trigger("pause", req)),
+            rospy.Service("~resume", Trigger, lambda req: self._trigger("resume", req)),
+            rospy.Service("~abort", Trigger, lambda req: self._trigger("abort", req)),
         ]
         self.viz = self._make_viz(get)
         self.pub_path.publish(waypoints_to_path(self.waypoints, max(0.0, rospy.get_time())))
@@ -285,6 +286,54 @@ class OnshoreNode:
     def _now(self) -> float:
         return self.rospy.get_time()
 
+    # ------------------------------------------------------------------ clock offset, who may drive
+    def _init_clock_and_access(self, get: Any) -> None:
+        """The ``clock`` and ``access`` sections of the bridge configuration, with the private
+        parameters ``~clock_offset``, ``~joystick_publishers`` and ``~service_callers`` over
+        them (issue 14, items 3 and 4; the decisions are :mod:`..gnc.clock`'s and
+        :mod:`..gnc.access`'s)."""
+        from ..gnc.access import CallerFilter, parse_access
+        from ..gnc.clock import ClockOffset, parse_clock
+
+        data, _ = RP.file_section(get, "bridge", "bridge.yaml")
+        clock, access = dict(data.get("clock") or {}), dict(data.get("access") or {})
+        for param, sect, key in (("clock_offset", clock, "offset"),
+                                 ("joystick_publishers", access, "joystick_publishers"),
+                                 ("service_callers", access, "service_callers")):
+            value = get(f"~{param}", RP.MISSING)
+            if value is not RP.MISSING:
+                sect[key] = value
+        acc = parse_access(access)
+        self.clock = ClockOffset(parse_clock(clock))
+        self.joy_access = CallerFilter("joystick messages", acc.joystick_publishers, first_seen=True)
+        self.service_access = CallerFilter("mission service calls", acc.service_callers)
+
+    def _on_clock_sample(self, sample: Any, now: float) -> Any:
+        """Measure the stamp's offset and correct it (``clock.offset``: auto or a fixed value)."""
+        import dataclasses
+
+        self.clock.observe(sample.stamp, now)
+        corrected = self.clock.correct(sample.stamp)
+        return sample if corrected == sample.stamp else dataclasses.replace(sample, stamp=corrected)
+
+    def _clock_reason(self, reason: str) -> str:
+        """A stale / future-stamp rejection names the measured clock offset."""
+        from ..gnc.navigation import Reason
+
+        return self.clock.explain(reason) if reason in (Reason.STALE, Reason.FUTURE) else reason
+
+    def _admitted(self, access: Any, msg: Any) -> bool:
+        """Is the publisher (or caller) of ``msg`` obeyed? The first ignored message of a
+        caller is logged."""
+        header = getattr(msg, "_connection_header", None) or {}
+        verdict = access.admit(str(header.get("callerid", "")))
+        if verdict.warning:
+            self.rospy.logwarn(f"onshore: {verdict.warning}")
+        return verdict.admitted
+
+    def _clock_and_access_status(self) -> list:
+        return [self.clock.status(), self.joy_access.status(), self.service_access.status()]
+
     # ------------------------------------------------------------------ inputs
     def _on_nav(self, msg: Any) -> None:
         try:
@@ -292,9 +341,10 @@ class OnshoreNode:
             sample, reason = safely(navsts_to_sample, msg)
             if reason is None:
                 with self._lock:
+                    sample = self._on_clock_sample(sample, now)
                     verdict = self.cycle.on_navigation(sample, now)
                 if verdict is not None and not getattr(verdict, "accepted", True):
-                    reason = str(getattr(verdict, "reason", verdict))
+                    reason = self._clock_reason(str(getattr(verdict, "reason", verdict)))
             if reason is not None:
                 n = self._nav_rejects[reason] = self._nav_rejects.get(reason, 0) + 1
                 self.rospy.logwarn_throttle(5.0, f"onshore: navigation message ignored: {reason} "
@@ -304,6 +354,8 @@ class OnshoreNode:
 
     def _on_joy(self, msg: Any) -> None:
         try:
+            if not self._admitted(self.joy_access, msg):
+                return
             now = self._now()
             # Two messages received within one tick of the clock (10 ms of simulated time, or a
             # coarse wall clock) would get the same receive time, and the core takes a repeated
@@ -340,9 +392,11 @@ class OnshoreNode:
         except Exception as exc:  # noqa: BLE001
             self.rospy.logwarn_throttle(5.0, f"onshore: safety callback failed: {exc!r}")
 
-    def _trigger(self, what: str) -> Any:
+    def _trigger(self, what: str, req: Any = None) -> Any:
         from std_srvs.srv import TriggerResponse
 
+        if req is not None and not self._admitted(self.service_access, req):
+            return TriggerResponse(success=False, message=f"{what} refused: this caller may not command the mission")
         try:
             now = self._now()
             with self._lock:
@@ -438,6 +492,7 @@ class OnshoreNode:
                               saturated=cmd.saturated, mode=cmd.source, reason=cmd.reason)
         rec["source"] = cmd.source        # who drove this cycle: joystick, stop, safety, autonomy, idle
         rec["frame_id"] = cmd.frame_id
+        rec["clock"] = self.clock.describe()   # the measured clock offset, in plain words ("" when fine)
         self.pub_progress.publish(String(data=progress_json(rec)))
         if math.isfinite(result.cross_track):
             self.pub_xte.publish(Float64(data=float(result.cross_track)))
@@ -449,6 +504,7 @@ class OnshoreNode:
             diag = getattr(self.cycle, "diagnostics", None)
             with self._lock:
                 items = list(diag()) if callable(diag) else list(getattr(result, "diagnostics", []))
+            items += self._clock_and_access_status()
             self.pub_diag.publish(diagnostics_to_msg(items + [self._own_status()], now, self.hardware_id))
 
     def _own_status(self) -> tuple:
