@@ -23,6 +23,8 @@ CASES = [
     ("onshore_node", "bad_gain", {"controller": {"pid": {"north": {"kp": "fast"}}}},
      "bad parameter /bad_gain/controller/pid/north/kp"),
     ("onshore_node", "bad_mode", {"mode": "turbo"}, "bad parameter /bad_mode/controller/mode"),
+    ("onshore_node", "bad_clock", {"clock_offset": "soon"}, "bad parameter /bad_clock/clock_offset"),
+    ("onshore_node", "bad_callers", {"joystick_publishers": 3}, "bad parameter /bad_callers/joystick_publishers"),
     ("sim_vehicle_node", "bad_factor", {"time_factor": -10.0}, "bad parameter /bad_factor/time_factor"),
     ("sim_vehicle_node", "bad_current", {"current": {"speed": "strong"}}, "bad parameter /bad_current/current/speed"),
     ("link_emulator_node", "bad_loss", {"link": {"loss": 2.0}}, "bad parameter /bad_loss/link/loss"),

@@ -297,14 +297,21 @@ class OnshoreNode:
 
         data, _ = RP.file_section(get, "bridge", "bridge.yaml")
         clock, access = dict(data.get("clock") or {}), dict(data.get("access") or {})
+        given = {}
         for param, sect, key in (("clock_offset", clock, "offset"),
                                  ("joystick_publishers", access, "joystick_publishers"),
                                  ("service_callers", access, "service_callers")):
             value = get(f"~{param}", RP.MISSING)
             if value is not RP.MISSING:
                 sect[key] = value
-        acc = parse_access(access)
-        self.clock = ClockOffset(parse_clock(clock))
+                given[f"bridge.{'clock' if sect is clock else 'access'}.{key}"] = param
+        try:
+            acc, clock_settings = parse_access(access), parse_clock(clock)
+        except P.ParameterError as exc:      # name the private parameter when it was the one given
+            if exc.name not in given:
+                raise
+            raise P.ParameterError(given[exc.name], str(exc).split(": ", 1)[-1]) from None
+        self.clock = ClockOffset(clock_settings)
         self.joy_access = CallerFilter("joystick messages", acc.joystick_publishers, first_seen=True)
         self.service_access = CallerFilter("mission service calls", acc.service_callers)
 

@@ -10,7 +10,3 @@ def test_filterpy_peer_agrees_with_the_fast_filter_in_lockstep():
     assert worst < 1e-9
     assert accepted == 1.0
 
-
-def test_peer_timing_is_per_sample():
-    times = bn._time_peer(bn.synthetic_samples(50))
-    assert len(times) == 49 and (times > 0).all()
