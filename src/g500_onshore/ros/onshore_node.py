@@ -30,7 +30,10 @@ override; with none, a ``scenario`` parameter naming a mode sets it, as in simul
 start service), ``state_file`` (``auto`` = ``$ROS_HOME/g500_onshore/bridge_state.json``, the
 default; empty: no persistence), ``restore_state`` (true), ``diagnostics_period`` (1.0 s),
 ``hardware_id``, ``exit_when_done`` (end the node once the mission is done: the demo),
-``max_mission_time`` (end it after this long; 0: never).
+``max_mission_time`` (end it after this long; 0: never), ``clock_offset`` (``auto`` or a
+correction in seconds, over ``clock.offset`` of bridge.yaml: :mod:`..gnc.clock`),
+``joystick_publishers`` and ``service_callers`` (node names, over ``access`` of bridge.yaml:
+:mod:`..gnc.access`).
 
 Timing: the control cycle runs on its own thread at every multiple of the period of ROS time
 (simulated under ``/use_sim_time``); a tick missed because the process was late is skipped,
@@ -333,12 +336,14 @@ class OnshoreNode:
         """Is the publisher (or caller) of ``msg`` obeyed? The first ignored message of a
         caller is logged."""
         header = getattr(msg, "_connection_header", None) or {}
-        verdict = access.admit(str(header.get("callerid", "")))
+        with self._lock:
+            verdict = access.admit(str(header.get("callerid", "")))
         if verdict.warning:
             self.rospy.logwarn(f"onshore: {verdict.warning}")
         return verdict.admitted
 
     def _clock_and_access_status(self) -> list:
+        """For ``/diagnostics`` (the caller holds ``_lock``: the callbacks update these)."""
         return [self.clock.status(), self.joy_access.status(), self.service_access.status()]
 
     # ------------------------------------------------------------------ inputs
@@ -499,7 +504,8 @@ class OnshoreNode:
                               saturated=cmd.saturated, mode=cmd.source, reason=cmd.reason)
         rec["source"] = cmd.source        # who drove this cycle: joystick, stop, safety, autonomy, idle
         rec["frame_id"] = cmd.frame_id
-        rec["clock"] = self.clock.describe()   # the measured clock offset, in plain words ("" when fine)
+        with self._lock:
+            rec["clock"] = self.clock.describe()   # the measured clock offset, in plain words ("" when fine)
         self.pub_progress.publish(String(data=progress_json(rec)))
         if math.isfinite(result.cross_track):
             self.pub_xte.publish(Float64(data=float(result.cross_track)))
@@ -511,7 +517,7 @@ class OnshoreNode:
             diag = getattr(self.cycle, "diagnostics", None)
             with self._lock:
                 items = list(diag()) if callable(diag) else list(getattr(result, "diagnostics", []))
-            items += self._clock_and_access_status()
+                items += self._clock_and_access_status()
             self.pub_diag.publish(diagnostics_to_msg(items + [self._own_status()], now, self.hardware_id))
 
     def _own_status(self) -> tuple:
