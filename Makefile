@@ -1,6 +1,7 @@
 # g500_onshore: the two commands of the README, and the rest.
 #   make demo   simulated harbour mission through ROS, analysed, with its report
-#   make test   the whole test suite (pytest on the core + rostests on real ROS graphs)
+#   make test   the whole test suite (pytest on the core in parallel, then the rostests on
+#               real ROS graphs one at a time); make test-unit: the core part alone
 # Both install what is missing first (Debian packages, the virtual environment, PyPI pins).
 SHELL := /bin/bash
 .DEFAULT_GOAL := help
@@ -8,6 +9,7 @@ SHELL := /bin/bash
 VENV     := $(CURDIR)/.venv
 PY       := $(VENV)/bin/python
 STAMP    := $(VENV)/.g500-setup
+COLA2_MSGS := $(CURDIR)/build/cola2_msgs
 # Debian's rospy only imports under Debian's /usr/bin/python3: the venv is made from it and
 # comes first on PATH, /usr/bin next (catkin's PYTHON_EXECUTABLE trap).
 export PATH := $(VENV)/bin:/usr/bin:$(PATH)
@@ -16,13 +18,14 @@ export ROS_HOME ?= $(CURDIR)/build/ros_home
 export PYTHONDONTWRITEBYTECODE := 1
 export MPLBACKEND := Agg
 
-.PHONY: help setup test test-unit test-ros demo onshore bench clean
+.PHONY: help setup test test-unit test-ros demo onshore rviz bench clean
 
 help:
 	@echo "make demo    - run the simulated harbour mission through ROS and write its report"
 	@echo "make test    - run the whole test suite"
 	@echo "make bench   - print the performance figures against the spec's bars"
 	@echo "make onshore - start the onshore bridge against \$$ROS_MASTER_URI"
+	@echo "make rviz    - the operator's view (RViz, config/onshore.rviz) against \$$ROS_MASTER_URI"
 
 setup: $(STAMP)
 
@@ -32,16 +35,28 @@ $(STAMP): requirements.txt setup.py tools/debian-packages.txt tools/install-debi
 	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt
 	$(PY) -m pip install -q --disable-pip-version-check --no-build-isolation --no-deps -e .
 	@mkdir -p $(ROS_HOME)
+	@# the operator's rostopic/rosmsg/rqt_plot on the COLA2 topics: a cola2_msgs package built
+	@# from the shipped definitions, only where no real cola2_msgs is installed
+	/usr/bin/python3 -c "import cola2_msgs.msg" 2>/dev/null || $(PY) -m g500_onshore.interfaces.package $(COLA2_MSGS)
 	touch $@
 
+# The unit part runs on 2 processes (pytest-xdist, tests dealt out one by one: a module-scoped
+# fixture may be built once per process); the ROS part one test at a time, since each rostest,
+# netns and catkin test starts its own master and several nodes; they live in test/, never in
+# test/unit/ (test/unit/conftest.py checks). `make test` runs both parts and fails if either fails.
+UNIT_TESTS := -m "not rostest" -n 2
+# (the ROS part does not collect test/unit/ nor the doctests: ~6 s of CPU less)
+ROS_TESTS  := -m rostest -p no:xdist test --ignore=test/unit
+
 test: setup
-	$(PY) -m pytest
+	@$(PY) -m pytest $(UNIT_TESTS); unit=$$?; $(PY) -m pytest $(ROS_TESTS); ros=$$?; \
+	  echo "make test: unit part exit $$unit, ROS part exit $$ros"; [ $$unit -eq 0 ] && [ $$ros -eq 0 ]
 
 test-unit: setup
-	$(PY) -m pytest -m "not rostest"
+	$(PY) -m pytest $(UNIT_TESTS)
 
 test-ros: setup
-	$(PY) -m pytest -m rostest
+	$(PY) -m pytest $(ROS_TESTS)
 
 SCENARIO ?= harsh
 TIME_FACTOR ?= 10
@@ -51,6 +66,10 @@ demo: setup
 
 onshore: setup
 	roslaunch $(CURDIR)/launch_xml/onshore.launch
+
+rviz: setup
+	@[ -n "$$ROS_MASTER_URI" ] || { echo "make rviz: set ROS_MASTER_URI (the vehicle's master, or the one make demo prints)"; exit 2; }
+	roslaunch $(CURDIR)/launch_xml/rviz.launch
 
 bench: setup
 	$(PY) -m g500_onshore.bench

@@ -20,7 +20,6 @@ navigation_filter:
   reinit_gap: 5.0            # [s] no accepted fix for this long -> the next valid fix re-initialises
   frozen_after: 2.0          # [s] identical content with new stamps for longer -> "frozen stream" (null: off)
   max_position_sigma: 5.0    # [m] estimate reported unhealthy above this horizontal 1-sigma
-  backend: sparse            # sparse (own EKF, fast, default) | dense (numpy) | kf | ekf (filterpy; same numbers, slower)
   sigma_floor:               # measurement sigmas used when NavSts reports no (or a smaller) variance
     north: 0.1               # [m]
     east: 0.1                # [m]
@@ -34,6 +33,17 @@ navigation_filter:
     yaw_acceleration_deg: 5.0    # [deg/s^2/sqrt(Hz)]
     position: 0.01           # [m/sqrt(s)] random walk on N, E, D (model error)
     yaw_deg: 0.1             # [deg/sqrt(s)] random walk on yaw
+
+clock:                       # navigation stamps against this computer's clock (gnc/clock.py; node: ~clock_offset)
+  offset: 0                  # 0: strict, stamps as they are (a stale/future rejection names the measured offset);
+                             # auto: stamps corrected by the measured offset; or a fixed correction [s]
+  window: 30.0               # [s] measured over the newest this-many seconds of arrivals ...
+  bin: 1.0                   # [s] ... as the median of the per-bin minima of arrival - stamp
+  tolerance: 0.5             # [s] a measured |offset + minimum link delay| beyond this is reported (auto: corrected)
+
+access:                      # who may drive (gnc/access.py): ROS node names (node: ~joystick_publishers, ~service_callers)
+  joystick_publishers: []    # joystick messages only from these (empty: the first publisher seen; others reported)
+  service_callers: []        # start/pause/resume/abort only from these (empty: anyone)
 
 arbiter:
   abort_level: 2             # supervisor recovery_action >= this (RecoveryAction.ABORT) latches autonomy off
@@ -53,3 +63,11 @@ joystick:                    # sensor_msgs/Joy mapping (defaults for a common ga
   deadband: 0.05             # |axis| below this reads 0; above, rescaled so that full deflection = 1
   max_wrench: {surge: 150.0, sway: 80.0, heave: 150.0, yaw: 40.0}  # [N, N, N, N m] at full deflection
   buttons: {take_control: 0, stop: 1}
+
+viz:                         # the operator's view in RViz (config/onshore.rviz; SPEC section 11)
+  world_frame: world_ned     # x = North, y = East, z = depth; origin the NavSts origin
+  base_frame: girona500/onshore/base_link   # the bridge's estimate: never the vehicle's girona500/base_link
+  track_spacing: 0.5         # [m] a track point when the estimate moved this far ...
+  track_interval: 10.0       # [s] ... or this long passed
+  track_max_points: 2000     # older half thinned out beyond this (the whole track stays visible)
+  track_period: 1.0          # [s] the track topic is re-published at most this often
