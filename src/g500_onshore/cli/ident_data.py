@@ -9,6 +9,15 @@ from typing import Any
 from .common import emit_json, finite_float, parse_pair
 
 
+def speed_direction(text: str) -> tuple[float, float]:
+    """``"SPEED,DIRECTION"`` [m/s, deg] for argparse (the direction may be negative)."""
+    try:
+        return parse_pair(text)
+    except argparse.ArgumentTypeError:
+        raise argparse.ArgumentTypeError(f"expected SPEED,DIRECTION (m/s and deg, e.g. 0.08,30), got {text!r}") \
+            from None
+
+
 def register(subparsers: Any) -> argparse.ArgumentParser:
     d = subparsers.add_parser("ident-data", help="fly the identification runs in simulation, one bag each",
                               description="Surge/sway/heave runs at constant setpoints and a surge+yaw zig-zag, "
@@ -18,7 +27,7 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     d.add_argument("--noise", default="realistic", metavar="none|realistic|FILE",
                    help="sensor noise: none, realistic (default) or a YAML of sigmas")
     d.add_argument("--seed", type=int, default=1)
-    d.add_argument("--current", type=parse_pair, metavar="SPEED,DIRECTION",
+    d.add_argument("--current", type=speed_direction, metavar="SPEED,DIRECTION",
                    help="fly in a constant current [m/s, deg clockwise from north]; each run's direction "
                         "is varied by the seed (+-90 deg)")
     d.add_argument("--thruster-time-constant", type=finite_float, default=0.0, metavar="TAU",

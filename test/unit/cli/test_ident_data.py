@@ -46,5 +46,8 @@ def test_cli_ident_data_current_and_lag(tmp_path, capsys):
     assert cur == [pytest.approx(c) for c in R.run_currents(0.08, -30.0, 4, seed=3)]
     assert main(["ident-data", "--out", str(tmp_path), "--current", "-0.1,0"]) == 2
     assert "current.speed" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["ident-data", "--out", str(tmp_path), "--current", "0.1"])
+    assert "SPEED,DIRECTION" in capsys.readouterr().err
     assert main(["ident-data", "--out", str(tmp_path), "--thruster-time-constant", "-1"]) == 2
     assert "thruster_time_constant" in capsys.readouterr().err
