@@ -83,7 +83,12 @@ def accuracy(res: I.IdentificationResult, truth: dict[str, float], veh: VehicleP
 
 
 def _timing() -> list[Figure]:
+    """Both timings after a warm-up identification (imports and the bag reader's first use)."""
     out = []
+    with tempfile.TemporaryDirectory() as d:
+        I.write_ident_data(d, None, "realistic", seed=1, validation=False,
+                           runs=I.ident_runs(load_vehicle(), hold=6.0, coast=4.0, levels=(1.0,))[1:2])
+        I.identify_bags(sorted(Path(d).glob("*.bag")), settings=I.FitSettings())
     for label, kw, bar in (("still water", {}, 30.0),
                            (f"{CURRENT_SPEED} m/s current, {TIME_CONSTANT} s lag, both estimated",
                             {"current": (CURRENT_SPEED, CURRENT_DIRECTION), "thruster_time_constant": TIME_CONSTANT},
