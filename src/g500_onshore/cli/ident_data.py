@@ -1,44 +1,68 @@
-"""``g500 ident-data``: fly the identification runs in simulation, one bag each."""
+"""``g500 ident-data``: fly the identification runs in simulation, one bag each (in a current
+and with thruster lag when asked), and the held-out validation runs."""
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
 from typing import Any
 
-from .common import emit_json
+from .common import emit_json, finite_float, parse_pair
+
+
+def speed_direction(text: str) -> tuple[float, float]:
+    """``"SPEED,DIRECTION"`` [m/s, deg] for argparse (the direction may be negative)."""
+    try:
+        return parse_pair(text)
+    except argparse.ArgumentTypeError:
+        raise argparse.ArgumentTypeError(f"expected SPEED,DIRECTION (m/s and deg, e.g. 0.08,30), got {text!r}") \
+            from None
 
 
 def register(subparsers: Any) -> argparse.ArgumentParser:
     d = subparsers.add_parser("ident-data", help="fly the identification runs in simulation, one bag each",
-                              description="Surge/sway/heave runs at constant setpoints and a surge+yaw zig-zag.")
+                              description="Surge/sway/heave runs at constant setpoints and a surge+yaw zig-zag, "
+                                          "and held-out val_* runs at other levels.")
     d.add_argument("--out", required=True, metavar="DIR")
     d.add_argument("--coefficients", metavar="FILE", help="true coefficients of the simulated plant")
     d.add_argument("--noise", default="realistic", metavar="none|realistic|FILE",
                    help="sensor noise: none, realistic (default) or a YAML of sigmas")
     d.add_argument("--seed", type=int, default=1)
+    d.add_argument("--current", type=speed_direction, metavar="SPEED,DIRECTION",
+                   help="fly in a constant current [m/s, deg clockwise from north]; each run's direction "
+                        "is varied by the seed (+-90 deg)")
+    d.add_argument("--thruster-time-constant", type=finite_float, default=0.0, metavar="TAU",
+                   help="first-order lag of every thruster's force [s] (default 0: none)")
+    d.add_argument("--no-validation", action="store_true",
+                   help="only the four estimation runs (default: also the held-out val_* runs)")
     d.add_argument("--json", action="store_true")
     d.set_defaults(run=run)
     return d
 
 
 def run(args: argparse.Namespace) -> int:
-    """``g500 ident-data --out DIR [--coefficients FILE] [--noise none|realistic|FILE] [--seed N] [--json]``."""
+    """``g500 ident-data --out DIR [--coefficients FILE] [--noise none|realistic|FILE] [--seed N]
+    [--current SPEED,DIRECTION] [--thruster-time-constant TAU] [--no-validation] [--json]``."""
     from ..params import config_path, load_coefficients
-    from ..trials.identruns import write_ident_data
+    from ..trials.ident import write_ident_data
 
     coeffs = getattr(args, "coefficients", None)
     if coeffs is not None:
         coeffs = config_path(coeffs)
         load_coefficients(coeffs)   # clear ParameterError before any flying
-    man = write_ident_data(args.out, coeffs, getattr(args, "noise", "realistic"), int(getattr(args, "seed", 1)))
+    man = write_ident_data(args.out, coeffs, getattr(args, "noise", "realistic"), int(getattr(args, "seed", 1)),
+                           current=getattr(args, "current", None),
+                           thruster_time_constant=float(getattr(args, "thruster_time_constant", 0.0)),
+                           validation=not getattr(args, "no_validation", False))
     if getattr(args, "json", False):
         emit_json({"out": str(Path(args.out)), "bags": [r["bag"] for r in man["runs"]],
                    "manifest": str(Path(args.out) / "manifest.json"), "coefficients": man["coefficients"],
-                   "noise": man["noise"], "seed": man["seed"],
+                   "noise": man["noise"], "seed": man["seed"], "current": man["current"],
+                   "thruster_time_constant": man["thruster_time_constant"],
+                   "validation_bags": [r["bag"] for r in man["runs"] if r["role"] == "validation"],
                    "duration": sum(r["duration"] for r in man["runs"])})
     else:
         for r in man["runs"]:
-            print(f"{Path(args.out) / r['bag']}: {', '.join(r['dofs'])}, {r['duration']:.0f} s, "
+            print(f"{Path(args.out) / r['bag']}: {r['role']}, {', '.join(r['dofs'])}, {r['duration']:.0f} s, "
                   f"{r['navigation_messages']} navigation / {r['setpoint_messages']} setpoint messages")
-        print(f"{Path(args.out) / 'manifest.json'}: truth coefficients and noise")
+        print(f"{Path(args.out) / 'manifest.json'}: truth coefficients, currents, lag and noise")
     return 0

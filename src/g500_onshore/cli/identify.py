@@ -1,18 +1,27 @@
-"""``g500 identify BAG...``: the 12 hydrodynamic coefficients (Eq. 12) from identification bags."""
+"""``g500 identify BAG...``: the 12 hydrodynamic coefficients (Eq. 12) from identification bags,
+with a current per run and the thrusters' time constant; held-out validation runs."""
 from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from .common import CommandError, emit_json
+from .common import CommandError, emit_json, finite_float
 
 
 def register(subparsers: Any) -> argparse.ArgumentParser:
     i = subparsers.add_parser("identify", help="estimate the 12 hydrodynamic coefficients (Eq. 12)",
-                              description="Nonlinear least squares with bounds on identification bags.")
+                              description="Nonlinear least squares with bounds on identification bags; a "
+                                          "constant current per run and the thrusters' time constant are "
+                                          "estimated with the coefficients.")
     i.add_argument("bags", nargs="+", metavar="BAG")
+    i.add_argument("--validate", nargs="+", default=[], metavar="BAG",
+                   help="held-out runs: simulated with the fitted model, their NRMSE reported beside the fit")
+    i.add_argument("--thruster-time-constant", type=finite_float, metavar="TAU",
+                   help="the thrusters' time constant [s] if known (default: config/identification.yaml; "
+                        "null there: estimated)")
     i.add_argument("--out", metavar="DIR", help="write coefficients.yaml, the table and figures here")
     i.add_argument("--json", action="store_true")
     i.set_defaults(run=run)
@@ -20,25 +29,34 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    """``g500 identify BAG... [--out DIR] [--json]``."""
-    from ..params import load_vehicle
+    """``g500 identify BAG... [--validate BAG...] [--thruster-time-constant TAU] [--out DIR] [--json]``."""
+    from ..params import ParameterError, load_vehicle
     from ..trials.bags import BagError
-    from ..trials.estimation import (DOFS, IdentificationError, _truth_from_manifest, format_table,
-                                     identify_bags, summary, write_outputs)
+    from ..trials.ident import DOFS, IdentificationError, format_table, identify_bags, load_settings, summary, \
+        write_outputs
+    from ..trials.ident.report import _truth_from_manifest, manifest_truth
 
     paths = [Path(p) for p in args.bags]
-    for p in paths:
+    held = [Path(p) for p in (getattr(args, "validate", None) or [])]
+    for p in paths + held:
         if not p.is_file():
             raise CommandError(f"{p}: no such bag")
     vehicle = load_vehicle()
+    settings = load_settings()
+    tc = getattr(args, "thruster_time_constant", None)
+    if tc is not None:
+        if tc < 0:
+            raise ParameterError("thruster_time_constant", f"must be >= 0 [s], got {tc!r}")
+        settings = replace(settings, thruster_time_constant=float(tc))
     try:
-        result = identify_bags(paths, vehicle)
+        result = identify_bags(paths, vehicle, settings, held)
     except (IdentificationError, BagError) as exc:
         raise CommandError(str(exc)) from None
     truth = _truth_from_manifest(paths)
+    flown = manifest_truth(paths)
     files: list[str] = []
     if getattr(args, "out", None):
-        files = write_outputs(result, args.out, vehicle, truth)
+        files = write_outputs(result, args.out, vehicle, truth, flown=flown)
     missing = result.missing_coefficients()
     if missing:
         for d, why in result.missing.items():
@@ -47,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
     for note in result.notes:
         print(f"g500 identify: {note}", file=sys.stderr)
     if getattr(args, "json", False):
-        summ = summary(result, truth)
+        summ = summary(result, truth, flown)
         summ["files"] = files
         emit_json(summ)
     else:

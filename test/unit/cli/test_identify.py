@@ -1,20 +1,22 @@
-"""`g500 identify` in-process: the JSON contract and outputs, partial results, bad bags."""
+"""`g500 identify` in-process: the JSON contract and outputs, partial results, bad bags; current,
+thruster lag and held-out validation; the identified model flown in the closed loop."""
 from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 from g500_onshore.cli import main
 from g500_onshore.params import HydroCoefficients, load_coefficients, load_vehicle
 from g500_onshore.samples import Command
-from g500_onshore.trials import identruns as R
+from g500_onshore.trials import ident as R
 from g500_onshore.trials.bags import BagWriter
 
 CURRENT = load_coefficients("config/coefficients_current.yaml")
 ADDED = ("X_udot", "Y_vdot", "Z_wdot", "N_rdot")
 QUAD = ("X_uu", "Y_vv", "Z_ww", "N_rr")
-SHORT = dict(hold=12.0, coast=8.0, zigzag_hold=10.0, zigzag_cycles=1)    # as test/unit/trials/test_estimation.py
+SHORT = dict(hold=12.0, coast=8.0, zigzag_hold=10.0, zigzag_cycles=1)    # as test/unit/trials/ident/test_fit.py
 
 
 def _write_bag(path, seconds=30.0, setpoints=(0.0,) * 5, step_at=None, step=None):
@@ -91,3 +93,83 @@ def test_identify_bad_paths(tmp_path, capsys):
     junk.write_bytes(b"not a bag")
     assert main(["identify", str(junk)]) == 2
     assert "error" in capsys.readouterr().err
+
+
+@pytest.fixture(scope="module")
+def current_bags(tmp_path_factory):
+    d = tmp_path_factory.mktemp("ident_current")
+    assert main(["ident-data", "--out", str(d), "--current", "0.08,30", "--thruster-time-constant", "0.15",
+                 "--seed", "5", "--json"]) == 0
+    return d
+
+
+def test_identify_cli_current_lag_and_validation(current_bags, tmp_path, capsys):
+    capsys.readouterr()
+    bags = sorted(str(p) for p in current_bags.glob("ident_*.bag"))
+    held = sorted(str(p) for p in current_bags.glob("val_*.bag"))
+    out = tmp_path / "out"
+    assert main(["identify", *bags, "--validate", *held, "--out", str(out), "--json"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    man = json.loads((current_bags / "manifest.json").read_text())
+    truth = {r["bag"][:-4]: r["current_ned"] for r in man["runs"]}
+    assert set(res["currents"]) == {"ident_surge", "ident_sway", "ident_heave", "ident_zigzag"}
+    for run, c in res["currents"].items():
+        assert np.hypot(c["north"] - truth[run][0], c["east"] - truth[run][1]) <= 0.02
+        assert 0 < c["north_se"] < 0.01 and 0 < c["east_se"] < 0.01
+        assert res["current_error"][run] <= 0.02
+    tc = res["thruster_time_constant"]
+    assert tc["estimated"] and abs(tc["value"] - 0.15) <= 0.05 and tc["se"] > 0 and tc["truth"] == 0.15
+    assert set(res["validation"]) == {"surge/val_surge", "surge/val_zigzag", "sway/val_sway", "heave/val_heave",
+                                      "yaw/val_zigzag"}
+    assert all(v > 80.0 for v in res["validation"].values())
+    assert all(abs(res["relative_error"][k]) < 0.05 for k in ADDED + QUAD)
+    table = (out / "table.txt").read_text()
+    assert "held-out (NRMSE)" in table and "thruster time constant" in table and "current ident_sway" in table
+    for f in ("fig4_zigzag.png", "fig5_sway.png", "fig6_heave.png"):
+        assert (out / f).stat().st_size > 1000
+    # a known time constant, fixed on the command line
+    assert main(["identify", *bags, "--thruster-time-constant", "0.15", "--json"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert res["thruster_time_constant"] == {"value": 0.15, "se": None, "estimated": False, "truth": 0.15,
+                                             "error": 0.0}
+
+
+def test_identified_model_flies_the_mission_like_the_true_one(current_bags, tmp_path, capsys):
+    """identify -> coefficients YAML -> the controller's model; the truth is the plant."""
+    from g500_onshore.params import load_mission, load_scenario
+    from g500_onshore.trials.simulate import simulate_mission
+
+    bags = sorted(str(p) for p in current_bags.glob("ident_*.bag"))
+    out = tmp_path / "out"
+    assert main(["identify", *bags, "--out", str(out), "--json"]) == 0
+    capsys.readouterr()
+    truth = load_vehicle()
+    identified = truth.with_coefficients(load_coefficients(out / "coefficients.yaml"))
+    assert identified.coefficients != truth.coefficients
+    mission = load_mission()
+    for name in ("paper", "harsh"):
+        scenario = load_scenario(name)
+        ref = simulate_mission(mission, scenario, vehicle=truth, plant=truth).summary
+        got = simulate_mission(mission, scenario, vehicle=identified, plant=truth).summary
+        assert ref["completed"] and got["completed"]
+        assert abs(got["rmse"] - ref["rmse"]) <= 0.10 * ref["rmse"], (name, got["rmse"], ref["rmse"])
+    # and it loads as the plant of `g500 simulate`
+    assert main(["simulate", "--coefficients", str(out / "coefficients.yaml"), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["completed"]
+
+
+def test_bad_runs_say_which_and_why(tmp_path, capsys):
+    short = tmp_path / "short.bag"
+    _write_bag(short, seconds=0.6, step_at=0.2, step=(-0.5, -0.5, 0.0, 0.0, 0.0))
+    assert main(["identify", str(short)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "short: too few u samples" in err[0] and "surge" in err[0]
+    nav_only = tmp_path / "navonly.bag"
+    with BagWriter(nav_only) as bw:
+        from g500_onshore.samples import NavSample
+        for k in range(100):
+            bw.nav(k * 0.05, NavSample(stamp=k * 0.05, north=0.0, east=0.0, depth=5.0, yaw=0.0,
+                                       latitude=41.0, longitude=3.0))
+    assert main(["identify", str(nav_only)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "navonly" in err[0] and "thruster setpoints" in err[0]
