@@ -11,14 +11,15 @@ import time
 from pathlib import Path
 
 from ..trials.analysis import analyse_trial
-from ..trials.bags import _synthetic_trial_bag, read_trial
+from ..trials.bagio import read_trial
+from ..trials.bagio.synthetic import synthetic_trial_bag
 from .figure import Bar, Figure
 
 
 def figures() -> list[Figure]:
     with tempfile.TemporaryDirectory() as d:
         bag = Path(d) / "hour.bag"
-        _synthetic_trial_bag(bag)
+        synthetic_trial_bag(bag)
         best = math.inf
         for _ in range(2):
             t0 = time.perf_counter()

@@ -55,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
     """``g500 analyse BAG [--mission FILE] [--out DIR] [--json] [--navigation-topic T]``."""
     from ..params import load_mission
     from ..trials.analysis import analyse_trial, metrics
-    from ..trials.bags import BagError, read_trial
+    from ..trials.bagio import BagError, read_trial
 
     mission = load_mission(args.mission) if getattr(args, "mission", None) else None
     try:

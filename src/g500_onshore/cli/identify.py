@@ -22,7 +22,7 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     """``g500 identify BAG... [--out DIR] [--json]``."""
     from ..params import load_vehicle
-    from ..trials.bags import BagError
+    from ..trials.bagio import BagError
     from ..trials.estimation import (DOFS, IdentificationError, _truth_from_manifest, format_table,
                                      identify_bags, summary, write_outputs)
 

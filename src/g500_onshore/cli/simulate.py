@@ -56,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
     vehicle = load_vehicle()
     plant = vehicle.with_coefficients(load_coefficients(args.coefficients)) if args.coefficients else vehicle
     if args.bag:
-        from ..trials.bags import BagWriter
+        from ..trials.bagio import BagWriter
 
         with BagWriter(args.bag, overwrite=True) as rec:
             res = simulate_mission(mission, scenario, vehicle=vehicle, plant=plant, recorder=rec)

@@ -87,7 +87,7 @@ def run_demo(scenario: str = "paper", out: str | None = None, time_factor: float
 
     from ..gnc.coverage import mission_waypoints
     from ..trials.analysis import analyse_trial, metrics
-    from ..trials.bags import read_trial
+    from ..trials.bagio import read_trial
     from ..trials.report import write_report
 
     run_dir = Path(out) if out else Path("runs") / datetime.now().strftime("%Y%m%d-%H%M%S")

@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
 from .. import params as P
-from ..trials.bags import load_topics
+from ..trials.bagio import load_topics
 
 __all__ = [
     "Getter",

@@ -1,6 +1,6 @@
 """Trial-bag analysis: the article's Table 4 indicators and more (Section 4, Eq. 16).
 
-:func:`analyse_trial` turns a :class:`~g500_onshore.trials.bags.TrialData` into a flat dict
+:func:`analyse_trial` turns a :class:`~g500_onshore.trials.bagio.TrialData` into a flat dict
 of indicators plus a ``"series"`` entry (NumPy arrays for the figures of ``report.py``);
 :func:`metrics` strips the series (JSON-ready). ``g500 analyse`` is :mod:`g500_onshore.cli.analyse`.
 
@@ -52,7 +52,7 @@ from typing import Any
 import numpy as np
 
 from ..params import CoverageSpec, MissionSpec, load_controller, load_mission, parse_mission
-from .bags import TELEOP_FRAMES, BagError, NavSeries, TrialData
+from .bagio import TELEOP_FRAMES, BagError, NavSeries, TrialData
 from .indicators import ARTICLE_TABLE4, DEPTH_REACHED_TOLERANCE, depth_indicators, table4
 
 __all__ = ["analyse_trial", "metrics", "cross_track", "indicators", "coverage_rectangle",

@@ -517,7 +517,7 @@ def _trial_arrays(trial: Any) -> tuple[np.ndarray, dict[str, np.ndarray], np.nda
 def load_bag_records(path: str | Path, vehicle: VehicleParams, thrusters: Any = None
                      ) -> tuple[list[DofRecord], list[str], str]:
     """Read one identification bag: its excited DOFs and their records."""
-    from .bags import read_trial
+    from .bagio import read_trial
     from ..vehicle.thrusters import ThrusterModel
 
     tm = thrusters if thrusters is not None else ThrusterModel(vehicle.thrusters)

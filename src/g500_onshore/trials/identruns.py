@@ -212,7 +212,7 @@ def write_ident_data(out: str | Path, coefficients: str | Path | HydroCoefficien
                      noise: str | NavigationNoise | None = "realistic", seed: int = 1,
                      runs: Sequence[IdentRun] | None = None) -> dict:
     """Fly the runs and write one bag each plus ``manifest.json`` (the truth); returns the manifest."""
-    from .bags import BagWriter
+    from .bagio import BagWriter
 
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise ParameterError("seed", f"must be a non-negative integer, got {seed!r}")

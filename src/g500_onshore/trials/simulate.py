@@ -71,7 +71,7 @@ def simulate_mission(
     """Fly ``mission`` in ``scenario``; return the summary (and series if asked).
 
     ``vehicle`` is the model the controller believes (its feed-forward), ``plant`` the
-    simulated vehicle (default: the same). ``recorder`` (a :class:`trials.bags.BagWriter`)
+    simulated vehicle (default: the same). ``recorder`` (a :class:`trials.bagio.BagWriter`)
     receives what a ``rosbag record`` on shore would: navigation as received, setpoints as
     sent, mission progress, and the true state on the ground-truth topic.
     """

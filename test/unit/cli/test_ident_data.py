@@ -17,7 +17,7 @@ def test_cli_ident_data_writes_bags_and_manifest(tmp_path, capsys):
     man = json.loads((tmp_path / "manifest.json").read_text())
     assert man["coefficients"] == load_coefficients("config/coefficients_previous.yaml").as_dict()
     assert man["seed"] == 4 and man["noise"]["velocity"] == pytest.approx(0.015)
-    from g500_onshore.trials.bags import read_trial
+    from g500_onshore.trials.bagio import read_trial
     tr = read_trial(tmp_path / "ident_sway.bag", progress=False)
     assert len(tr.navigation) == man["runs"][1]["navigation_messages"]
     assert tr.setpoints is not None and tr.setpoints.values.shape[1] == 5

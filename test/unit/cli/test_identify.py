@@ -9,7 +9,7 @@ from g500_onshore.cli import main
 from g500_onshore.params import HydroCoefficients, load_coefficients, load_vehicle
 from g500_onshore.samples import Command
 from g500_onshore.trials import identruns as R
-from g500_onshore.trials.bags import BagWriter
+from g500_onshore.trials.bagio import BagWriter
 
 CURRENT = load_coefficients("config/coefficients_current.yaml")
 ADDED = ("X_udot", "Y_vdot", "Z_wdot", "N_rdot")

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from g500_onshore.params import parse_mission
 from g500_onshore.trials.analysis import analyse_trial
-from g500_onshore.trials.bags import read_trial
+from g500_onshore.trials.bagio import read_trial
 from g500_onshore.trials.report import FIG_SIZE_PX, write_report
 
 import trial_fixtures as tf
@@ -47,7 +47,7 @@ def test_report_renders_with_valid_figures(tmp_path: Path) -> None:
 def test_report_without_setpoints_or_mission(tmp_path: Path) -> None:
     bag = tmp_path / "p.bag"
     from g500_onshore.samples import NavSample
-    from g500_onshore.trials.bags import BagWriter
+    from g500_onshore.trials.bagio import BagWriter
 
     with BagWriter(bag) as w:
         for i in range(100):

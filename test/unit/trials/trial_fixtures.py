@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from g500_onshore.samples import Command, JoySample, NavSample
-from g500_onshore.trials.bags import BagWriter
+from g500_onshore.trials.bagio import BagWriter
 
 AMP = 0.3                 # amplitude A of e(t) = A sin(w t) [m]
 PERIOD = 10.0             # s

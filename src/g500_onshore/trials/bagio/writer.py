@@ -1,0 +1,161 @@
+"""Writing trial bags: :class:`BagWriter`."""
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from ... import interfaces
+from ...samples import Command, JoySample, NavSample, split_stamp
+from .topics import Topics
+from .wire import (FLOAT64, JOY, NAVSTS, PATH, SETPOINTS, STRING, serialize_float64,
+                   serialize_navsts, serialize_setpoints, serialize_string, time_ns)
+
+__all__ = ["BagWriter"]
+
+
+class BagWriter:
+    """Write a trial bag with the layout of the module text (a context manager).
+
+    ``BagWriter(path, topics=None, overwrite=False, compression=None, callerid="/g500_onshore")``.
+    An existing ``path`` is an error unless ``overwrite=True``. Every method takes the bag
+    (record) time ``t`` in seconds; the message's ``header.stamp`` comes from the sample.
+    The hot types (NavSts, Setpoints, String, Float64) are packed directly (tested equal to the
+    typestore's bytes); Joy and Path go through the ``rosbags`` typestore. Leaving the ``with``
+    block, also by an exception, closes the bag with its index, so what was written stays
+    readable.
+    """
+
+    def __init__(self, path: str | os.PathLike[str], *, topics: Topics | None = None,
+                 overwrite: bool = False, compression: str | None = None,
+                 callerid: str = "/g500_onshore") -> None:
+        from rosbags.rosbag1 import Writer
+
+        self.filename = Path(path)
+        if self.filename.exists():
+            if not overwrite:
+                raise FileExistsError(f"bag {self.filename} exists already; pass overwrite=True to replace it")
+            if self.filename.is_dir():
+                raise IsADirectoryError(f"bag path {self.filename} is a directory")
+            self.filename.unlink()
+        self.topics = topics or Topics()
+        self._writer = Writer(self.filename)
+        if compression:
+            if compression not in ("bz2", "lz4"):
+                raise ValueError(f"compression must be None, 'bz2' or 'lz4', got {compression!r}")
+            self._writer.set_compression(getattr(Writer.CompressionFormat, compression.upper()))
+        self._store = interfaces.typestore()
+        self._callerid = callerid
+        self._conns: dict[tuple[str, str], Any] = {}
+        self._seq: dict[str, int] = {}
+        self._open = False
+        self.count = 0
+
+    # -- context management
+    def open(self) -> "BagWriter":
+        if not self._open:
+            self._writer.open()
+            self._open = True
+        return self
+
+    def close(self) -> None:
+        if self._open:
+            self._open = False
+            self._writer.close()
+
+    def __enter__(self) -> "BagWriter":
+        return self.open()
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
+
+    # -- plumbing
+    def _conn(self, topic: str, msgtype: str, latching: int | None = None) -> Any:
+        key = (topic, msgtype)
+        c = self._conns.get(key)
+        if c is None:
+            if not self._open:
+                raise RuntimeError("BagWriter is not open (use it in a 'with' block or call open())")
+            c = self._writer.add_connection(topic, msgtype, typestore=self._store,
+                                            callerid=self._callerid, latching=latching)
+            self._conns[key] = c
+        return c
+
+    def _next_seq(self, topic: str) -> int:
+        s = self._seq.get(topic, 0)
+        self._seq[topic] = s + 1
+        return s
+
+    def write_raw(self, topic: str, msgtype: str, t: float, data: bytes, latching: int | None = None) -> None:
+        """Write already serialised bytes of ``msgtype`` (rosbags name) on ``topic`` at time ``t``."""
+        self._writer.write(self._conn(topic, msgtype, latching), time_ns(t), data)
+        self.count += 1
+
+    def write_msg(self, topic: str, msgtype: str, t: float, msg: Any, latching: int | None = None) -> None:
+        """Serialise a typestore message object with the typestore and write it."""
+        self.write_raw(topic, msgtype, t, self._store.serialize_ros1(msg, msgtype), latching)
+
+    # -- the layout's streams
+    def nav(self, t: float, sample: NavSample, topic: str | None = None) -> None:
+        """A ``cola2_msgs/NavSts`` (default topic: navigation) received at bag time ``t``."""
+        topic = topic or self.topics.navigation
+        self.write_raw(topic, NAVSTS, t, serialize_navsts(sample, self._next_seq(topic)))
+
+    def ground_truth(self, t: float, sample: NavSample) -> None:
+        """The simulator's true state as ``cola2_msgs/NavSts`` on the ground_truth topic."""
+        self.nav(t, sample, self.topics.ground_truth)
+
+    def setpoints(self, t: float, cmd: Command, topic: str | None = None) -> None:
+        """``cola2_msgs/Setpoints``: stamp = ``cmd.stamp``, frame_id = ``cmd.frame_id``."""
+        topic = topic or self.topics.thruster_setpoints
+        self.write_raw(topic, SETPOINTS, t,
+                       serialize_setpoints(self._next_seq(topic), cmd.stamp, cmd.frame_id, cmd.setpoints))
+
+    def string(self, topic: str, t: float, text: str) -> None:
+        """A ``std_msgs/String``."""
+        self.write_raw(topic, STRING, t, serialize_string(text))
+
+    def mission(self, t: float, spec: Any) -> None:
+        """The mission flown (a :class:`~g500_onshore.params.MissionSpec`), latched
+        ``std_msgs/String`` JSON on the mission topic: ``g500 analyse`` reads it back."""
+        from ...params import mission_to_mapping
+
+        text = json.dumps(mission_to_mapping(spec), separators=(",", ":"))
+        self.write_raw(self.topics.mission, STRING, t, serialize_string(text), latching=1)
+
+    def progress(self, t: float, record: Mapping[str, Any]) -> None:
+        """One mission-progress JSON object (``std_msgs/String``) on mission_progress."""
+        self.string(self.topics.mission_progress, t, json.dumps(record, separators=(",", ":"), allow_nan=True))
+
+    def float64(self, topic: str, t: float, value: float) -> None:
+        """A ``std_msgs/Float64`` (topic may be a :class:`Topics` key such as ``"desired_yaw"``)."""
+        topic = getattr(self.topics, topic, topic) if not topic.startswith("/") else topic
+        self.write_raw(topic, FLOAT64, t, serialize_float64(value))
+
+    def joy(self, t: float, sample: JoySample, topic: str | None = None) -> None:
+        """A ``sensor_msgs/Joy`` with header.stamp = ``sample.stamp``."""
+        topic = topic or self.topics.joy
+        T = self._store.types
+        s, ns = split_stamp(sample.stamp, "joy stamp")
+        msg = T[JOY](T["std_msgs/msg/Header"](self._next_seq(topic), T["builtin_interfaces/msg/Time"](s, ns), ""),
+                      np.asarray(sample.axes, dtype=np.float32), np.asarray(sample.buttons, dtype=np.int32))
+        self.write_msg(topic, JOY, t, msg)
+
+    def path(self, t: float, waypoints: Sequence[Sequence[float]], frame_id: str = "world_ned",
+             topic: str | None = None) -> None:
+        """``nav_msgs/Path`` of the waypoints (pose.position x = N, y = E, z = D), latched."""
+        topic = topic or self.topics.path
+        T = self._store.types
+        s, ns = split_stamp(t, "path time")
+        stamp = T["builtin_interfaces/msg/Time"](s, ns)
+        hdr = T["std_msgs/msg/Header"](0, stamp, frame_id)
+        poses = []
+        for w in waypoints:
+            n, e, d = (float(v) for v in w)
+            poses.append(T["geometry_msgs/msg/PoseStamped"](
+                hdr, T["geometry_msgs/msg/Pose"](T["geometry_msgs/msg/Point"](n, e, d),
+                                                 T["geometry_msgs/msg/Quaternion"](0.0, 0.0, 0.0, 1.0))))
+        self.write_msg(topic, PATH, t, T[PATH](hdr, poses), latching=1)

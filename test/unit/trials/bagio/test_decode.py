@@ -1,0 +1,65 @@
+"""bagio.decode: the bulk decoders against the typestore, foreign definitions."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from g500_onshore import interfaces
+from g500_onshore.trials.bagio import decode_navsts, load_topics, read_trial
+
+import navsts_samples as ns
+
+NAVSTS = ns.NAVSTS
+
+
+def test_fast_navsts_decoder_equals_typestore_field_by_field() -> None:
+    rng = np.random.default_rng(2)
+    store = interfaces.typestore()
+    samples = [ns.random_sample(rng) for _ in range(200)]
+    blobs = [bytes(store.serialize_ros1(ns.typestore_msg(s, i), NAVSTS)) for i, s in enumerate(samples)]
+    raw = b"".join(blobs)
+    starts = np.cumsum([0] + [len(b) for b in blobs[:-1]]).astype(np.int64)
+    lengths = np.array([len(b) for b in blobs], dtype=np.int64)
+    buf = np.frombuffer(raw, dtype=np.uint8)
+    nav = decode_navsts(buf, starts, lengths, np.arange(200.0))
+    for i, b in enumerate(blobs):
+        m = store.deserialize_ros1(b, NAVSTS)
+        expect = {
+            "north": m.position.north, "east": m.position.east, "depth": m.position.depth, "yaw": m.orientation.yaw,
+            "u": m.body_velocity.x, "v": m.body_velocity.y, "w": m.body_velocity.z, "r": m.orientation_rate.yaw,
+            "altitude": m.altitude, "latitude": m.global_position.latitude,
+            "longitude": m.global_position.longitude, "roll": m.orientation.roll, "pitch": m.orientation.pitch,
+            "var_north": m.position_variance.north, "var_east": m.position_variance.east,
+            "var_depth": m.position_variance.depth,
+        }
+        for k, v in expect.items():
+            assert getattr(nav, k)[i] == float(v), (i, k)
+        assert nav.stamp[i] == m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+
+
+def test_foreign_but_compatible_definition(tmp_path: Path) -> None:
+    """A NavSts with another definition (extra field, other md5) is read through the bag's own text."""
+    from rosbags.rosbag1 import Writer
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+    text = ("Header header\nNED position\nfloat32 altitude\nRPY orientation\nuint8 status\n"
+            "================================================================================\n"
+            "MSG: cola2_msgs/NED\nfloat64 north\nfloat64 east\nfloat64 depth\n"
+            "================================================================================\n"
+            "MSG: cola2_msgs/RPY\nfloat32 roll\nfloat32 pitch\nfloat32 yaw\n")
+    store = get_typestore(Stores.ROS1_NOETIC)
+    store.register(get_types_from_msg(text, NAVSTS))
+    T = store.types
+    p = tmp_path / "foreign.bag"
+    with Writer(p) as w:
+        c = w.add_connection(load_topics().navigation, NAVSTS, typestore=store)
+        for i in range(10):
+            m = T[NAVSTS](T["std_msgs/msg/Header"](i, T["builtin_interfaces/msg/Time"](i, 0), "base"),
+                          T["cola2_msgs/msg/NED"](float(i), 2.0, 3.0), 5.0, T["cola2_msgs/msg/RPY"](0.0, 0.0, 0.5), 1)
+            w.write(c, i * 10**9, store.serialize_ros1(m, NAVSTS))
+    assert c.digest != interfaces.msg_definition("NavSts")[1]
+    d = read_trial(p)
+    assert d.navigation.north.tolist() == [float(i) for i in range(10)]
+    assert np.all(d.navigation.yaw == np.float32(0.5)) and np.all(d.navigation.altitude == 5.0)
+    assert np.all(np.isnan(d.navigation.u))   # the foreign definition has no body_velocity
