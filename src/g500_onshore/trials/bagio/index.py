@@ -4,6 +4,15 @@ The bag's index (one index-data record per connection per chunk) gives each mess
 record offset; the records are validated with NumPy at computed offsets instead of being
 walked one by one. A bag whose index is missing or damaged goes to the recovery scan
 (:mod:`.recover`).
+
+Why hand-written and not ``rosbags.rosbag1.Reader`` (issue 15 asked to keep it only if at
+least 1.5x faster end to end): ``read_trial`` of the synthetic one-hour bag (144 001
+messages, ``bench/bags.py``, best of 3 interleaved rounds in one run on the shared 2-core
+machine) took 126 000 msg/s through this reader and 47 900 msg/s with ``rosbags``' reader
+feeding the same decoders: 2.6x (2.3x in CPU time in a second run, 257 000 vs 111 000
+msg/s; Debian's ``rosbag`` merely iterating the bag: 84 000 msg/s CPU). The reader itself takes
+about 0.1 s of the ~0.6 s; rosbags yields the messages one by one in Python (~3 s).
+Kept; ``bench/bags.py`` re-checks the 1.5x bar (``bags.index_parser_vs_rosbags_reader``).
 """
 from __future__ import annotations
 
@@ -158,26 +167,14 @@ def _walk_to_msgdata(raw: bytes, pos: int, cend: int, cid: int) -> tuple[int, in
 
 
 def open_raw(path: Path, bar_factory: Any) -> RawBag:
-    if path.is_dir():
-        if any(path.glob("*.db3")) or any(path.glob("*.mcap")) or (path / "metadata.yaml").exists():
-            raise BagError(f"{path} is a ROS 2 bag folder; g500 reads ROS 1 bags (.bag)")
-        raise BagError(f"{path} is a directory, not a ROS 1 bag")
+    """A ROS 1 bag (format checked by :func:`~.formats.bag_format`) through its index, or by the
+    recovery scan when the index is missing or damaged (``RawBag.problem`` says why)."""
     try:
         raw = path.read_bytes()
     except OSError as exc:
         raise BagError(f"cannot read bag {path}: {exc.strerror or exc}") from exc
-    if not raw:
-        raise BagError(f"{path} is empty (0 bytes), not a ROS 1 bag")
     if not raw.startswith(MAGIC):
-        head = raw[:16]
-        hint = ""
-        if head.startswith(b"SQLite format 3"):
-            hint = " (it is an SQLite file: a ROS 2 .db3 bag?)"
-        elif head.startswith(b"\x89MCAP"):
-            hint = " (it is an MCAP file: a ROS 2 bag?)"
-        elif head.startswith(b"#ROSBAG"):
-            hint = f" (ROS bag version {head[7:12].decode('latin-1', 'replace').strip()!r}; only V2.0 is supported)"
-        raise BagError(f"{path} is not a ROS 1 bag: it starts with {head!r}, expected {MAGIC!r}{hint}")
+        raise BagError(f"{path} is not a ROS 1 bag: it starts with {raw[:16]!r}, expected {MAGIC!r}")
     try:
         h, _ = read_header(raw, len(MAGIC), len(raw))
         if hop(h, len(MAGIC)) != OP_BAGHEADER:

@@ -12,12 +12,14 @@ import numpy as np
 from .decode import (decode_float64, decode_generic, decode_joy, decode_navsts, decode_progress,
                      decode_setpoints, decode_strings)
 from .errors import BagError
+from .formats import BagFormat, bag_format
 from .index import open_raw
 from .rawbag import Conn, RawBag
 from .series import TopicInfo, TrialData
 from .topics import Topics, load_topics
+from .viarosbags import open_mcap, open_rosbag2
 
-__all__ = ["read_trial"]
+__all__ = ["read_trial", "open_bag", "trial_from_raw"]
 
 
 def _bar_factory(total: int | None, enabled: bool, desc: str) -> Any:
@@ -52,29 +54,52 @@ def _topic_messages(rb: RawBag, topic: str) -> tuple[np.ndarray, np.ndarray, np.
     return t[order], s[order], ln[order], [rb.conns[c] for c in cids]
 
 
+def open_bag(path: str | os.PathLike[str], *, progress: bool = False) -> RawBag:
+    """Any supported bag as a :class:`~.rawbag.RawBag` of ROS 1 message bytes, chosen by
+    content (:func:`~.formats.bag_format`): ROS 1 bags through the hand-written index reader
+    (or the recovery scan), rosbag2 folders and MCAP files through ``rosbags``' readers."""
+    p = Path(path)
+    kind = bag_format(p)
+    if kind is BagFormat.ROSBAG2:
+        return open_rosbag2(p)
+    if kind is BagFormat.MCAP:
+        return open_mcap(p)
+    show = progress and sys.stderr.isatty() and p.stat().st_size > 8 << 20
+    return open_raw(p, lambda: _bar_factory(None, show, "reading index"))
+
+
 def read_trial(path: str | os.PathLike[str], topics: Topics | None = None, *, progress: bool = True,
                recover: bool = False, navigation_topic: str | None = None) -> TrialData:
     """Read a trial bag into arrays (see :class:`TrialData`).
 
+    ``path``: a ROS 1 bag, a rosbag2 folder (sqlite3 or MCAP storage) or a single ``.mcap``
+    file; the same trial in any of them reads the same.
     ``topics``: topic names (default ``config/topics.yaml``); ``navigation_topic`` overrides
     the navigation topic. If the configured navigation topic is absent but the bag has exactly
     one other NavSts topic (not ground truth), that one is used and a warning says so.
     ``progress``: show a tqdm bar on stderr for long bags (only when stderr is a terminal).
-    A bag with no usable index is scanned record by record: with ``recover=False`` (default)
-    that raises :class:`BagError` naming the problem and what was recovered (``.partial``);
-    with ``recover=True`` the recovered data is returned (``recovered=True``, ``warnings``).
-    Raises :class:`BagError` for files that are not ROS 1 bags, corrupt messages and bags
-    without navigation (the message lists the topics the bag has).
+    A ROS 1 bag with no usable index is scanned record by record: with ``recover=False``
+    (default) that raises :class:`BagError` naming the problem and what was recovered
+    (``.partial``); with ``recover=True`` the recovered data is returned (``recovered=True``,
+    ``warnings``). Raises :class:`BagError` for paths that are not bags (one line saying what
+    they are), corrupt messages and bags without navigation (the message lists the topics the
+    bag has).
     """
     p = Path(path)
-    if not p.exists():
-        raise FileNotFoundError(f"bag {p} does not exist")
+    rb = open_bag(p, progress=progress)
+    return trial_from_raw(rb, p, topics, progress=progress, recover=recover, navigation_topic=navigation_topic)
+
+
+def trial_from_raw(rb: RawBag, path: str | os.PathLike[str], topics: Topics | None = None, *,
+                   progress: bool = False, recover: bool = False,
+                   navigation_topic: str | None = None) -> TrialData:
+    """The :class:`TrialData` of an opened bag (the second half of :func:`read_trial`)."""
+    p = Path(path)
     topics = topics or load_topics()
     if navigation_topic:
         topics = Topics(**{**{f.name: getattr(topics, f.name) for f in fields(Topics)},
                            "navigation": navigation_topic})
-    show = progress and sys.stderr.isatty() and p.stat().st_size > 8 << 20
-    rb = open_raw(p, lambda: _bar_factory(None, show, "reading index"))
+    show = progress and sys.stderr.isatty()
     warnings: list[str] = []
     infos: dict[str, TopicInfo] = {}
     for cid, c in rb.conns.items():

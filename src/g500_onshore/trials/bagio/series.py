@@ -11,7 +11,7 @@ import numpy as np
 
 from ...samples import NavSample
 
-__all__ = ["NAV_COLUMNS", "NavSeries", "SetpointSeries", "ProgressSeries", "ScalarSeries", "JoySeries",
+__all__ = ["NAV_COLUMNS", "numbers_column", "numbers_readable", "vectors_column", "vectors_readable", "NavSeries", "SetpointSeries", "ProgressSeries", "ScalarSeries", "JoySeries",
            "TopicInfo", "TrialData"]
 
 NAV_COLUMNS = ("t", "stamp", "north", "east", "depth", "yaw", "u", "v", "w", "r", "altitude",
@@ -90,6 +90,51 @@ class SetpointSeries:
         return int(self.t.shape[0])
 
 
+_NUMERIC = {int, float, type(None)}
+
+
+def numbers_readable(values: Sequence[Any]) -> np.ndarray:
+    """Numbers (not bools) as floats, anything else NaN: one value at a time."""
+    out = np.full(len(values), np.nan)
+    for i, v in enumerate(values):
+        if isinstance(v, (int, float)) and not isinstance(v, bool):
+            out[i] = v
+    return out
+
+
+def numbers_column(values: Sequence[Any]) -> np.ndarray:
+    """:func:`numbers_readable` in one NumPy call when every value is a number or None (the
+    progress records of a one-hour bag: 36 000 per column; ``bench/bags.py``)."""
+    if set(map(type, values)) <= _NUMERIC:
+        return np.array(values, dtype=float).reshape(len(values))   # None -> NaN
+    return numbers_readable(values)
+
+
+def vectors_readable(values: Sequence[Any]) -> np.ndarray:
+    """3-vectors as an ``(n, 3)`` float array (None entries NaN), anything else a NaN row."""
+    out = np.full((len(values), 3), np.nan)
+    for i, v in enumerate(values):
+        if isinstance(v, (list, tuple)) and len(v) == 3:
+            try:
+                out[i] = [float(x) if x is not None else np.nan for x in v]
+            except (TypeError, ValueError):
+                pass
+    return out
+
+
+def vectors_column(values: Sequence[Any]) -> np.ndarray:
+    """:func:`vectors_readable` in one NumPy call when every value is a list of 3 numbers."""
+    if values and set(map(type, values)) == {list}:
+        try:
+            arr = np.array(values, dtype=float)
+        except (TypeError, ValueError):
+            arr = None
+        if arr is not None and arr.shape == (len(values), 3) and \
+                all(set(map(type, v)) <= _NUMERIC for v in values):
+            return arr
+    return vectors_readable(values)
+
+
 @dataclass
 class ProgressSeries:
     """Mission progress records as columns (``t`` = bag time, ``stamp`` = the record's "t").
@@ -120,23 +165,10 @@ class ProgressSeries:
         n = len(records)
 
         def num(key: str) -> np.ndarray:
-            out = np.full(n, np.nan)
-            for i, r in enumerate(records):
-                v = r.get(key)
-                if isinstance(v, (int, float)) and not isinstance(v, bool):
-                    out[i] = v
-            return out
+            return numbers_column([r.get(key) for r in records])
 
         def vec(key: str) -> np.ndarray:
-            out = np.full((n, 3), np.nan)
-            for i, r in enumerate(records):
-                v = r.get(key)
-                if isinstance(v, (list, tuple)) and len(v) == 3:
-                    try:
-                        out[i] = [float(x) if x is not None else np.nan for x in v]
-                    except (TypeError, ValueError):
-                        pass
-            return out
+            return vectors_column([r.get(key) for r in records])
 
         def txt(key: str) -> np.ndarray:
             return np.array([str(r.get(key, "") or "") for r in records], dtype=object)

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
@@ -10,30 +11,107 @@ import numpy as np
 
 from ... import interfaces
 from ...samples import Command, JoySample, NavSample, split_stamp
+from .formats import BagFormat, format_for_output
 from .topics import Topics
+from .viarosbags import ros2_typestore
 from .wire import (FLOAT64, JOY, NAVSTS, PATH, SETPOINTS, STRING, serialize_float64,
                    serialize_navsts, serialize_setpoints, serialize_string, time_ns)
 
 __all__ = ["BagWriter"]
 
 
+class _Ros1Sink:
+    """A ROS 1 bag through ``rosbags.rosbag1.Writer``."""
+
+    def __init__(self, path: Path, compression: str | None, callerid: str) -> None:
+        from rosbags.rosbag1 import Writer
+
+        self._w = Writer(path)
+        if compression:
+            if compression not in ("bz2", "lz4"):
+                raise ValueError(f"compression must be None, 'bz2' or 'lz4', got {compression!r}")
+            self._w.set_compression(getattr(Writer.CompressionFormat, compression.upper()))
+        self._callerid = callerid
+
+    def open(self) -> None:
+        self._w.open()
+
+    def close(self) -> None:
+        self._w.close()
+
+    def abort(self) -> None:
+        self._w.abort()
+
+    def add(self, topic: str, msgtype: str, latching: int | None) -> Any:
+        return self._w.add_connection(topic, msgtype, typestore=interfaces.typestore(),
+                                      callerid=self._callerid, latching=latching)
+
+    def write(self, conn: Any, t_ns: int, data: bytes) -> None:
+        self._w.write(conn, t_ns, data)
+
+
+class _McapSink:
+    """A single MCAP file (profile ros2, CDR, ``ros2msg`` schemas) through ``rosbags``' rosbag2
+    writer: written into a scratch rosbag2 folder beside ``path``, whose one ``.mcap`` file
+    becomes ``path`` on close. Messages are packed as ROS 1 bytes and converted to CDR
+    (``Typestore.ros1_to_cdr``)."""
+
+    def __init__(self, path: Path, compression: str | None) -> None:
+        if compression:
+            raise ValueError(f"compression {compression!r} is for ROS 1 bags; MCAP output is written uncompressed")
+        self._path = path
+        self._dir = path.with_name(f".{path.name}.rosbag2")
+        if self._dir.exists():
+            shutil.rmtree(self._dir)
+        self._w: Any = None
+        self._store = ros2_typestore()
+
+    def open(self) -> None:
+        from rosbags.rosbag2 import StoragePlugin, Writer
+
+        self._w = Writer(self._dir, version=9, storage_plugin=StoragePlugin.MCAP)
+        self._w.open()
+
+    def close(self) -> None:
+        self._w.close()
+        files = sorted(self._dir.glob("*.mcap"))
+        if len(files) != 1:  # pragma: no cover - rosbags writes exactly one storage file
+            raise RuntimeError(f"expected one .mcap file in {self._dir}, found {len(files)}")
+        files[0].replace(self._path)
+        shutil.rmtree(self._dir)
+
+    def abort(self) -> None:
+        self._w.abort()
+        shutil.rmtree(self._dir, ignore_errors=True)
+
+    def add(self, topic: str, msgtype: str, latching: int | None) -> Any:
+        from rosbags.convert.converter import LATCH  # the QoS rosbags gives latched ROS 1 topics
+
+        qos = LATCH if latching else []
+        return (self._w.add_connection(topic, msgtype, typestore=self._store, offered_qos_profiles=qos), msgtype)
+
+    def write(self, conn: Any, t_ns: int, data: bytes) -> None:
+        c, msgtype = conn
+        self._w.write(c, t_ns, self._store.ros1_to_cdr(data, msgtype))
+
+
 class BagWriter:
-    """Write a trial bag with the layout of the module text (a context manager).
+    """Write a trial bag with the layout of the package text (a context manager).
 
     ``BagWriter(path, topics=None, overwrite=False, compression=None, callerid="/g500_onshore")``.
-    An existing ``path`` is an error unless ``overwrite=True``. Every method takes the bag
-    (record) time ``t`` in seconds; the message's ``header.stamp`` comes from the sample.
-    The hot types (NavSts, Setpoints, String, Float64) are packed directly (tested equal to the
-    typestore's bytes); Joy and Path go through the ``rosbags`` typestore. Leaving the ``with``
-    block, also by an exception, closes the bag with its index, so what was written stays
-    readable.
+    The format follows the path: a single MCAP file when it ends in ``.mcap`` (ROS 2 profile,
+    CDR: what Foxglove, PlotJuggler and rosbag2 read), else a ROS 1 bag (``compression``
+    ``"bz2"`` or ``"lz4"`` for ROS 1 only). An existing ``path`` is an error unless
+    ``overwrite=True``. Every method takes the bag (record) time ``t`` in seconds; the
+    message's ``header.stamp`` comes from the sample. The hot types (NavSts, Setpoints, String,
+    Float64) are packed directly (tested equal to the typestore's bytes); Joy and Path go
+    through the ``rosbags`` typestore. Leaving the ``with`` block, also by an exception, closes
+    the bag with its index, so what was written stays readable.
     """
 
     def __init__(self, path: str | os.PathLike[str], *, topics: Topics | None = None,
                  overwrite: bool = False, compression: str | None = None,
                  callerid: str = "/g500_onshore") -> None:
-        from rosbags.rosbag1 import Writer
-
         self.filename = Path(path)
         if self.filename.exists():
             if not overwrite:
@@ -41,14 +119,11 @@ class BagWriter:
             if self.filename.is_dir():
                 raise IsADirectoryError(f"bag path {self.filename} is a directory")
             self.filename.unlink()
+        self.format = format_for_output(self.filename)
+        self._sink: _Ros1Sink | _McapSink = (_McapSink(self.filename, compression) if self.format is BagFormat.MCAP
+                                             else _Ros1Sink(self.filename, compression, callerid))
         self.topics = topics or Topics()
-        self._writer = Writer(self.filename)
-        if compression:
-            if compression not in ("bz2", "lz4"):
-                raise ValueError(f"compression must be None, 'bz2' or 'lz4', got {compression!r}")
-            self._writer.set_compression(getattr(Writer.CompressionFormat, compression.upper()))
         self._store = interfaces.typestore()
-        self._callerid = callerid
         self._conns: dict[tuple[str, str], Any] = {}
         self._seq: dict[str, int] = {}
         self._open = False
@@ -57,14 +132,21 @@ class BagWriter:
     # -- context management
     def open(self) -> "BagWriter":
         if not self._open:
-            self._writer.open()
+            self._sink.open()
             self._open = True
         return self
 
     def close(self) -> None:
         if self._open:
             self._open = False
-            self._writer.close()
+            self._sink.close()
+
+    def abort(self) -> None:
+        """Stop without writing the index, as a killed recorder leaves a bag (ROS 1: the
+        recovery scan reads it back; MCAP: nothing is left)."""
+        if self._open:
+            self._open = False
+            self._sink.abort()
 
     def __enter__(self) -> "BagWriter":
         return self.open()
@@ -79,8 +161,7 @@ class BagWriter:
         if c is None:
             if not self._open:
                 raise RuntimeError("BagWriter is not open (use it in a 'with' block or call open())")
-            c = self._writer.add_connection(topic, msgtype, typestore=self._store,
-                                            callerid=self._callerid, latching=latching)
+            c = self._sink.add(topic, msgtype, latching)
             self._conns[key] = c
         return c
 
@@ -91,7 +172,7 @@ class BagWriter:
 
     def write_raw(self, topic: str, msgtype: str, t: float, data: bytes, latching: int | None = None) -> None:
         """Write already serialised bytes of ``msgtype`` (rosbags name) on ``topic`` at time ``t``."""
-        self._writer.write(self._conn(topic, msgtype, latching), time_ns(t), data)
+        self._sink.write(self._conn(topic, msgtype, latching), time_ns(t), data)
         self.count += 1
 
     def write_msg(self, topic: str, msgtype: str, t: float, msg: Any, latching: int | None = None) -> None:

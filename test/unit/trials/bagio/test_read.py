@@ -63,8 +63,9 @@ def test_debian_rosbag_with_rospy_classes(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize("content, what", [
     (b"", "empty"),
-    (b"SQLite format 3\x00" + b"\x00" * 100, "not a ROS 1 bag"),
-    (b"hello world, this is text\n", "not a ROS 1 bag"),
+    (b"SQLite format 3\x00" + b"\x00" * 100, "an SQLite file, not a ROS 1 bag"),
+    (b"hello world, this is text\n", "not a bag .not a ROS 1 bag"),
+    (b"\x89MCAP0\r\n" + b"\x00" * 100, "MCAP file"),
     (b"#ROSBAG V1.2\n" + b"\x00" * 100, "version"),
 ])
 def test_foreign_files(tmp_path: Path, content: bytes, what: str) -> None:
@@ -74,12 +75,12 @@ def test_foreign_files(tmp_path: Path, content: bytes, what: str) -> None:
         read_trial(p)
 
 
-def test_missing_file_and_ros2_folder(tmp_path: Path) -> None:
+def test_missing_file_and_unreadable_rosbag2_folder(tmp_path: Path) -> None:
     with pytest.raises(FileNotFoundError):
         read_trial(tmp_path / "none.bag")
     (tmp_path / "r2").mkdir()
     (tmp_path / "r2" / "metadata.yaml").write_text("x")
-    with pytest.raises(BagError, match="ROS 2"):
+    with pytest.raises(BagError, match=f"rosbag2 folder {tmp_path / 'r2'}: cannot read it"):
         read_trial(tmp_path / "r2")
 
 

@@ -51,7 +51,7 @@ def test_unindexed_bag_recording_killed(tmp_path: Path) -> None:
     w = BagWriter(p).open()
     for i in range(20000):   # > 1 MB: several chunks reach the file
         w.nav(i * 0.05, NavSample(i * 0.05, float(i), 0.0, 4.0, 0.0))
-    w._writer.abort()        # the recorder dies: no index written
+    w.abort()                # the recorder dies: no index written
     with pytest.raises(BagError, match="not indexed"):
         read_trial(p)
     d = read_trial(p, recover=True)

@@ -1,0 +1,190 @@
+"""Bags read through ``rosbags``' readers into a :class:`~.rawbag.RawBag` of ROS 1 bytes.
+
+* rosbag2 folders (``metadata.yaml`` with sqlite3 or MCAP storage) and single ``.mcap`` files
+  (profile ``ros2``, CDR messages, ``ros2msg``/``ros2idl`` schemas): the types come from the
+  bag's own definitions; each CDR message is converted to ROS 1 bytes
+  (``Typestore.cdr_to_ros1``, a byte-level conversion), so the same bulk decoders read every
+  format and the same trial gives the same figures.
+* ROS 1 bags through ``rosbags.rosbag1.Reader``: the alternative the hand-written index reader
+  (:mod:`.index`) is measured against (``bench/bags.py``; the decision is in :mod:`.index`).
+
+rosbags 0.11.9 reads MCAP only with the ``ros2`` profile: an MCAP file of ROS 1 messages
+(profile ``ros1``, e.g. converted from a ROS 1 bag by the ``mcap`` tool) is refused with a
+:class:`BagError` saying so.
+"""
+from __future__ import annotations
+
+import functools
+from pathlib import Path
+from typing import Any, Callable, Iterable
+
+import numpy as np
+
+from ... import interfaces
+from .errors import BagError
+from .rawbag import Conn, RawBag
+
+__all__ = ["ros2_typestore", "open_rosbag2", "open_mcap", "open_ros1_with_rosbags"]
+
+
+@functools.lru_cache(maxsize=1)
+def ros2_typestore() -> Any:
+    """The shipped types (ROS 1 Noetic + cola2_msgs) with ROS 2's ``std_msgs/msg/Header``
+    (no ``seq``): the store that converts our ROS 1 bytes to CDR and back."""
+    from rosbags.typesys import Stores, get_typestore
+
+    fields = dict(interfaces.typestore().fielddefs)
+    fields["std_msgs/msg/Header"] = get_typestore(Stores.ROS2_HUMBLE).fielddefs["std_msgs/msg/Header"]
+    store = get_typestore(Stores.EMPTY)
+    store.register(fields)
+    return store
+
+
+def _bag_types(connections: Iterable[Any], what: str) -> dict[str, Any]:
+    """Field definitions from the bag's own connection definitions (as ``AnyReader`` does)."""
+    from rosbags.interfaces import MessageDefinitionFormat
+    from rosbags.typesys import get_types_from_idl, get_types_from_msg
+
+    typs: dict[str, Any] = {}
+    for c in connections:
+        fmt, data = c.msgdef.format, c.msgdef.data
+        try:
+            if fmt == MessageDefinitionFormat.MSG:
+                typs.update(get_types_from_msg(data, c.msgtype))
+            elif fmt == MessageDefinitionFormat.IDL:
+                sep = "=" * 80 + "\n"
+                if data.startswith(f"{sep}IDL: "):
+                    for part in data.split(sep)[1:]:
+                        typs.update(get_types_from_idl(part.split("\n", 1)[1]))
+                else:
+                    typs.update(get_types_from_idl(data))
+        except Exception as exc:  # noqa: BLE001 - a definition rosbags cannot parse
+            raise BagError(f"{what}: topic {c.topic}: cannot use the bag's definition of {c.msgtype}: {exc}") from None
+    return typs
+
+
+def _stores(connections: list[Any], what: str) -> tuple[Any, Any]:
+    """(CDR store with ROS 2 Header, ROS 1 view of the same types) from the bag's definitions;
+    types the bag does not define come from the shipped store."""
+    from rosbags.typesys import Stores, get_typestore
+
+    typs = _bag_types(connections, what)
+    cdr = get_typestore(Stores.EMPTY)
+    base = dict(ros2_typestore().fielddefs)
+    base.update(typs)
+    base["std_msgs/msg/Header"] = ros2_typestore().fielddefs["std_msgs/msg/Header"]
+    cdr.register(base)
+    ros1 = get_typestore(Stores.EMPTY)
+    ros1.register({**base, "std_msgs/msg/Header": interfaces.typestore().fielddefs["std_msgs/msg/Header"]})
+    return cdr, ros1
+
+
+def _collect(connections: list[Any], messages: Iterable[tuple[Any, int, bytes]],
+             convert: dict[int, Callable[[Any], Any]], conns: dict[int, Conn], problem: str = "") -> RawBag:
+    """Concatenate the (converted) messages into one buffer; arrays per connection."""
+    parts: list[bytes] = []
+    cids: list[int] = []
+    times: list[int] = []
+    for c, t, data in messages:
+        parts.append(convert[c.id](data))
+        cids.append(c.id)
+        times.append(t)
+    lens = np.fromiter((len(p) for p in parts), dtype=np.int64, count=len(parts))
+    raw = b"".join(parts)
+    starts = np.zeros(len(parts), dtype=np.int64)
+    if len(parts) > 1:
+        np.cumsum(lens[:-1], out=starts[1:])
+    cid = np.asarray(cids, dtype=np.int64)
+    tns = np.asarray(times, dtype=np.int64)
+    out_t: dict[int, list[np.ndarray]] = {}
+    out_s: dict[int, list[np.ndarray]] = {}
+    out_l: dict[int, list[np.ndarray]] = {}
+    for k in conns:
+        sel = np.flatnonzero(cid == k)
+        out_t[k], out_s[k], out_l[k] = [tns[sel]], [starts[sel]], [lens[sel]]
+    return RawBag(np.frombuffer(raw, dtype=np.uint8), raw, conns, out_t, out_s, out_l, problem, len(raw))
+
+
+def _read_ros2(reader: Any, what: str) -> RawBag:
+    from rosbags.serde import SerdeError
+
+    connections = list(reader.connections)
+    cdr, ros1 = _stores(connections, what)
+    conns: dict[int, Conn] = {}
+    convert: dict[int, Callable[[Any], Any]] = {}
+    for c in connections:
+        if c.msgtype not in cdr.fielddefs:
+            raise BagError(f"{what}: topic {c.topic}: type {c.msgtype} has no definition in the bag")
+        fmt = getattr(c.ext, "serialization_format", "cdr")
+        if fmt != "cdr":
+            raise BagError(f"{what}: topic {c.topic} is serialised as {fmt!r}; only CDR is supported")
+        msgdef, md5 = ros1.generate_msgdef(c.msgtype, ros_version=1)
+        conns[c.id] = Conn(c.id, c.topic, c.msgtype, md5, msgdef)
+
+        def conv(data: Any, _t: str = c.msgtype, _topic: str = c.topic) -> bytes:
+            try:
+                return bytes(cdr.cdr_to_ros1(data, _t))
+            except SerdeError as exc:
+                raise BagError(f"{what}: topic {_topic}: a message cannot be decoded as {_t}: {exc}") from None
+
+        convert[c.id] = conv
+    return _collect(connections, reader.messages(connections), convert, conns)
+
+
+def _reader_error(what: str, exc: Exception) -> BagError:
+    text = str(exc).strip() or type(exc).__name__
+    if "Profile is not ros2" in text:
+        text = ("an MCAP file of ROS 1 messages (profile 'ros1'); g500 reads MCAP files with the ros2 "
+                "profile (CDR), as rosbag2 and 'g500 simulate --bag X.mcap' write them")
+    elif "end magic" in text or "seems to be empty" in text:
+        text += " (the file is truncated, or its recording was not closed)"
+    return BagError(f"{what}: cannot read it: {text}")
+
+
+def open_rosbag2(path: Path) -> RawBag:
+    """A rosbag2 folder (sqlite3 or MCAP storage) as a :class:`RawBag` of ROS 1 bytes."""
+    from rosbags.rosbag2 import Reader, ReaderError
+
+    what = f"rosbag2 folder {path}"
+    try:
+        with Reader(path) as r:
+            return _read_ros2(r, what)
+    except (ReaderError, KeyError, ValueError, OSError) as exc:
+        if isinstance(exc, BagError):
+            raise
+        raise _reader_error(what, exc) from None
+
+
+def open_mcap(path: Path) -> RawBag:
+    """A single MCAP file (profile ros2, whatever its suffix) as a :class:`RawBag`."""
+    from rosbags.rosbag2 import ReaderError
+    from rosbags.rosbag2.storage_mcap import McapReader
+
+    what = f"MCAP file {path}"
+    r = McapReader(path)
+    try:
+        r.open()
+    except (ReaderError, KeyError, ValueError, OSError, AssertionError) as exc:
+        raise _reader_error(what, exc) from None
+    try:
+        return _read_ros2(r, what)
+    except (ReaderError, KeyError, ValueError, OSError) as exc:
+        if isinstance(exc, BagError):
+            raise
+        raise _reader_error(what, exc) from None
+    finally:
+        r.close()
+
+
+def open_ros1_with_rosbags(path: Path) -> RawBag:
+    """A ROS 1 bag through ``rosbags.rosbag1.Reader`` (indexed bags only)."""
+    from rosbags.rosbag1 import Reader, ReaderError
+
+    try:
+        with Reader(path) as r:
+            connections = list(r.connections)
+            conns = {c.id: Conn(c.id, c.topic, c.msgtype, c.digest, c.msgdef.data) for c in connections}
+            ident: Callable[[Any], Any] = bytes
+            return _collect(connections, r.messages(connections), {c.id: ident for c in connections}, conns)
+    except ReaderError as exc:
+        raise _reader_error(f"ROS 1 bag {path}", exc) from None

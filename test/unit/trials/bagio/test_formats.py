@@ -1,0 +1,139 @@
+"""bagio.formats, bagio.viarosbags, bagio.convert: one trial as ROS 1 bag, rosbag2-sqlite3,
+rosbag2-MCAP folder and bare .mcap file gives identical Table 4 figures; what is not a bag."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from g500_onshore import cli
+from g500_onshore.params import load_scenario, parse_mission
+from g500_onshore.trials.analysis import analyse_trial, metrics
+from g500_onshore.trials.bagio import BagError, BagWriter, read_trial
+from g500_onshore.trials.bagio.convert import convert_bag
+from g500_onshore.trials.bagio.formats import BagFormat, bag_format
+from g500_onshore.trials.bagio.series import TrialData
+from g500_onshore.trials.simulate import simulate_mission
+
+import trial_fixtures as tf
+
+
+def _same_trial(a: TrialData, b: TrialData) -> None:
+    """Every stream read from two bags equal element for element."""
+    assert a.messages == b.messages and a.topics.keys() == b.topics.keys()
+    for name in ("navigation", "ground_truth", "setpoints", "progress", "cross_track", "desired_yaw", "joy"):
+        x, y = getattr(a, name), getattr(b, name)
+        assert (x is None) == (y is None), name
+        if x is None:
+            continue
+        for f, u in vars(x).items():
+            v = getattr(y, f)
+            if isinstance(u, np.ndarray):
+                assert u.shape == v.shape and (np.array_equal(u, v) if u.dtype == object
+                                               else np.array_equal(u, v, equal_nan=True)), (name, f)
+            elif f == "records":
+                assert u == v, name
+    assert np.array_equal(a.waypoints, b.waypoints) and a.mission_json == b.mission_json
+
+
+@pytest.fixture(scope="module")
+def simulated(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
+    """One simulated trial (short mission, harsh scenario) in the four formats."""
+    d = tmp_path_factory.mktemp("formats")
+    mission = parse_mission({"coverage": {"corner1": [0, 0], "corner2": [30, 0], "width": 10, "radius": 3,
+                                          "depth": 3}})
+    ros1 = d / "trial.bag"
+    with BagWriter(ros1) as w:
+        res = simulate_mission(mission, load_scenario("harsh"), recorder=w)
+    assert res.summary["completed"]
+    return {"ros1": ros1,
+            "rosbag2-sqlite3": convert_bag(ros1, d / "trial_sqlite3", storage="sqlite3"),
+            "rosbag2-mcap": convert_bag(ros1, d / "trial_mcap", storage="mcap"),
+            "mcap": convert_bag(ros1, d / "trial.mcap")}
+
+
+def test_formats_are_told_by_content(simulated: dict[str, Path]) -> None:
+    assert [bag_format(p) for p in simulated.values()] == [BagFormat.ROS1, BagFormat.ROSBAG2, BagFormat.ROSBAG2,
+                                                            BagFormat.MCAP]
+    assert (simulated["rosbag2-sqlite3"] / "trial_sqlite3.db3").is_file()
+    assert (simulated["rosbag2-mcap"] / "trial_mcap.mcap").is_file()
+
+
+def test_the_same_trial_in_four_formats_gives_identical_table4_figures(simulated: dict[str, Path]) -> None:
+    ref_data = read_trial(simulated["ros1"])
+    ref = metrics(analyse_trial(ref_data))
+    assert ref["samples"] > 1000 and ref["rmse"] > 0
+    for kind, p in simulated.items():
+        data = read_trial(p)
+        _same_trial(ref_data, data)
+        m = metrics(analyse_trial(data))
+        assert m.pop("bag") == str(p)
+        assert m == {k: v for k, v in ref.items() if k != "bag"}, kind
+        assert m["article_table4"] == ref["article_table4"]
+
+
+def test_bagwriter_writes_mcap_by_suffix(tmp_path: Path) -> None:
+    a, b = tmp_path / "s.bag", tmp_path / "s.mcap"
+    tf.write_sine_bag(a, ground_truth=True)
+    tf.write_sine_bag(b, ground_truth=True)
+    assert b.read_bytes()[:8] == b"\x89MCAP0\r\n" and not any(p.name.startswith(".") for p in tmp_path.iterdir())
+    _same_trial(read_trial(a), read_trial(b))
+    with pytest.raises(ValueError, match="MCAP output is written uncompressed"):
+        BagWriter(tmp_path / "c.mcap", compression="bz2")
+
+
+def test_not_a_bag_is_one_line_and_analyse_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    p = tmp_path / "x.txt"
+    p.write_text("hello, these are notes\n")
+    with pytest.raises(BagError) as ei:
+        read_trial(p)
+    msg = str(ei.value)
+    assert "\n" not in msg and msg.startswith(f"{p}: not a bag")
+    assert "'#ROSBAG V2.0'" in msg and "metadata.yaml" in msg and "MCAP" in msg
+    assert cli.main(["analyse", str(p), "--json"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "not a bag" in err and "Traceback" not in err
+
+
+def test_folders_that_are_not_rosbag2(tmp_path: Path) -> None:
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(BagError, match="a directory, not a bag"):
+        read_trial(tmp_path / "empty")
+    (tmp_path / "nometa").mkdir()
+    (tmp_path / "nometa" / "x.db3").write_bytes(b"SQLite format 3\x00")
+    with pytest.raises(BagError, match="without its metadata.yaml"):
+        read_trial(tmp_path / "nometa")
+    with pytest.raises(BagError, match="SQLite file"):
+        read_trial(tmp_path / "nometa" / "x.db3")
+
+
+def test_ros1_profile_mcap_is_refused_clearly(tmp_path: Path) -> None:
+    p = tmp_path / "s.mcap"
+    tf.write_sine_bag(p)
+    raw = bytearray(p.read_bytes())
+    at = raw.index(b"ros2", 8)          # the header record's profile string
+    raw[at:at + 4] = b"ros1"
+    p.write_bytes(bytes(raw))
+    with pytest.raises(BagError, match="profile 'ros1'"):
+        read_trial(p)
+
+
+@pytest.mark.parametrize("fraction", [0.05, 0.5, 0.99])
+def test_truncated_mcap_is_a_bag_error(tmp_path: Path, fraction: float) -> None:
+    p = tmp_path / "s.mcap"
+    tf.write_sine_bag(p)
+    raw = p.read_bytes()
+    p.write_bytes(raw[: int(len(raw) * fraction)])
+    with pytest.raises(BagError, match=f"MCAP file {p}"):
+        read_trial(p)
+
+
+def test_damaged_rosbag2_metadata_is_a_bag_error(simulated: dict[str, Path], tmp_path: Path) -> None:
+    import shutil
+
+    d = tmp_path / "broken"
+    shutil.copytree(simulated["rosbag2-sqlite3"], d)
+    (d / "metadata.yaml").write_text("rosbag2_bagfile_information: {version: 9}\n")
+    with pytest.raises(BagError, match="rosbag2 folder"):
+        read_trial(d)
