@@ -15,6 +15,7 @@ rosbags 0.11.9 reads MCAP only with the ``ros2`` profile: an MCAP file of ROS 1 
 from __future__ import annotations
 
 import functools
+import struct
 from pathlib import Path
 from typing import Any, Callable, Iterable
 
@@ -23,8 +24,9 @@ import numpy as np
 from ... import interfaces
 from .errors import BagError
 from .rawbag import Conn, RawBag
+from .wire import FLOAT64, NAVSTS, SETPOINTS, STRING
 
-__all__ = ["ros2_typestore", "open_rosbag2", "open_mcap", "open_ros1_with_rosbags"]
+__all__ = ["ros2_typestore", "fast_cdr_to_ros1", "open_rosbag2", "open_mcap", "open_ros1_with_rosbags"]
 
 
 @functools.lru_cache(maxsize=1)
@@ -79,6 +81,78 @@ def _stores(connections: list[Any], what: str) -> tuple[Any, Any]:
     return cdr, ros1
 
 
+_U32 = struct.Struct("<I")
+_LE = b"\x00\x01"            # little-endian CDR encapsulation
+
+
+def _cdr_header(d: bytes) -> tuple[bytes, int]:
+    """ROS 1 Header bytes (seq 0) of a CDR message starting with std_msgs/Header, and the
+    CDR offset after its frame_id (relative to the data origin at byte 4)."""
+    (n1,) = _U32.unpack_from(d, 12)      # string length with its terminating NUL
+    if n1 < 1 or len(d) < 16 + n1 or d[15 + n1] != 0:
+        raise ValueError("bad frame_id")
+    return b"\x00\x00\x00\x00" + d[4:12] + _U32.pack(n1 - 1) + d[16:15 + n1], 12 + n1
+
+
+def _navsts_cdr(d: bytes) -> bytes:
+    # body: 7 float64, float32 altitude, 4 bytes of CDR padding, then 3 float64, 6 float32,
+    # 3 float64, 3 float32 (148 bytes from an 8-aligned origin; ROS 1 packs it in 144).
+    hdr, rel = _cdr_header(d)
+    bo = 4 + (-(-rel // 8) * 8)
+    if not bo + 148 <= len(d) <= bo + 151:
+        raise ValueError("bad NavSts length")
+    return hdr + d[bo:bo + 60] + d[bo + 64:bo + 148]
+
+
+def _setpoints_cdr(d: bytes) -> bytes:
+    hdr, rel = _cdr_header(d)
+    crel = -(-rel // 4) * 4
+    (count,) = _U32.unpack_from(d, 4 + crel)
+    drel = -(-(crel + 4) // 8) * 8 if count else crel + 4
+    end = 4 + drel + 8 * count
+    if not end <= len(d) <= end + 7:
+        raise ValueError("bad Setpoints length")
+    return hdr + _U32.pack(count) + d[4 + drel:end]
+
+
+def _string_cdr(d: bytes) -> bytes:
+    (n1,) = _U32.unpack_from(d, 4)
+    if n1 < 1 or not 8 + n1 <= len(d) <= 8 + n1 + 3 or d[7 + n1] != 0:
+        raise ValueError("bad String length")
+    return _U32.pack(n1 - 1) + d[8:7 + n1]
+
+
+def _float64_cdr(d: bytes) -> bytes:
+    if not 12 <= len(d) <= 15:
+        raise ValueError("bad Float64 length")
+    return d[4:12]
+
+
+#: Byte-slicing CDR -> ROS 1 converters of the hot types (tested equal to
+#: ``Typestore.cdr_to_ros1``, which they replace when the bag's definition is the shipped one:
+#: ~20x faster; ``bench/bags.py``).
+_FAST_CDR: dict[str, tuple[str, Callable[[bytes], bytes]]] = {
+    NAVSTS: ("NavSts", _navsts_cdr), SETPOINTS: ("Setpoints", _setpoints_cdr),
+    STRING: ("std_msgs/String", _string_cdr), FLOAT64: ("std_msgs/Float64", _float64_cdr),
+}
+
+
+def fast_cdr_to_ros1(msgtype: str, md5: str) -> Callable[[bytes], bytes] | None:
+    """The byte-slicing converter of ``msgtype`` if the bag's definition (ROS 1 ``md5``) is the
+    shipped one, else None."""
+    entry = _FAST_CDR.get(msgtype)
+    if entry is None or md5 != _shipped_md5(entry[0]):
+        return None
+    return entry[1]
+
+
+@functools.lru_cache(maxsize=None)
+def _shipped_md5(name: str) -> str:
+    if "/" in name:
+        return interfaces.typestore().generate_msgdef(interfaces.bag_typename(name), ros_version=1)[1]
+    return interfaces.msg_definition(name)[1]
+
+
 def _collect(connections: list[Any], messages: Iterable[tuple[Any, int, bytes]],
              convert: dict[int, Callable[[Any], Any]], conns: dict[int, Conn], problem: str = "") -> RawBag:
     """Concatenate the (converted) messages into one buffer; arrays per connection."""
@@ -121,7 +195,15 @@ def _read_ros2(reader: Any, what: str) -> RawBag:
         msgdef, md5 = ros1.generate_msgdef(c.msgtype, ros_version=1)
         conns[c.id] = Conn(c.id, c.topic, c.msgtype, md5, msgdef)
 
-        def conv(data: Any, _t: str = c.msgtype, _topic: str = c.topic) -> bytes:
+        fast = fast_cdr_to_ros1(c.msgtype, md5)
+
+        def conv(data: Any, _t: str = c.msgtype, _topic: str = c.topic,
+                 _fast: Callable[[bytes], bytes] | None = fast) -> bytes:
+            if _fast is not None and data[:2] == _LE:
+                try:
+                    return _fast(data)
+                except (ValueError, IndexError, struct.error):
+                    pass          # not the standard layout: let rosbags convert (or say why not)
             try:
                 return bytes(cdr.cdr_to_ros1(data, _t))
             except SerdeError as exc:

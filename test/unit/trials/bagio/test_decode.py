@@ -63,3 +63,38 @@ def test_foreign_but_compatible_definition(tmp_path: Path) -> None:
     assert d.navigation.north.tolist() == [float(i) for i in range(10)]
     assert np.all(d.navigation.yaw == np.float32(0.5)) and np.all(d.navigation.altitude == 5.0)
     assert np.all(np.isnan(d.navigation.u))   # the foreign definition has no body_velocity
+
+
+def test_progress_columns_fast_path_equals_readable() -> None:
+    from g500_onshore.trials.bagio.series import (numbers_column, numbers_readable, vectors_column,
+                                                   vectors_readable)
+
+    cases = [
+        [1, 2.5, None, 3],                     # the fast path
+        [1, True, 2.0],                        # a bool: NaN, not 1.0
+        [1, "2", None, [3]],                   # strings and lists: NaN
+        [],
+    ]
+    for vals in cases:
+        assert np.array_equal(numbers_column(vals), numbers_readable(vals), equal_nan=True), vals
+    vcases = [
+        [[0, 0, 4], [40.5, 0, None]],          # the fast path
+        [[0, 0, 4], [1, 2]],                   # a short vector: a NaN row
+        [[0, 0, 4], None, (1, 2, 3)],          # a tuple and a None
+        [[0, True, 4], [1, "2", 3]],           # bool and numeric string, as float() reads them
+        [[0, [1], 4]],
+        [],
+    ]
+    for vals in vcases:
+        a, b = vectors_column(vals), vectors_readable(vals)
+        assert a.shape == b.shape == (len(vals), 3) and np.array_equal(a, b, equal_nan=True), vals
+
+
+def test_gather_equals_elementwise_indexing() -> None:
+    from g500_onshore.trials.bagio.rawbag import gather
+
+    rng = np.random.default_rng(3)
+    buf = np.frombuffer(rng.bytes(5000), dtype=np.uint8)
+    idx = rng.integers(0, 5000 - 144, 300).astype(np.int64)
+    assert np.array_equal(gather(buf, idx, 144), buf[idx[:, None] + np.arange(144)])
+    assert gather(buf, idx[:0], 144).shape == (0, 144)

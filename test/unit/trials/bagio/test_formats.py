@@ -2,6 +2,7 @@
 rosbag2-MCAP folder and bare .mcap file gives identical Table 4 figures; what is not a bag."""
 from __future__ import annotations
 
+import struct
 from pathlib import Path
 
 import numpy as np
@@ -137,3 +138,31 @@ def test_damaged_rosbag2_metadata_is_a_bag_error(simulated: dict[str, Path], tmp
     (d / "metadata.yaml").write_text("rosbag2_bagfile_information: {version: 9}\n")
     with pytest.raises(BagError, match="rosbag2 folder"):
         read_trial(d)
+
+
+def test_fast_cdr_converters_equal_rosbags() -> None:
+    """The byte-slicing CDR -> ROS 1 converters of the hot types against Typestore.cdr_to_ros1."""
+    from g500_onshore import interfaces
+    from g500_onshore.trials.bagio.viarosbags import fast_cdr_to_ros1, ros2_typestore
+    from g500_onshore.trials.bagio.wire import (FLOAT64, NAVSTS, SETPOINTS, STRING, serialize_float64,
+                                                serialize_navsts, serialize_setpoints, serialize_string)
+
+    import navsts_samples as ns
+
+    store = ros2_typestore()
+    rng = np.random.default_rng(11)
+    cases = [(NAVSTS, serialize_navsts(ns.random_sample(rng, fid_len=k), k)) for k in range(0, 17)]
+    cases += [(SETPOINTS, serialize_setpoints(k, 12.5, "f" * (k % 9), rng.normal(size=k % 7))) for k in range(20)]
+    cases += [(STRING, serialize_string("é" * k + "x" * (k % 5))) for k in range(20)]
+    cases += [(FLOAT64, serialize_float64(v)) for v in (0.0, -1.5, float("nan"), 1e300)]
+    for msgtype, ros1 in cases:
+        md5 = interfaces.typestore().generate_msgdef(msgtype, ros_version=1)[1]
+        fast = fast_cdr_to_ros1(msgtype, md5)
+        assert fast is not None and fast_cdr_to_ros1(msgtype, "0" * 32) is None
+        cdr = bytes(store.ros1_to_cdr(ros1, msgtype))
+        want = bytes(store.cdr_to_ros1(cdr, msgtype))
+        assert fast(cdr) == want, (msgtype, ros1)
+        # ROS 1 bytes back except the header's seq, which rosbag2 does not carry
+        assert want[4:] == ros1[4:] if msgtype in (NAVSTS, SETPOINTS) else want == ros1
+        with pytest.raises((ValueError, IndexError, struct.error)):
+            fast(cdr[:-4] if msgtype != STRING else cdr[:6])
