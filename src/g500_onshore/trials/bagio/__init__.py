@@ -1,5 +1,11 @@
 """Trial bags: writing (:class:`BagWriter`) and fast bulk reading (:func:`read_trial`).
 
+Formats: ROS 1 bags (read through their index by hand, or recovered by a scan when the index
+is missing), rosbag2 folders with sqlite3 or MCAP storage and single MCAP files (through
+``rosbags``' readers, types from the bag's own definitions); :class:`BagWriter` writes ROS 1,
+or MCAP when the path ends in ``.mcap``; :func:`convert_bag` converts a ROS 1 bag to MCAP or
+rosbag2 (e.g. the demo's bag for Foxglove or PlotJuggler).
+
 Bag layout (SPEC section 3 and ``config/topics.yaml``; the simulator, the bridge's recording
 and the tests follow it):
 
@@ -20,13 +26,16 @@ path                   nav_msgs/Path               the waypoints, once (x = N, y
 Modules, one concern each: :mod:`.wire` (ROS 1 packing of the hot types), :mod:`.writer`,
 :mod:`.series` (the array records read back), :mod:`.rawbag` (ROS 1 records),
 :mod:`.index` (the index reader), :mod:`.recover` (the scan of bags without a usable index),
-:mod:`.decode` (bulk decoders), :mod:`.read` (:func:`read_trial`), :mod:`.synthetic` (the
-benchmark's one-hour bag), :mod:`.topics` (topic names; moving to the configuration package).
+:mod:`.decode` (bulk decoders), :mod:`.read` (:func:`read_trial`), :mod:`.formats` (what a
+path holds), :mod:`.viarosbags` (rosbag2 and MCAP through rosbags), :mod:`.convert`,
+:mod:`.synthetic` (the benchmark's one-hour bag), :mod:`.topics` (topic names; moving to the
+configuration package).
 
 Times: bag times and stamps are float seconds (ROS time). Nothing here imports rospy.
 """
 from __future__ import annotations
 
+from .convert import convert_bag
 from .decode import decode_navsts
 from .errors import BagError
 from .read import read_trial
@@ -40,6 +49,7 @@ __all__ = [
     "load_topics",
     "BagError",
     "BagWriter",
+    "convert_bag",
     "NavSeries",
     "SetpointSeries",
     "ProgressSeries",

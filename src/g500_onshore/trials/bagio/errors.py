@@ -10,7 +10,7 @@ __all__ = ["BagError"]
 
 
 class BagError(ValueError):
-    """A bag that cannot be used as asked: not a ROS 1 bag, truncated, corrupt, no navigation.
+    """A bag that cannot be used as asked: not a bag, truncated, corrupt, no navigation.
 
     ``partial`` holds the :class:`TrialData` recovered before the problem, when there is any.
     """
