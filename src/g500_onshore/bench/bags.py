@@ -45,7 +45,7 @@ def debian_rosbag_iterate(bag: Path) -> int | None:
 
 def figures() -> list[Figure]:
     from ..trials.bagio import read_trial
-    from ..trials.bagio.convert import convert_bag
+    from ..trials.bagio.convert import bag_to_ros1_mcap, convert_bag
     from ..trials.bagio.read import trial_from_raw
     from ..trials.bagio.synthetic import synthetic_trial_bag
     from ..trials.bagio.viarosbags import open_ros1_with_rosbags
@@ -81,8 +81,10 @@ def figures() -> list[Figure]:
             out.append(Figure("bags.debian_rosbag_iterate_rate", rrate, "msg/s", area=AREA))
             out.append(Figure("bags.read_trial_vs_rosbag", rate / rrate, "x", Bar(">=", 3.0), area=AREA))
         for name, dst, storage in (("rosbag2_sqlite3", "hour_sqlite3", "sqlite3"),
-                                   ("rosbag2_mcap", "hour_mcap", "mcap"), ("mcap_file", "hour.mcap", "mcap")):
-            p = convert_bag(bag, Path(d) / dst, storage=storage)
+                                   ("rosbag2_mcap", "hour_mcap", "mcap"), ("mcap_file", "hour.mcap", "mcap"),
+                                   ("mcap_file_ros1", "hour_ros1.mcap", "")):
+            p = (bag_to_ros1_mcap(bag, Path(d) / dst) if not storage
+                 else convert_bag(bag, Path(d) / dst, storage=storage))
             t, other = _best_of(2, lambda: read_trial(p, progress=False))
             note = f"same trial; {rate / (msgs / t):.1f}x slower than the ROS 1 bag"
             out.append(Figure(f"bags.read_trial_rate_{name}", other.messages / t, "msg/s",  # type: ignore[attr-defined]

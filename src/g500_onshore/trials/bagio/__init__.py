@@ -2,7 +2,8 @@
 
 Formats: ROS 1 bags (read through their index by hand, or recovered by a scan when the index
 is missing), rosbag2 folders with sqlite3 or MCAP storage and single MCAP files (through
-``rosbags``' readers, types from the bag's own definitions); :class:`BagWriter` writes ROS 1,
+``rosbags``' readers, types from the bag's own definitions; MCAP files of ROS 1 messages,
+which rosbags refuses, through the ``mcap`` library); :class:`BagWriter` writes ROS 1,
 or MCAP when the path ends in ``.mcap``; :func:`convert_bag` converts a ROS 1 bag to MCAP or
 rosbag2 (e.g. the demo's bag for Foxglove or PlotJuggler).
 
@@ -27,7 +28,8 @@ Modules, one concern each: :mod:`.wire` (ROS 1 packing of the hot types), :mod:`
 :mod:`.series` (the array records read back), :mod:`.rawbag` (ROS 1 records),
 :mod:`.index` (the index reader), :mod:`.recover` (the scan of bags without a usable index),
 :mod:`.decode` (bulk decoders), :mod:`.read` (:func:`read_trial`), :mod:`.formats` (what a
-path holds), :mod:`.viarosbags` (rosbag2 and MCAP through rosbags), :mod:`.convert`,
+path holds), :mod:`.viarosbags` (rosbag2 and MCAP through rosbags), :mod:`.mcap1` (ROS 1 MCAP),
+:mod:`.convert`,
 :mod:`.synthetic` (the benchmark's one-hour bag), :mod:`.topics` (topic names; moving to the
 configuration package).
 

@@ -9,7 +9,7 @@ from pathlib import Path
 
 from .errors import BagError
 
-__all__ = ["convert_bag", "STORAGES"]
+__all__ = ["convert_bag", "bag_to_ros1_mcap", "STORAGES"]
 
 STORAGES = ("sqlite3", "mcap")
 
@@ -49,4 +49,26 @@ def convert_bag(src: str | os.PathLike[str], dst: str | os.PathLike[str], *, sto
         (mcap,) = out.glob("*.mcap")
         mcap.replace(d)
         shutil.rmtree(out)
+    return d
+
+
+def bag_to_ros1_mcap(src: str | os.PathLike[str], dst: str | os.PathLike[str]) -> Path:
+    """A ROS 1 bag as an MCAP file of ROS 1 messages (profile ``ros1``, ``ros1msg`` schemas,
+    the bytes unchanged), as the ``mcap`` tool converts one; ``dst`` must not exist."""
+    from mcap.writer import CompressionType, Writer
+    from rosbags.rosbag1 import Reader
+
+    s, d = Path(src), Path(dst)
+    if d.exists():
+        raise FileExistsError(f"{d} exists already")
+    with Reader(s) as r, d.open("wb") as f:
+        w = Writer(f, compression=CompressionType.NONE)
+        w.start(profile="ros1", library="g500_onshore")
+        chans = {}
+        for c in r.connections:
+            sid = w.register_schema(c.msgtype.replace("/msg/", "/"), "ros1msg", c.msgdef.data.encode())
+            chans[c.id] = w.register_channel(c.topic, "ros1", sid, {"md5sum": c.digest})
+        for c, t, data in r.messages():
+            w.add_message(chans[c.id], t, data, t)
+        w.finish()
     return d

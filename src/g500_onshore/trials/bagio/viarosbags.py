@@ -8,9 +8,9 @@
 * ROS 1 bags through ``rosbags.rosbag1.Reader``: the alternative the hand-written index reader
   (:mod:`.index`) is measured against (``bench/bags.py``; the decision is in :mod:`.index`).
 
-rosbags 0.11.9 reads MCAP only with the ``ros2`` profile: an MCAP file of ROS 1 messages
-(profile ``ros1``, e.g. converted from a ROS 1 bag by the ``mcap`` tool) is refused with a
-:class:`BagError` saying so.
+rosbags 0.11.9 reads MCAP only with the ``ros2`` profile (``McapReader``: "Profile is not
+ros2"); MCAP files of ROS 1 messages (profile ``ros1``, e.g. a ROS 1 bag converted by the
+``mcap`` tool) go through the ``mcap`` library instead (:mod:`.mcap1`).
 """
 from __future__ import annotations
 
@@ -26,7 +26,7 @@ from .errors import BagError
 from .rawbag import Conn, RawBag
 from .wire import FLOAT64, NAVSTS, SETPOINTS, STRING
 
-__all__ = ["ros2_typestore", "fast_cdr_to_ros1", "open_rosbag2", "open_mcap", "open_ros1_with_rosbags"]
+__all__ = ["ros2_typestore", "fast_cdr_to_ros1", "collect", "mcap_profile", "open_rosbag2", "open_mcap", "open_ros1_with_rosbags"]
 
 
 @functools.lru_cache(maxsize=1)
@@ -153,15 +153,16 @@ def _shipped_md5(name: str) -> str:
     return interfaces.msg_definition(name)[1]
 
 
-def _collect(connections: list[Any], messages: Iterable[tuple[Any, int, bytes]],
-             convert: dict[int, Callable[[Any], Any]], conns: dict[int, Conn], problem: str = "") -> RawBag:
-    """Concatenate the (converted) messages into one buffer; arrays per connection."""
+def collect(messages: Iterable[tuple[int, int, bytes]], convert: dict[int, Callable[[Any], Any]],
+            conns: dict[int, Conn], problem: str = "") -> RawBag:
+    """Concatenate the (converted) messages ``(connection id, time ns, data)`` into one
+    buffer; arrays per connection."""
     parts: list[bytes] = []
     cids: list[int] = []
     times: list[int] = []
-    for c, t, data in messages:
-        parts.append(convert[c.id](data))
-        cids.append(c.id)
+    for cid, t, data in messages:
+        parts.append(convert[cid](data))
+        cids.append(cid)
         times.append(t)
     lens = np.fromiter((len(p) for p in parts), dtype=np.int64, count=len(parts))
     raw = b"".join(parts)
@@ -210,14 +211,13 @@ def _read_ros2(reader: Any, what: str) -> RawBag:
                 raise BagError(f"{what}: topic {_topic}: a message cannot be decoded as {_t}: {exc}") from None
 
         convert[c.id] = conv
-    return _collect(connections, reader.messages(connections), convert, conns)
+    return collect(((c.id, t, d) for c, t, d in reader.messages(connections)), convert, conns)
 
 
 def _reader_error(what: str, exc: Exception) -> BagError:
     text = str(exc).strip() or type(exc).__name__
     if "Profile is not ros2" in text:
-        text = ("an MCAP file of ROS 1 messages (profile 'ros1'); g500 reads MCAP files with the ros2 "
-                "profile (CDR), as rosbag2 and 'g500 simulate --bag X.mcap' write them")
+        text = "its MCAP profile is neither 'ros2' nor 'ros1'"
     elif "end magic" in text or "seems to be empty" in text:
         text += " (the file is truncated, or its recording was not closed)"
     return BagError(f"{what}: cannot read it: {text}")
@@ -237,12 +237,28 @@ def open_rosbag2(path: Path) -> RawBag:
         raise _reader_error(what, exc) from None
 
 
+def mcap_profile(path: Path) -> str:
+    """The profile string of an MCAP file's header record (``"ros2"``, ``"ros1"``, ...), or ""."""
+    with path.open("rb") as f:
+        head = f.read(8 + 1 + 8 + 4 + 64)
+    if len(head) < 21 or head[8] != 0x01:
+        return ""
+    (n,) = _U32.unpack_from(head, 17)
+    return head[21:21 + n].decode("utf-8", "replace") if 21 + n <= len(head) else ""
+
+
 def open_mcap(path: Path) -> RawBag:
-    """A single MCAP file (profile ros2, whatever its suffix) as a :class:`RawBag`."""
+    """A single MCAP file (whatever its suffix) as a :class:`RawBag`: profile ``ros2`` through
+    ``rosbags``, profile ``ros1`` through the ``mcap`` library (:mod:`.mcap1`)."""
     from rosbags.rosbag2 import ReaderError
     from rosbags.rosbag2.storage_mcap import McapReader
 
     what = f"MCAP file {path}"
+    profile = mcap_profile(path)
+    if profile == "ros1":
+        from .mcap1 import open_mcap_ros1
+
+        return open_mcap_ros1(path)
     r = McapReader(path)
     try:
         r.open()
@@ -267,6 +283,7 @@ def open_ros1_with_rosbags(path: Path) -> RawBag:
             connections = list(r.connections)
             conns = {c.id: Conn(c.id, c.topic, c.msgtype, c.digest, c.msgdef.data) for c in connections}
             ident: Callable[[Any], Any] = bytes
-            return _collect(connections, r.messages(connections), {c.id: ident for c in connections}, conns)
+            return collect(((c.id, t, d) for c, t, d in r.messages(connections)),
+                           {c.id: ident for c in connections}, conns)
     except ReaderError as exc:
         raise _reader_error(f"ROS 1 bag {path}", exc) from None

@@ -12,7 +12,7 @@ from g500_onshore import cli
 from g500_onshore.params import load_scenario, parse_mission
 from g500_onshore.trials.analysis import analyse_trial, metrics
 from g500_onshore.trials.bagio import BagError, BagWriter, read_trial
-from g500_onshore.trials.bagio.convert import convert_bag
+from g500_onshore.trials.bagio.convert import bag_to_ros1_mcap, convert_bag
 from g500_onshore.trials.bagio.formats import BagFormat, bag_format
 from g500_onshore.trials.bagio.series import TrialData
 from g500_onshore.trials.simulate import simulate_mission
@@ -109,14 +109,29 @@ def test_folders_that_are_not_rosbag2(tmp_path: Path) -> None:
         read_trial(tmp_path / "nometa" / "x.db3")
 
 
-def test_ros1_profile_mcap_is_refused_clearly(tmp_path: Path) -> None:
+def test_ros1_profile_mcap_reads_like_the_bag(tmp_path: Path) -> None:
+    a, b = tmp_path / "s.bag", tmp_path / "s1.mcap"
+    tf.write_sine_bag(a, ground_truth=True)
+    bag_to_ros1_mcap(a, b)
+    assert bag_format(b) is BagFormat.MCAP
+    ref, got = read_trial(a), read_trial(b)
+    _same_trial(ref, got)
+    assert got.topics[ref.navigation_topic].md5sum == ref.topics[ref.navigation_topic].md5sum
+    assert metrics(analyse_trial(got)) == {**metrics(analyse_trial(ref)), "bag": str(b)}
+    raw = b.read_bytes()
+    b.write_bytes(raw[: len(raw) // 2])
+    with pytest.raises(BagError, match="ROS 1 messages"):
+        read_trial(b)
+
+
+def test_other_mcap_profiles_are_refused_clearly(tmp_path: Path) -> None:
     p = tmp_path / "s.mcap"
     tf.write_sine_bag(p)
     raw = bytearray(p.read_bytes())
     at = raw.index(b"ros2", 8)          # the header record's profile string
-    raw[at:at + 4] = b"ros1"
+    raw[at:at + 4] = b"rosX"
     p.write_bytes(bytes(raw))
-    with pytest.raises(BagError, match="profile 'ros1'"):
+    with pytest.raises(BagError, match="neither 'ros2' nor 'ros1'"):
         read_trial(p)
 
 
