@@ -24,6 +24,8 @@ __all__ = ["typestore_for", "decode_navsts", "decode_setpoints", "decode_strings
 
 def typestore_for(conn: Conn) -> Any:
     """A typestore that knows ``conn``'s type: ours when the md5 agrees, else the bag's own."""
+    if conn.md5sum.startswith("("):     # a reader's note: why this topic cannot be decoded
+        raise BagError(f"topic {conn.topic}: type {conn.msgtype} {conn.md5sum[1:-1]}")
     store = interfaces.typestore()
     try:
         if conn.msgtype in store.types and store.generate_msgdef(conn.msgtype, ros_version=1)[1] == conn.md5sum:

@@ -188,17 +188,19 @@ def _read_ros2(reader: Any, what: str) -> RawBag:
     conns: dict[int, Conn] = {}
     convert: dict[int, Callable[[Any], Any]] = {}
     for c in connections:
-        if c.msgtype not in cdr.fielddefs:
-            raise BagError(f"{what}: topic {c.topic}: type {c.msgtype} has no definition in the bag")
         fmt = getattr(c.ext, "serialization_format", "cdr")
-        if fmt != "cdr":
-            raise BagError(f"{what}: topic {c.topic} is serialised as {fmt!r}; only CDR is supported")
+        if c.msgtype not in cdr.fielddefs or fmt != "cdr":
+            # Kept as stored and listed; reading it as a trial stream says what is wrong.
+            why = "serialised as " + repr(fmt) if fmt != "cdr" else "without a definition"
+            conns[c.id] = Conn(c.id, c.topic, c.msgtype, f"({why})", "")
+            convert[c.id] = bytes
+            continue
         msgdef, md5 = ros1.generate_msgdef(c.msgtype, ros_version=1)
         conns[c.id] = Conn(c.id, c.topic, c.msgtype, md5, msgdef)
 
         fast = fast_cdr_to_ros1(c.msgtype, md5)
 
-        def conv(data: Any, _t: str = c.msgtype, _topic: str = c.topic,
+        def conv(data: Any, _t: str = c.msgtype, _conn: Conn = conns[c.id],
                  _fast: Callable[[bytes], bytes] | None = fast) -> bytes:
             if _fast is not None and data[:2] == _LE:
                 try:
@@ -207,8 +209,11 @@ def _read_ros2(reader: Any, what: str) -> RawBag:
                     pass          # not the standard layout: let rosbags convert (or say why not)
             try:
                 return bytes(cdr.cdr_to_ros1(data, _t))
-            except SerdeError as exc:
-                raise BagError(f"{what}: topic {_topic}: a message cannot be decoded as {_t}: {exc}") from None
+            except (SerdeError, ValueError, IndexError, struct.error) as exc:
+                # Not fatal for topics the trial does not use; reading this one says why.
+                if _conn.msgdef:
+                    _conn.md5sum, _conn.msgdef = f"(a message cannot be decoded as {_t}: {exc})", ""
+                return bytes(data)
 
         convert[c.id] = conv
     return collect(((c.id, t, d) for c, t, d in reader.messages(connections)), convert, conns)

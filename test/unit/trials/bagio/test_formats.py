@@ -181,3 +181,33 @@ def test_fast_cdr_converters_equal_rosbags() -> None:
         assert want[4:] == ros1[4:] if msgtype in (NAVSTS, SETPOINTS) else want == ros1
         with pytest.raises((ValueError, IndexError, struct.error)):
             fast(cdr[:-4] if msgtype != STRING else cdr[:6])
+
+
+def test_rosbag2_undecodable_topic_only_matters_when_used(tmp_path: Path) -> None:
+    """A topic whose messages cannot be converted does not stop the trial; reading it as the
+    navigation says which topic and why."""
+    from rosbags.rosbag2 import StoragePlugin, Writer
+
+    from g500_onshore.samples import NavSample
+    from g500_onshore.trials.bagio import load_topics, serialize_navsts
+    from g500_onshore.trials.bagio.viarosbags import ros2_typestore
+    from g500_onshore.trials.bagio.wire import FLOAT64, NAVSTS
+
+    store = ros2_typestore()
+    topics = load_topics()
+    for bad_topic in ("/other/thing", topics.navigation):
+        d = tmp_path / bad_topic.strip("/").replace("/", "_")
+        with Writer(d, version=9, storage_plugin=StoragePlugin.SQLITE3) as w:
+            nav = w.add_connection(topics.navigation, NAVSTS, typestore=store)
+            other = w.add_connection("/other/thing", FLOAT64, typestore=store)
+            for i in range(5):
+                data = bytes(store.ros1_to_cdr(serialize_navsts(NavSample(float(i), float(i), 0.0, 4.0, 0.0)), NAVSTS))
+                w.write(nav, i * 10**9, data if bad_topic != topics.navigation or i != 3 else data[:20])
+                w.write(other, i * 10**9, b"\x00\x01\x00\x00\x01")
+        if bad_topic == topics.navigation:
+            with pytest.raises(BagError, match=f"topic {topics.navigation}: type {NAVSTS} a message cannot"):
+                read_trial(d)
+        else:
+            data = read_trial(d)
+            assert data.navigation.north.tolist() == [0.0, 1.0, 2.0, 3.0, 4.0]
+            assert data.topics["/other/thing"].count == 5
