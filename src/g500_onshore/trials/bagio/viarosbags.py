@@ -65,19 +65,40 @@ def _bag_types(connections: Iterable[Any], what: str) -> dict[str, Any]:
     return typs
 
 
+def _closure(fielddefs: dict[str, Any], names: Iterable[str]) -> dict[str, Any]:
+    """The definitions of ``names`` and of every type they use (registering only these keeps
+    opening a bag fast: a whole store costs about a second of dataclass generation)."""
+    from rosbags.interfaces import Nodetype
+
+    out: dict[str, Any] = {}
+    todo = [n for n in names if n in fielddefs]
+    while todo:
+        name = todo.pop()
+        if name in out:
+            continue
+        out[name] = fielddefs[name]
+        for _, desc in fielddefs[name][1]:
+            node, detail = desc
+            if node in (Nodetype.ARRAY, Nodetype.SEQUENCE):
+                node, detail = detail[0]
+            if node == Nodetype.NAME and detail in fielddefs and detail not in out:
+                todo.append(detail)
+    return out
+
+
 def _stores(connections: list[Any], what: str) -> tuple[Any, Any]:
-    """(CDR store with ROS 2 Header, ROS 1 view of the same types) from the bag's definitions;
-    types the bag does not define come from the shipped store."""
+    """(CDR store with ROS 2 Header, ROS 1 view of the same types) of the bag's types, from its
+    own definitions; types the bag does not define come from the shipped store."""
     from rosbags.typesys import Stores, get_typestore
 
-    typs = _bag_types(connections, what)
-    cdr = get_typestore(Stores.EMPTY)
     base = dict(ros2_typestore().fielddefs)
-    base.update(typs)
+    base.update(_bag_types(connections, what))
     base["std_msgs/msg/Header"] = ros2_typestore().fielddefs["std_msgs/msg/Header"]
-    cdr.register(base)
+    needed = _closure(base, {c.msgtype for c in connections})
+    cdr = get_typestore(Stores.EMPTY)
+    cdr.register(needed)
     ros1 = get_typestore(Stores.EMPTY)
-    ros1.register({**base, "std_msgs/msg/Header": interfaces.typestore().fielddefs["std_msgs/msg/Header"]})
+    ros1.register({**needed, "std_msgs/msg/Header": interfaces.typestore().fielddefs["std_msgs/msg/Header"]})
     return cdr, ros1
 
 
