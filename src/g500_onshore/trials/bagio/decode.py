@@ -225,7 +225,7 @@ def decode_progress(texts: list[str | None], t: np.ndarray, warnings: list[str])
             bad += 1
     if bad:
         warnings.append(f"mission_progress: {bad} of {len(texts)} messages are not JSON objects and were skipped")
-    return ProgressSeries.from_records(np.asarray(keep_t, dtype=float), keep)
+    return ProgressSeries.from_records(np.asarray(keep_t, dtype=float), keep, copy=False)
 
 
 def decode_float64(buf: np.ndarray, start: np.ndarray, length: np.ndarray, t: np.ndarray, topic: str,

@@ -161,9 +161,11 @@ class ProgressSeries:
         return int(self.t.shape[0])
 
     @classmethod
-    def from_records(cls, t: Sequence[float], records: Sequence[Mapping[str, Any]]) -> "ProgressSeries":
-        n = len(records)
-
+    def from_records(cls, t: Sequence[float], records: Sequence[Mapping[str, Any]], *,
+                     copy: bool = True) -> "ProgressSeries":
+        """Columns of ``records``; ``records`` keeps copies of them unless ``copy=False`` (the
+        caller hands over freshly decoded dicts: 36 000 copies are ~8 % of reading a
+        one-hour bag)."""
         def num(key: str) -> np.ndarray:
             return numbers_column([r.get(key) for r in records])
 
@@ -177,7 +179,7 @@ class ProgressSeries:
                    num("n_waypoints"), vec("start"), vec("target"), txt("phase"), txt("mode"),
                    txt("reason"), num("cross_track"), num("psi_d"),
                    np.array([bool(r.get("saturated", False)) for r in records], dtype=bool),
-                   [dict(r) for r in records])
+                   [dict(r) for r in records] if copy else list(records))  # type: ignore[arg-type]
 
 
 @dataclass
