@@ -12,7 +12,7 @@ from g500_onshore.bench import guidance, latency
 from g500_onshore.bench import simulate as bsim
 from g500_onshore.bench.figure import Figure
 
-MOVED = ("vehicle", "guidance", "simulate", "analysis", "latency")
+MOVED = ("vehicle", "guidance", "simulate", "analysis", "latency", "bags")
 
 
 @pytest.mark.parametrize("area", MOVED)
@@ -25,7 +25,8 @@ def test_moved_areas_do_not_use_the_legacy_adapter(area: str) -> None:
 @pytest.mark.parametrize("module", ["g500_onshore.vehicle", "g500_onshore.vehicle.model",
                                     "g500_onshore.vehicle.thrusters", "g500_onshore.vehicle.sensors",
                                     "g500_onshore.gnc.guidance", "g500_onshore.trials.simulate",
-                                    "g500_onshore.trials.analysis", "g500_onshore.ros.latency_bench"])
+                                    "g500_onshore.trials.analysis", "g500_onshore.ros.latency_bench",
+                                    "g500_onshore.trials.bagio"])
 def test_domain_modules_keep_no_benchmark_code(module: str) -> None:
     import importlib
 
