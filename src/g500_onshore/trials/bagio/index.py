@@ -9,11 +9,11 @@ Why hand-written and not ``rosbags.rosbag1.Reader`` (issue 15: keep it only if a
 1.5x faster end to end). ``read_trial`` of the synthetic one-hour bag (144 001 messages;
 ``bench/bags.py``, best of 3 interleaved rounds in one run) through this reader and through
 ``rosbags``' reader feeding the same decoders, on the shared 2-core machine at load 7-15:
-126 000 vs 47 900 msg/s (2.6x), 76 000 vs 35 300 (2.2x), 50 600 vs 23 600 (2.2x); in CPU
-time, best of 5: 350 000 vs 128 000 msg/s (2.7x), Debian's ``rosbag`` merely iterating the
-bag 108 000. This reader takes ~0.05 s of the ~0.4 s CPU; through rosbags, which yields the
-messages one by one in Python, the same read takes ~1.1 s. Kept; ``bench/bags.py`` re-checks the 1.5x bar
-(``bags.index_parser_vs_rosbags_reader``).
+126 000 vs 47 900 msg/s (2.6x), 76 000 vs 35 300 (2.2x), 50 600 vs 23 600 (2.2x),
+144 700 vs 73 300 (2.0x); in CPU time, best of 5: 350 000 vs 128 000 msg/s (2.7x), Debian's
+``rosbag`` merely iterating the bag 108 000. This reader takes ~0.05 s of the ~0.4 s CPU;
+through rosbags, which yields the messages one by one in Python, the same read takes ~1.1 s.
+Kept; ``bench/bags.py`` re-checks the 1.5x bar (``bags.index_parser_vs_rosbags_reader``).
 """
 from __future__ import annotations
 
