@@ -1,6 +1,6 @@
 """Plain records that cross module boundaries: navigation, joystick, safety, commands.
 
-ROS messages are converted to these at the edge (``ros/``, ``trials/bags.py``); the core
+ROS messages are converted to these at the edge (``ros/``, ``trials/bagio/``); the core
 works on them only. Times are seconds (float) on whatever clock the caller uses
 (ROS time, simulated time): the core never reads a clock itself.
 """

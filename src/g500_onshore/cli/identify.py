@@ -31,7 +31,7 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     """``g500 identify BAG... [--validate BAG...] [--thruster-time-constant TAU] [--out DIR] [--json]``."""
     from ..params import ParameterError, load_vehicle
-    from ..trials.bags import BagError
+    from ..trials.bagio import BagError
     from ..trials.ident import DOFS, IdentificationError, format_table, identify_bags, load_settings, summary, \
         write_outputs
     from ..trials.ident.report import _truth_from_manifest, manifest_truth

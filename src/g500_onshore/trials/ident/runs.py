@@ -296,7 +296,7 @@ def write_ident_data(out: str | Path, coefficients: str | Path | HydroCoefficien
     ``runs`` default: :func:`ident_runs`, and :func:`validation_runs` too when ``validation``.
     ``current``: (speed [m/s], direction [deg]), each run's direction varied by the seed
     (:func:`run_currents`); ``thruster_time_constant`` [s] of every thruster's lag."""
-    from ..bags import BagWriter
+    from ..bagio import BagWriter
 
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise ParameterError("seed", f"must be a non-negative integer, got {seed!r}")
