@@ -12,6 +12,7 @@ kwargs = dict(
         "g500_onshore.vehicle",
         "g500_onshore.gnc",
         "g500_onshore.trials",
+        "g500_onshore.trials.campaign",
         "g500_onshore.ros",
         "g500_onshore.cli",
         "g500_onshore.bench",

@@ -556,6 +556,10 @@ def parse_scenario(data: Mapping[str, Any], default_name: str = "custom") -> Sce
         if k not in {f.name for f in fields(NavigationNoise)}:
             raise ParameterError(f"scenario.navigation_noise.{k}", "unknown key")
     ln = _mapping("scenario.link", data.get("link"))
+    for sec, m, keys in (("current", cur, ("speed", "direction_deg")), ("link", ln, ("delay", "jitter", "loss", "outages"))):
+        for k in m:
+            if k not in keys:
+                raise ParameterError(f"scenario.{sec}.{k}", f"unknown key; expected one of {', '.join(keys)}")
     outages = []
     for i, o in enumerate(ln.get("outages") or []):
         if isinstance(o, Mapping):

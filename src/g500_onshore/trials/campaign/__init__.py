@@ -1,0 +1,16 @@
+"""Campaigns (SPEC section 10): a grid of headless missions flown on a local process pool or
+a Dask cluster, with one results table, a report and resumption where it stopped.
+
+* :mod:`.grid`: the campaign file, the grid of dotted scenario keys and its expansion;
+* :mod:`.runs`: one run (a headless mission) in a worker;
+* :mod:`.executors`: the local pool and the Dask cluster behind one interface;
+* :mod:`.results`, :mod:`.report`: ``results.csv``, ``report.html``;
+* :mod:`.runner`: the campaign itself (resume, Ctrl-C, ``campaign.json``).
+"""
+from .executors import DaskCluster, Executor, LocalPool, default_workers
+from .grid import CampaignSpec, Run, apply_dotted, expand, load_campaign, parse_campaign
+from .runner import CampaignOutcome, run_campaign, summary
+
+__all__ = ["CampaignSpec", "Run", "apply_dotted", "expand", "load_campaign", "parse_campaign",
+           "Executor", "LocalPool", "DaskCluster", "default_workers",
+           "CampaignOutcome", "run_campaign", "summary"]

@@ -1,0 +1,136 @@
+"""Fly a campaign on an executor: skip the runs already in ``results.csv``, append each run's
+row as it finishes, stop cleanly on Ctrl-C, then write ``campaign.json`` and ``report.html``."""
+from __future__ import annotations
+
+import json
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+import yaml
+
+from ...jsonsafe import json_safe
+from ...params import mission_to_mapping
+from .executors import Executor
+from .grid import CampaignSpec, Run, expand
+from .results import ResultsFile, columns
+from .runs import RunTask, error_row, fly, verdict
+
+__all__ = ["CampaignOutcome", "run_campaign", "summary"]
+
+
+@dataclass
+class CampaignOutcome:
+    """What a campaign invocation leaves: every finished row (in expansion order)."""
+
+    spec: CampaignSpec
+    out: Path
+    runs: list[Run]
+    rows: dict[int, dict[str, Any]] = field(default_factory=dict)   # run index -> results row
+    skipped: int = 0               # runs found finished in results.csv
+    interrupted: bool = False
+    wall_time: float = 0.0         # of this invocation [s]
+    executor: str = ""
+
+    def ordered(self) -> list[dict[str, Any]]:
+        return [self.rows[i] for i in sorted(self.rows)]
+
+
+def _row(spec: CampaignSpec, run: Run, figures: dict[str, Any]) -> dict[str, Any]:
+    row: dict[str, Any] = dict(zip(spec.keys, run.values))
+    row["seed"] = run.seed
+    row.update(figures)
+    row["passed"] = verdict(row, spec.bars) == ""
+    return {c: row[c] for c in columns(spec.keys)}
+
+
+def summary(outcome: CampaignOutcome, *, with_results: bool = True) -> dict[str, Any]:
+    """The campaign's summary (``--json`` and ``campaign.json``)."""
+    spec = outcome.spec
+    rows = outcome.ordered()
+    failed = []
+    for r in rows:
+        why = verdict(r, spec.bars)
+        if why:
+            failed.append({**{k: r[k] for k in spec.keys}, "seed": r["seed"], "reason": why})
+    out: dict[str, Any] = {
+        "name": spec.name,
+        "runs": len(outcome.runs),
+        "finished": len(rows),
+        "completed": sum(bool(r["completed"]) for r in rows),
+        "passed": sum(bool(r["passed"]) for r in rows),
+        "failed": failed,
+        "wall_time": outcome.wall_time,
+        "out": str(outcome.out),
+        "interrupted": outcome.interrupted,
+        "skipped": outcome.skipped,
+        "executor": outcome.executor,
+        "scenario": spec.scenario_source,
+        "mission": spec.mission_source or "default",
+        "mode": spec.mode,
+        "grid": {k: list(v) for k, v in spec.grid},
+        "seeds": list(spec.seeds),
+        "bars": dict(spec.bars),
+    }
+    if with_results:
+        out["results"] = rows
+    return out
+
+
+def run_campaign(spec: CampaignSpec, executor: Executor, out: str | Path, *, clock: Callable[[], float],
+                 progress: bool = True, report: bool = True) -> CampaignOutcome:
+    """Fly every run of ``spec`` not yet in ``out/results.csv`` on ``executor``.
+
+    ``clock`` gives the wall time [s] (``time.perf_counter``). A run that raises is recorded
+    with its error and the campaign goes on; Ctrl-C cancels what has not finished and keeps
+    every finished row (running again with the same ``out`` flies only the rest).
+    """
+    runs = expand(spec)
+    outdir = Path(out)
+    outdir.mkdir(parents=True, exist_ok=True)
+    results = ResultsFile(outdir / "results.csv", spec.keys)
+    outcome = CampaignOutcome(spec, outdir, runs, executor=executor.description)
+    done = results.finished()
+    for r in runs:
+        got = done.get(r.key())
+        if got is not None:
+            outcome.rows[r.index] = _row(spec, r, {k: v for k, v in got.items() if k != "passed"})
+    outcome.skipped = len(outcome.rows)
+    (outdir / "mission.yaml").write_text(yaml.safe_dump(mission_to_mapping(spec.mission), sort_keys=False))
+    todo = [r for r in runs if r.index not in outcome.rows]
+
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(runs), initial=outcome.skipped, unit="run", file=sys.stderr, dynamic_ncols=True,
+                   desc=spec.name)
+    failures = sum(not r["passed"] for r in outcome.rows.values())
+    t0 = clock()
+    try:
+        for pos, res in executor.unordered(fly, [RunTask(r.index, spec.mission, r.scenario) for r in todo]):
+            run = todo[pos]
+            figures = error_row(f"{type(res).__name__}: {res}") if isinstance(res, BaseException) else res[1]
+            row = _row(spec, run, figures)
+            results.append(row)
+            outcome.rows[run.index] = row
+            failures += not row["passed"]
+            if bar is not None:
+                bar.set_postfix_str(f"{failures} failed", refresh=False)
+                bar.update(1)
+    except KeyboardInterrupt:
+        executor.cancel()
+        outcome.interrupted = True
+    finally:
+        if bar is not None:
+            bar.close()
+    outcome.wall_time = clock() - t0
+    (outdir / "campaign.json").write_text(
+        json.dumps(json_safe(summary(outcome, with_results=False)), indent=1, allow_nan=False) + "\n")
+    if report and outcome.rows:
+        from .report import write_report
+
+        write_report(outcome)
+    return outcome
+

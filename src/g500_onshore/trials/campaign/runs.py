@@ -1,0 +1,92 @@
+"""One campaign run: a headless mission (:func:`trials.simulate.simulate_mission`) of the
+applied scenario, in whichever process the executor chose.
+
+A run's randomness comes only from its scenario mapping (its case and its seed, see
+``grid.expand``), so the same run gives the same figures in any worker, pool or cluster. The
+configuration the controller believes (vehicle, controller, bridge) is read once per worker
+process and reused by every mission that worker flies.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any, Mapping, Sequence
+
+from ...gnc.settings import BridgeSettings, load_bridge
+from ...params import ControllerParams, MissionSpec, VehicleParams, load_controller, load_vehicle, parse_scenario
+from ..simulate import simulate_mission
+
+__all__ = ["RunTask", "METRICS", "fly", "error_row", "verdict", "warm_up"]
+
+#: The figures of a run, as results.csv names them (after the grid keys and the seed).
+METRICS = ("completed", "mission_time", "rmse", "mae", "sd", "max_abs", "depth_rmse", "saturation_share",
+           "wall_time")
+
+
+@dataclass(frozen=True)
+class RunTask:
+    """What a worker needs to fly one run (picklable: plain data only)."""
+
+    index: int
+    mission: MissionSpec
+    scenario: dict[str, Any]
+
+
+@lru_cache(maxsize=None)
+def _vehicle() -> VehicleParams:
+    return load_vehicle()
+
+
+@lru_cache(maxsize=None)
+def _bridge() -> BridgeSettings:
+    return load_bridge()
+
+
+@lru_cache(maxsize=None)
+def _controller(mode: str | None) -> ControllerParams:
+    return load_controller(mode=mode)
+
+
+def warm_up() -> None:
+    """Read the configuration once in this process (a pool worker's initializer)."""
+    _vehicle(), _bridge(), _controller(None)
+
+
+def error_row(message: str) -> dict[str, Any]:
+    """The figures of a run that raised: not completed, no numbers, the error."""
+    row: dict[str, Any] = {k: math.nan for k in METRICS}
+    row["completed"] = False
+    row["error"] = message
+    return row
+
+
+def fly(task: RunTask) -> tuple[int, dict[str, Any]]:
+    """Fly one run; ``(task.index, figures)``. A run that raises is returned with its error
+    (``error`` is ``""`` otherwise): the campaign records it and goes on."""
+    try:
+        scenario = parse_scenario(task.scenario)
+        s = simulate_mission(task.mission, scenario, vehicle=_vehicle(), controller=_controller(scenario.mode),
+                             bridge=_bridge()).summary
+    except Exception as exc:  # noqa: BLE001 - a run's failure is data of the campaign
+        return task.index, error_row(f"{type(exc).__name__}: {exc}")
+    row = {k: s[k] for k in METRICS}
+    row["completed"] = bool(row["completed"])
+    for k in METRICS[1:]:
+        row[k] = float(row[k]) if row[k] is not None else math.nan
+    row["error"] = ""
+    return task.index, row
+
+
+def verdict(row: Mapping[str, Any], bars: Sequence[tuple[str, float]]) -> str:
+    """Why a run fails (``""``: it passes): it must have completed without error and be
+    within every bar (a non-finite figure is never within one)."""
+    if row.get("error"):
+        return f"error: {row['error']}"
+    if not row.get("completed"):
+        return "not completed"
+    for k, limit in bars:
+        v = row.get(k)
+        if v is None or not math.isfinite(float(v)) or float(v) > limit:
+            return f"{k} {float(v) if v is not None else math.nan:.4g} > {limit:g}"
+    return ""
