@@ -115,7 +115,7 @@ class DaskCluster:
         items = list(items)
         self._futures = self._client.map(fn, items, pure=False)
         where = {f.key: i for i, f in enumerate(self._futures)}
-        for f in as_completed(self._futures):
+        for f in as_completed(self._futures, loop=self._client.loop):
             exc = f.exception()
             yield where[f.key], (exc if exc is not None else f.result())
             f.release()

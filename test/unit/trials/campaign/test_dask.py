@@ -1,0 +1,91 @@
+"""The same campaign on a real Dask cluster: a ``dask scheduler`` and two ``dask worker``
+processes started from the project's environment on localhost (free ports, always torn
+down), run through ``g500 campaign --scheduler`` and compared run by run with the local pool."""
+from __future__ import annotations
+
+import json
+import os
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from g500_onshore.cli import main
+
+from campaign_fixtures import write_campaign
+
+DASK = Path(sys.executable).with_name("dask")
+FIGURES = ("completed", "mission_time", "rmse", "mae", "sd", "max_abs", "depth_rmse", "saturation_share",
+           "passed", "error")
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _stop(procs: list[subprocess.Popen]) -> None:
+    for p in reversed(procs):
+        if p.poll() is None:
+            p.terminate()
+    for p in reversed(procs):
+        try:
+            p.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.wait(timeout=10)
+
+
+@pytest.fixture
+def cluster(tmp_path: Path):
+    if not DASK.exists():
+        pytest.fail(f"{DASK} is missing: make setup installs dask and distributed")
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    env = dict(os.environ)
+    log = (tmp_path / "dask.log").open("w")
+    procs = [subprocess.Popen([str(DASK), "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                               "--no-dashboard"], stdout=log, stderr=subprocess.STDOUT, env=env)]
+    try:
+        for i in range(2):
+            procs.append(subprocess.Popen([str(DASK), "worker", address, "--nthreads", "1", "--no-nanny",
+                                           "--no-dashboard", "--memory-limit", "0", "--name", f"w{i}",
+                                           "--local-directory", str(tmp_path / f"w{i}")],
+                                          stdout=log, stderr=subprocess.STDOUT, env=env))
+        from distributed import Client
+
+        with Client(address, timeout=60) as c:
+            c.wait_for_workers(2, timeout=120)
+        yield address
+    finally:
+        _stop(procs)
+        log.close()
+
+
+def _by_run(results: list[dict]) -> dict:
+    return {(r["link.delay"], r["current.speed"], r["seed"]): tuple(r[k] for k in FIGURES) for r in results}
+
+
+def test_dask_cluster_gives_the_local_figures_run_by_run(cluster: str, tmp_path: Path, capsys) -> None:
+    f = write_campaign(tmp_path / "c.yaml", grid={"link.delay": [0.0, 0.3], "current.speed": [0.0, 0.2, 1.0e300]},
+                       seeds=2)
+    main(["campaign", str(f), "--scheduler", cluster, "--out", str(tmp_path / "dask"), "--json"])
+    on_dask = json.loads(capsys.readouterr().out)
+    main(["campaign", str(f), "--workers", "2", "--out", str(tmp_path / "local"), "--json"])
+    local = json.loads(capsys.readouterr().out)
+    assert "Dask cluster" in on_dask["executor"] and "2 workers" in on_dask["executor"]
+    assert on_dask["runs"] == local["runs"] == 12 and len(on_dask["results"]) == 12
+    assert _by_run(on_dask["results"]) == _by_run(local["results"])
+    errors = [r for r in on_dask["results"] if r["error"]]
+    assert len(errors) == 4 and all(r["rmse"] is None for r in errors)   # the 1e300 current raised, on the cluster too
+
+
+def test_unreachable_scheduler_is_one_error_line(tmp_path: Path, capsys) -> None:
+    f = write_campaign(tmp_path / "c.yaml")
+    rc = main(["campaign", str(f), "--scheduler", f"tcp://127.0.0.1:{_free_port()}", "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and err[-1].startswith("g500 campaign: error: cannot reach the Dask scheduler")
