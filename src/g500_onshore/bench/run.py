@@ -16,7 +16,7 @@ from typing import Any
 from .figure import Figure
 
 #: Areas in the order the table shows them: ``g500_onshore.bench.<area>.figures()``.
-AREAS = ("vehicle", "guidance", "navigation", "arbiter", "simulate", "bags", "analysis", "ident", "latency")
+AREAS = ("vehicle", "guidance", "navigation", "arbiter", "simulate", "bags", "analysis", "ident", "latency", "campaign")
 
 
 def _fmt(v: Any) -> str:

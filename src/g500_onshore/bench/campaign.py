@@ -1,0 +1,62 @@
+"""Benchmark figures of campaigns (issue 12): local pool scaling and per-run overhead.
+
+The same campaign (the default harbour mission in the harsh scenario, :data:`RUNS` seeds) is
+flown on a pool of 1 worker and of 2 workers, each measured in the same call:
+
+* missions per minute of each, and their ratio (bar: 2 workers >= 1.7x one worker);
+* per-run overhead = campaign wall time x workers / runs - one mission's own loop time (the
+  mean of the runs' ``wall_time``, measured in the same campaign), as a share of that loop
+  time (bar <= 5 %). The campaign wall time includes starting the pool.
+
+The machine's 1-minute load average is printed beside them (the box is shared).
+"""
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+import time
+from pathlib import Path
+
+from ..params import config_path
+from ..trials.campaign import LocalPool, parse_campaign, run_campaign
+from ..trials.campaign.runs import warm_up
+from .figure import Bar, Figure
+
+RUNS = 8
+
+
+def _campaign(workers: int, out: Path) -> tuple[float, float, int]:
+    """(campaign wall time [s], mean mission loop time [s], completed runs)."""
+    spec = parse_campaign({"name": f"bench{workers}", "mission": str(config_path("mission_harbour.yaml")),
+                           "scenario": "harsh", "mode": "pathframe", "seeds": RUNS})
+    t0 = time.perf_counter()
+    with LocalPool(workers, initializer=warm_up) as pool:
+        outcome = run_campaign(spec, pool, out, clock=time.perf_counter, progress=False, report=False)
+    wall = time.perf_counter() - t0
+    rows = outcome.ordered()
+    loops = [r["wall_time"] for r in rows if math.isfinite(r["wall_time"])]
+    return wall, sum(loops) / len(loops), sum(bool(r["completed"]) for r in rows)
+
+
+def figures() -> list[Figure]:
+    load0 = os.getloadavg()[0]
+    with tempfile.TemporaryDirectory() as d:
+        w1, loop1, ok1 = _campaign(1, Path(d) / "one")
+        w2, loop2, ok2 = _campaign(2, Path(d) / "two")
+    load1 = os.getloadavg()[0]
+    mpm1, mpm2 = 60.0 * RUNS / w1, 60.0 * RUNS / w2
+    over1 = (w1 * 1 / RUNS - loop1) / loop1 * 100.0
+    over2 = (w2 * 2 / RUNS - loop2) / loop2 * 100.0
+    note = f"{RUNS} harsh harbour missions; load average {load0:.1f} -> {load1:.1f} on {os.cpu_count()} CPUs"
+    ok = ok1 == ok2 == RUNS
+    return [
+        Figure("campaign: missions per minute, 1 local worker", mpm1, "1/min", note=note),
+        Figure("campaign: missions per minute, 2 local workers", mpm2, "1/min", note=note),
+        Figure("campaign: 2 workers / 1 worker missions per minute", mpm2 / mpm1, "x", Bar(">=", 1.7),
+               condition=ok, note=note),
+        Figure("campaign: per-run overhead, 1 worker (share of a mission's loop time)", over1, "%",
+               note=f"mission loop time {loop1:.2f} s"),
+        Figure("campaign: per-run overhead, 2 workers (share of a mission's loop time)", over2, "%", Bar("<=", 5.0),
+               condition=ok, note=f"mission loop time {loop2:.2f} s; {note}"),
+    ]
