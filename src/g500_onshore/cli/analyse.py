@@ -1,4 +1,5 @@
-"""``g500 analyse BAG``: Table 4 indicators and the report of a trial bag."""
+"""``g500 analyse BAG``: Table 4 indicators and the report of a trial bag (several bags:
+analysed in parallel, see :mod:`.analyse_bags`)."""
 from __future__ import annotations
 
 import argparse
@@ -12,12 +13,13 @@ from .common import CommandError, emit_json
 def register(subparsers: Any) -> argparse.ArgumentParser:
     a = subparsers.add_parser("analyse", help="Table 4 indicators and report from a trial bag",
                               description="Analyse a trial bag (bridge, rosbag record on a vehicle, or simulator).")
-    a.add_argument("bag", metavar="BAG")
+    a.add_argument("bag", nargs="+", metavar="BAG", help="one bag; several: analysed in parallel (--out needed)")
     a.add_argument("--mission", metavar="FILE", help="mission YAML, used when the bag has no mission progress")
     a.add_argument("--out", metavar="DIR", help="write report.html, figures and metrics.json here")
     a.add_argument("--navigation-topic", default=None, help="NavSts topic (default from config/topics.yaml)")
     a.add_argument("--recover", action="store_true",
                    help="analyse what can be recovered from a truncated bag (the report says so)")
+    a.add_argument("--workers", type=int, metavar="N", help="several bags: local worker processes (default: the CPUs)")
     a.add_argument("--json", action="store_true", help="print the indicators as one JSON object")
     a.set_defaults(run=run)
     return a
@@ -57,9 +59,14 @@ def run(args: argparse.Namespace) -> int:
     from ..trials.analysis import analyse_trial, metrics
     from ..trials.bagio import BagError, read_trial
 
+    bags = args.bag if isinstance(args.bag, list) else [args.bag]
+    if len(bags) > 1:                      # several bags: in parallel, one summary table
+        from .analyse_bags import run as run_many
+
+        return run_many(args)
     mission = load_mission(args.mission) if getattr(args, "mission", None) else None
     try:
-        data = read_trial(args.bag, navigation_topic=getattr(args, "navigation_topic", None),
+        data = read_trial(bags[0], navigation_topic=getattr(args, "navigation_topic", None),
                           recover=bool(getattr(args, "recover", False)))
         result = analyse_trial(data, mission)
     except BagError as exc:

@@ -95,3 +95,9 @@ def test_heatmap_axes_are_the_keys_with_most_values() -> None:
     grid = [("a", [1, 2]), ("b", [1, 2, 3, 4]), ("c", [1, 2, 3]), ("d", [1, 2, 3])]
     assert heatmap_axes(grid) == ([1, 2], [0, 3])
     assert heatmap_axes([("a", [1])]) == ([0], [])
+
+
+@pytest.mark.parametrize("section, key", [("link", "dealy"), ("current", "speeed")])
+def test_the_scenario_parser_names_an_unknown_key_in_link_and_current(section, key) -> None:
+    with pytest.raises(ParameterError, match=f"scenario.{section}.{key}"):
+        parse_scenario({section: {key: 0.1}})
