@@ -1,7 +1,8 @@
 """Benchmark figures of campaigns (issue 12): local pool scaling and per-run overhead.
 
 The same campaign (the default harbour mission in the harsh scenario, :data:`RUNS` seeds) is
-flown on a pool of 1 worker and of 2 workers, each measured in the same call:
+flown on a pool of 1 worker and of 2 workers, alternated :data:`ROUNDS` times in the same call
+(the fastest campaign of each counts):
 
 * missions per minute of each, and their ratio (bar: 2 workers >= 1.7x one worker);
 * per-run overhead = campaign wall time x workers / runs - one mission's own loop time (the
@@ -24,6 +25,7 @@ from ..trials.campaign.runs import warm_up
 from .figure import Bar, Figure
 
 RUNS = 8
+ROUNDS = 2
 
 
 def _campaign(workers: int, out: Path) -> tuple[float, float, int]:
@@ -41,9 +43,14 @@ def _campaign(workers: int, out: Path) -> tuple[float, float, int]:
 
 def figures() -> list[Figure]:
     load0 = os.getloadavg()[0]
+    best: dict[int, tuple[float, float, int]] = {}
     with tempfile.TemporaryDirectory() as d:
-        w1, loop1, ok1 = _campaign(1, Path(d) / "one")
-        w2, loop2, ok2 = _campaign(2, Path(d) / "two")
+        for rnd in range(ROUNDS):                 # alternated, best of each: the box is shared
+            for workers in (1, 2):
+                got = _campaign(workers, Path(d) / f"{workers}-{rnd}")
+                if workers not in best or got[0] < best[workers][0]:
+                    best[workers] = got
+    (w1, loop1, ok1), (w2, loop2, ok2) = best[1], best[2]
     load1 = os.getloadavg()[0]
     mpm1, mpm2 = 60.0 * RUNS / w1, 60.0 * RUNS / w2
     over1 = (w1 * 1 / RUNS - loop1) / loop1 * 100.0

@@ -96,12 +96,16 @@ def apply_dotted(mapping: Mapping[str, Any], key: str, value: Any) -> dict[str, 
 
 def _resolve_file(text: str, base_dir: Path) -> Path | None:
     """A file named in the campaign: as given (relative to the working directory), else
-    relative to the campaign file's folder."""
+    relative to the campaign file's folder, else to the project (``config/...``)."""
     p = Path(text)
     if p.is_file():
         return p
-    q = base_dir / p
-    return q if not p.is_absolute() and q.is_file() else None
+    if p.is_absolute():
+        return None
+    for q in (base_dir / p, CONFIG_DIR.parent / p):
+        if q.is_file():
+            return q
+    return None
 
 
 def _seeds(value: Any) -> tuple[int, ...]:
