@@ -37,6 +37,7 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/campaign-<name>-<timestamp>); "
                                                 "an existing one is resumed")
     p.add_argument("--json", action="store_true", help="print one JSON summary with every run's results")
+    p.set_defaults(run=run)
     return p
 
 
