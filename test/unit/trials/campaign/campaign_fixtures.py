@@ -21,3 +21,10 @@ def write_campaign(path: Path, **over) -> Path:
 @pytest.fixture
 def campaign_file(tmp_path: Path) -> Path:
     return write_campaign(tmp_path / "campaign.yaml")
+
+
+def worker_pid(_: object) -> int:
+    """The process a pool job ran in (module-level, so a pool can pickle it)."""
+    import os
+
+    return os.getpid()

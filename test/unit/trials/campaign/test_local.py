@@ -146,3 +146,12 @@ def test_ctrl_c_keeps_finished_rows_and_the_rerun_finishes(tmp_path: Path) -> No
     spec = load_campaign(f)
     again = _fly(spec, out, 2)
     assert again.skipped == len(kept) and len(_csv(out / "results.csv")) == 60
+
+
+def test_pool_workers_are_started_once_and_run_many_jobs() -> None:
+    from campaign_fixtures import worker_pid
+
+    with LocalPool(2) as pool:
+        got = dict(pool.unordered(worker_pid, range(40)))
+    assert sorted(got) == list(range(40))
+    assert 1 <= len(set(got.values())) <= 2 and os.getpid() not in got.values()
