@@ -155,3 +155,15 @@ def test_pool_workers_are_started_once_and_run_many_jobs() -> None:
         got = dict(pool.unordered(worker_pid, range(40)))
     assert sorted(got) == list(range(40))
     assert 1 <= len(set(got.values())) <= 2 and os.getpid() not in got.values()
+
+
+_HAS_PLANT = "plant" in {f.name for f in __import__("dataclasses").fields(
+    __import__("g500_onshore.params", fromlist=["ScenarioParams"]).ScenarioParams)}
+
+
+@pytest.mark.skipif(not _HAS_PLANT, reason="the scenario's plant: section (issue 11) is not on this branch yet")
+def test_plant_coefficients_as_a_grid_key(tmp_path: Path) -> None:
+    f = write_campaign(tmp_path / "c.yaml", grid={"plant.coefficients": ["current", "previous"]}, seeds=1)
+    rows = {r["plant.coefficients"]: r for r in _fly(load_campaign(f), tmp_path / "out", 2).ordered()}
+    assert set(rows) == {"current", "previous"} and all(r["error"] == "" for r in rows.values())
+    assert rows["current"]["rmse"] != rows["previous"]["rmse"]       # the plant changed, the model did not
