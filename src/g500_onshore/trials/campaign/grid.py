@@ -146,7 +146,9 @@ def _check_scenario(mapping: Mapping[str, Any], where: str) -> None:
     try:
         parse_scenario(mapping)
     except ParameterError as exc:
-        raise ParameterError(where, str(exc)) from None
+        text = str(exc)
+        detail = text.split(": ", 1)[1] if text.startswith("parameter '") and ": " in text else text
+        raise ParameterError(where, f"{exc.name}: {detail}") from None
 
 
 def parse_campaign(data: Mapping[str, Any], base_dir: str | Path = ".") -> CampaignSpec:
