@@ -96,9 +96,10 @@ class LocalPool:
 
 
 class DaskCluster:
-    """Jobs on a running Dask cluster (``dask scheduler`` + ``dask worker`` processes)."""
+    """Jobs on a running Dask cluster (``dask scheduler`` + ``dask worker`` processes);
+    ``timeout`` [s] bounds the connection to the scheduler."""
 
-    def __init__(self, address: str, timeout: float = 30.0) -> None:
+    def __init__(self, address: str, timeout: float = 10.0) -> None:
         from distributed import Client
 
         try:
