@@ -3,7 +3,8 @@
 Both give the same small interface, used by campaigns and by the batch analysis of bags:
 ``unordered(fn, items)`` submits ``fn(item)`` for every item and yields ``(position, result)``
 as each job finishes (a job that raised yields its exception instead of a result), and
-``cancel()`` drops what has not finished (Ctrl-C). ``fn`` must be a module-level function and
+``cancel()`` drops what has not finished (Ctrl-C) and returns the jobs that had finished
+but were not yielded yet. ``fn`` must be a module-level function and
 the items plain picklable data.
 
 * :class:`LocalPool`: ``workers`` processes started once (forked from this one, so they
@@ -35,7 +36,7 @@ class Executor(Protocol):
 
     def unordered(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[tuple[int, Any]]: ...
 
-    def cancel(self) -> None: ...
+    def cancel(self) -> list[tuple[int, Any]]: ...
 
     def close(self) -> None: ...
 
@@ -60,19 +61,27 @@ class LocalPool:
         self._pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_ignore_sigint,
                                          initargs=(initializer,))
         self._pending: set[Future] = set()
+        self._where: dict[Future, int] = {}
+
+    @staticmethod
+    def _outcome(f: Future) -> Any:
+        exc = f.exception()
+        return exc if exc is not None else f.result()
 
     def unordered(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[tuple[int, Any]]:
-        where: dict[Future, int] = {}
+        self._where = {}
         for i, item in enumerate(items):
-            where[self._pool.submit(fn, item)] = i
-        self._pending = set(where)
+            self._where[self._pool.submit(fn, item)] = i
+        self._pending = set(self._where)
         while self._pending:
-            done, self._pending = wait(self._pending, return_when=FIRST_COMPLETED)
-            for f in sorted(done, key=where.__getitem__):
-                exc = f.exception()
-                yield where[f], (exc if exc is not None else f.result())
+            done, _ = wait(self._pending, return_when=FIRST_COMPLETED)
+            for f in sorted(done, key=self._where.__getitem__):
+                self._pending.discard(f)
+                yield self._where[f], self._outcome(f)
 
-    def cancel(self) -> None:
+    def cancel(self) -> list[tuple[int, Any]]:
+        finished = sorted((self._where[f], self._outcome(f)) for f in self._pending
+                          if f.done() and not f.cancelled())
         for f in self._pending:
             f.cancel()
         self._pending = set()
@@ -84,6 +93,7 @@ class LocalPool:
                 p.terminate()
         for p in procs:
             p.join(timeout=5)
+        return finished
 
     def close(self) -> None:
         self._pool.shutdown(wait=True, cancel_futures=True)
@@ -109,22 +119,27 @@ class DaskCluster:
         n = len(self._client.scheduler_info(n_workers=-1).get("workers", {}))
         self.description = f"Dask cluster at {address} ({n} worker{'s' if n != 1 else ''})"
         self._futures: list[Any] = []
+        self._yielded: set[Any] = set()
 
     def unordered(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[tuple[int, Any]]:
         from distributed import as_completed
 
         items = list(items)
         self._futures = self._client.map(fn, items, pure=False)
-        where = {f.key: i for i, f in enumerate(self._futures)}
+        self._yielded = set()
+        self._where = {f.key: i for i, f in enumerate(self._futures)}
         for f in as_completed(self._futures, loop=self._client.loop):
             exc = f.exception()
-            yield where[f.key], (exc if exc is not None else f.result())
-            f.release()
+            self._yielded.add(f.key)
+            yield self._where[f.key], (exc if exc is not None else f.result())
 
-    def cancel(self) -> None:
+    def cancel(self) -> list[tuple[int, Any]]:
+        finished = [(self._where[f.key], f.result()) for f in self._futures
+                    if f.key not in self._yielded and f.status == "finished"]
         if self._futures:
             self._client.cancel(self._futures)
         self._futures = []
+        return sorted(finished, key=lambda x: x[0])
 
     def close(self) -> None:
         self._client.close()

@@ -107,21 +107,27 @@ def run_campaign(spec: CampaignSpec, executor: Executor, out: str | Path, *, clo
         bar = tqdm(total=len(runs), initial=outcome.skipped, unit="run", file=sys.stderr, dynamic_ncols=True,
                    desc=spec.name)
     failures = sum(not r["passed"] for r in outcome.rows.values())
+
+    def record(pos: int, res: Any) -> None:
+        nonlocal failures
+        run = todo[pos]
+        figures = error_row(f"{type(res).__name__}: {res}") if isinstance(res, BaseException) else res[1]
+        row = _row(spec, run, figures)
+        results.append(row)
+        outcome.rows[run.index] = row
+        failures += not row["passed"]
+        if bar is not None:
+            bar.set_postfix_str(f"{failures} failed", refresh=False)
+            bar.update(1)
+
     t0 = clock()
     try:
         for pos, res in executor.unordered(fly, [RunTask(r.index, spec.mission, r.scenario) for r in todo]):
-            run = todo[pos]
-            figures = error_row(f"{type(res).__name__}: {res}") if isinstance(res, BaseException) else res[1]
-            row = _row(spec, run, figures)
-            results.append(row)
-            outcome.rows[run.index] = row
-            failures += not row["passed"]
-            if bar is not None:
-                bar.set_postfix_str(f"{failures} failed", refresh=False)
-                bar.update(1)
+            record(pos, res)
     except KeyboardInterrupt:
-        executor.cancel()
         outcome.interrupted = True
+        for pos, res in executor.cancel():        # finished while we were stopping: kept too
+            record(pos, res)
     finally:
         if bar is not None:
             bar.close()
