@@ -24,7 +24,7 @@ from ..trials.campaign import LocalPool, parse_campaign, run_campaign
 from ..trials.campaign.runs import warm_up
 from .figure import Bar, Figure
 
-RUNS = 8
+RUNS = 16
 ROUNDS = 2
 
 
@@ -33,7 +33,7 @@ def _campaign(workers: int, out: Path) -> tuple[float, float, int]:
     spec = parse_campaign({"name": f"bench{workers}", "mission": str(config_path("mission_harbour.yaml")),
                            "scenario": "harsh", "mode": "pathframe", "seeds": RUNS})
     t0 = time.perf_counter()
-    warm_up()
+    warm_up(fly_once=True)
     with LocalPool(workers, initializer=warm_up) as pool:
         outcome = run_campaign(spec, pool, out, clock=time.perf_counter, progress=False, report=False)
     wall = time.perf_counter() - t0

@@ -54,7 +54,7 @@ def run(args: argparse.Namespace) -> int:
         except (ConnectionError, ValueError) as exc:
             raise _cli.CommandError(str(exc)) from None
     else:
-        warm_up()                      # read config/ once here: the forked workers inherit it
+        warm_up(fly_once=True)         # config/ read and code warmed here: the forked workers inherit it
         executor = LocalPool(args.workers or default_workers(), initializer=warm_up)
     print(f"campaign {spec.name}: {spec.runs} runs on a {executor.description}, results in {out}", file=sys.stderr)
     try:

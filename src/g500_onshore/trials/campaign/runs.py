@@ -14,7 +14,8 @@ from functools import lru_cache
 from typing import Any, Mapping, Sequence
 
 from ...gnc.settings import BridgeSettings, load_bridge
-from ...params import ControllerParams, MissionSpec, VehicleParams, load_controller, load_vehicle, parse_scenario
+from ...params import (ControllerParams, MissionSpec, VehicleParams, load_controller, load_vehicle, parse_mission,
+                       parse_scenario)
 from ..simulate import simulate_mission
 
 __all__ = ["RunTask", "METRICS", "fly", "error_row", "verdict", "warm_up"]
@@ -48,9 +49,15 @@ def _controller(mode: str | None) -> ControllerParams:
     return load_controller(mode=mode)
 
 
-def warm_up() -> None:
-    """Read the configuration once in this process (a pool worker's initializer)."""
+def warm_up(fly_once: bool = False) -> None:
+    """Read the configuration once in this process (a pool worker's initializer); with
+    ``fly_once``, also fly one second of a short mission, so that a process forked from this
+    one starts its first real mission warm (caches filled, code paths run once)."""
     _vehicle(), _bridge(), _controller(None)
+    if fly_once:
+        mission = parse_mission({"waypoints": [[0.0, 0.0, 1.0], [10.0, 0.0, 1.0]]}, "warm-up")
+        simulate_mission(mission, parse_scenario({"name": "warm-up", "max_time": 1.0}), vehicle=_vehicle(),
+                         controller=_controller(None), bridge=_bridge())
 
 
 def error_row(message: str) -> dict[str, Any]:
