@@ -9,7 +9,9 @@ flown on a pool of 1 worker and of 2 workers, alternated :data:`ROUNDS` times in
   mean of the runs' ``wall_time``, measured in the same campaign), as a share of that loop
   time (bar <= 5 %). The campaign wall time includes starting the pool.
 
-The machine's 1-minute load average is printed beside them (the box is shared).
+The machine's 1-minute load average is printed beside them (the box is shared), and, as a
+peer, the same missions flown one after the other in this process: the share of the overhead
+that is each mission's own set-up outside its loop.
 """
 from __future__ import annotations
 
@@ -20,8 +22,8 @@ import time
 from pathlib import Path
 
 from ..params import config_path
-from ..trials.campaign import LocalPool, parse_campaign, run_campaign
-from ..trials.campaign.runs import warm_up
+from ..trials.campaign import LocalPool, expand, parse_campaign, run_campaign
+from ..trials.campaign.runs import RunTask, fly, warm_up
 from .figure import Bar, Figure
 
 RUNS = 16
@@ -42,6 +44,20 @@ def _campaign(workers: int, out: Path) -> tuple[float, float, int]:
     return wall, sum(loops) / len(loops), sum(bool(r["completed"]) for r in rows)
 
 
+def _in_process() -> float:
+    """A peer: the same missions flown one after the other in this process (no pool, no
+    campaign), their wall time beyond their loop time, as a share of the loop time [%]: the
+    part of the overhead that is the mission's own set-up."""
+    spec = parse_campaign({"name": "bench0", "mission": str(config_path("mission_harbour.yaml")),
+                           "scenario": "harsh", "mode": "pathframe", "seeds": RUNS})
+    tasks = [RunTask(r.index, spec.mission, r.scenario) for r in expand(spec)]
+    warm_up(fly_once=True)
+    t0 = time.perf_counter()
+    loops = [fly(t)[1]["wall_time"] for t in tasks]
+    wall = time.perf_counter() - t0
+    return (wall - sum(loops)) / sum(loops) * 100.0
+
+
 def figures() -> list[Figure]:
     load0 = os.getloadavg()[0]
     best: dict[int, tuple[float, float, int]] = {}
@@ -52,6 +68,7 @@ def figures() -> list[Figure]:
                 if workers not in best or got[0] < best[workers][0]:
                     best[workers] = got
     (w1, loop1, ok1), (w2, loop2, ok2) = best[1], best[2]
+    inproc = _in_process()
     load1 = os.getloadavg()[0]
     mpm1, mpm2 = 60.0 * RUNS / w1, 60.0 * RUNS / w2
     over1 = (w1 * 1 / RUNS - loop1) / loop1 * 100.0
@@ -67,4 +84,6 @@ def figures() -> list[Figure]:
                note=f"mission loop time {loop1:.2f} s"),
         Figure("campaign: per-run overhead, 2 workers (share of a mission's loop time)", over2, "%", Bar("<=", 5.0),
                condition=ok, note=f"mission loop time {loop2:.2f} s; {note}"),
+        Figure("campaign: a mission's own set-up beyond its loop, in process (no pool)", inproc, "%",
+               note="peer of the per-run overhead: simulate_mission outside its loop"),
     ]
