@@ -7,21 +7,22 @@ import argparse
 import sys
 import time
 
+from .common import CommandError, emit_json
+
 __all__ = ["run"]
 
 
 def run(args: argparse.Namespace) -> int:
-    from .. import cli as _cli
     from ..params import load_mission
     from ..trials.campaign import LocalPool, default_workers
     from ..trials.campaign.batch import analyse_bags
 
     bags = list(args.bag)
     if not getattr(args, "out", None):
-        raise _cli.CommandError("several bags need --out DIR (summary.csv and a report per bag go there)")
+        raise CommandError("several bags need --out DIR (summary.csv and a report per bag go there)")
     workers = getattr(args, "workers", None)
     if workers is not None and workers < 1:
-        raise _cli.CommandError(f"--workers must be >= 1, got {workers}")
+        raise CommandError(f"--workers must be >= 1, got {workers}")
     mission = load_mission(args.mission) if getattr(args, "mission", None) else None
     t0 = time.perf_counter()
     with LocalPool(min(workers or default_workers(), len(bags))) as pool:
@@ -30,7 +31,7 @@ def run(args: argparse.Namespace) -> int:
     wall = time.perf_counter() - t0
     failed = [{"bag": r["bag"], "error": r["error"]} for r in rows if r["error"]]
     if args.json:
-        _cli.emit_json({"bags": len(bags), "analysed": len(rows) - len(failed), "failed": failed,
+        emit_json({"bags": len(bags), "analysed": len(rows) - len(failed), "failed": failed,
                         "out": str(args.out), "wall_time": wall, "summary": rows})
     else:
         for r in rows:

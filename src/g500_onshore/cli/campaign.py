@@ -13,6 +13,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from .common import CommandError, emit_json
+
 __all__ = ["register", "run"]
 
 
@@ -42,7 +44,6 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    from .. import cli as _cli
     from ..trials.campaign import DaskCluster, LocalPool, default_workers, load_campaign, run_campaign, summary
     from ..trials.campaign.runs import warm_up
 
@@ -52,7 +53,7 @@ def run(args: argparse.Namespace) -> int:
         try:
             executor: Any = DaskCluster(args.scheduler)
         except (ConnectionError, ValueError) as exc:
-            raise _cli.CommandError(str(exc)) from None
+            raise CommandError(str(exc)) from None
     else:
         warm_up(fly_once=True)         # config/ read and code warmed here: the forked workers inherit it
         executor = LocalPool(args.workers or default_workers(), initializer=warm_up)
@@ -63,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
         executor.close()
     s = summary(outcome)
     if args.json:
-        _cli.emit_json(s)
+        emit_json(s)
     else:
         print(f"campaign {s['name']}: {s['finished']} of {s['runs']} runs finished, {s['completed']} completed, "
               f"{s['passed']} passed, {len(s['failed'])} failed ({s['wall_time']:.1f} s)")
