@@ -31,6 +31,8 @@ __all__ = [
     "NavigationNoise",
     "LinkParams",
     "ScenarioParams",
+    "PlantParams",
+    "resolve_plant_coefficients",
     "load_yaml",
     "load_coefficients",
     "load_vehicle",
@@ -516,6 +518,62 @@ class LinkParams:
 
 
 @dataclass(frozen=True)
+class PlantParams:
+    """The simulated vehicle when it is not the controller's model (SPEC section 10).
+
+    ``coefficients``: ``current`` | ``previous`` (Table 2's columns) | a coefficients YAML path;
+    ``thruster_time_constant`` [s]: first-order lag of each thruster's force (0: none);
+    ``thrust_scale``: delivered / commanded thrust of every thruster.
+    """
+
+    coefficients: str = "current"
+    thruster_time_constant: float = 0.0
+    thrust_scale: float = 1.0
+
+
+#: Names of Table 2's columns as plant coefficient sets -> files in ``config/``.
+PLANT_COEFFICIENT_SETS = {"current": "coefficients_current.yaml", "previous": "coefficients_previous.yaml"}
+
+
+def resolve_plant_coefficients(name_or_path: str | os.PathLike[str]) -> Path:
+    """The coefficients file of ``plant.coefficients``: a Table 2 column name or a path
+    (relative paths also tried under ``config/``)."""
+    s = str(name_or_path)
+    if s in PLANT_COEFFICIENT_SETS:
+        return CONFIG_DIR / PLANT_COEFFICIENT_SETS[s]
+    p = Path(s)
+    if p.is_file():
+        return p
+    if not p.is_absolute() and (CONFIG_DIR / p).is_file():
+        return CONFIG_DIR / p
+    raise ParameterError("scenario.plant.coefficients",
+                         f"{s!r} is neither {' nor '.join(PLANT_COEFFICIENT_SETS)} nor a readable file")
+
+
+def parse_plant(data: Any, prefix: str = "scenario.plant") -> PlantParams:
+    """``plant:`` of a scenario (or the sim node's ``~plant`` parameters) -> PlantParams."""
+    m = _mapping(prefix, data)
+    known = {f.name for f in fields(PlantParams)}
+    for k in m:
+        if k not in known:
+            raise ParameterError(f"{prefix}.{k}", f"unknown key; expected one of {', '.join(sorted(known))}")
+    coeffs = m.get("coefficients", "current")
+    if not isinstance(coeffs, (str, os.PathLike)) or not str(coeffs):
+        raise ParameterError(f"{prefix}.coefficients", f"must be current, previous or a file path, got {coeffs!r}")
+    coeffs = str(coeffs)
+    try:
+        resolve_plant_coefficients(coeffs)
+    except ParameterError as exc:
+        raise ParameterError(f"{prefix}.coefficients", str(exc).split(": ", 1)[-1]) from None
+    return PlantParams(
+        coefficients=coeffs,
+        thruster_time_constant=_number(f"{prefix}.thruster_time_constant",
+                                       m.get("thruster_time_constant", 0.0), nonneg=True, hi=10.0),
+        thrust_scale=_number(f"{prefix}.thrust_scale", m.get("thrust_scale", 1.0), positive=True, hi=2.0),
+    )
+
+
+@dataclass(frozen=True)
 class ScenarioParams:
     """A closed-loop run's environment: current, sensor noise, link, limits, seed."""
 
@@ -529,6 +587,8 @@ class ScenarioParams:
     seed: int = 1
     #: initial (N, E, D, yaw_deg) of the vehicle; None: at the first waypoint, facing the first leg
     start: tuple[float, float, float, float] | None = None
+    #: the simulated vehicle (coefficients, thruster lag, thrust scale); default: the model
+    plant: PlantParams = PlantParams()
 
     @property
     def current_ned(self) -> tuple[float, float, float]:
@@ -541,7 +601,7 @@ BUILTIN_SCENARIOS = ("paper", "harsh")
 
 def parse_scenario(data: Mapping[str, Any], default_name: str = "custom") -> ScenarioParams:
     data = _mapping("scenario", data)
-    known = {"name", "mode", "current", "navigation_noise", "link", "max_time", "seed", "start"}
+    known = {"name", "mode", "current", "navigation_noise", "link", "max_time", "seed", "start", "plant"}
     unknown = sorted(set(data) - known)
     if unknown:
         raise ParameterError(f"scenario.{unknown[0]}", f"unknown key; expected one of {', '.join(sorted(known))}")
@@ -586,6 +646,7 @@ def parse_scenario(data: Mapping[str, Any], default_name: str = "custom") -> Sce
     return ScenarioParams(
         name=str(data.get("name", default_name)),
         start=start,
+        plant=parse_plant(data.get("plant")),
         mode=mode,
         current_speed=_number("scenario.current.speed", cur.get("speed", 0.0), nonneg=True),
         current_direction_deg=_number("scenario.current.direction_deg", cur.get("direction_deg", 0.0)),

@@ -44,7 +44,7 @@ def print_summary(s: dict[str, Any], bag: str | None = None) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Fly the mission; exit status 0 when it completed, 1 when not."""
-    from ..params import load_coefficients, load_mission, load_scenario, load_vehicle
+    from ..params import ParameterError, load_mission, load_scenario, load_vehicle
     from ..trials.simulate import simulate_mission
 
     mission = load_mission(args.mission)
@@ -54,14 +54,17 @@ def run(args: argparse.Namespace) -> int:
     if args.seed is not None:
         scenario = replace(scenario, seed=int(args.seed))
     vehicle = load_vehicle()
-    plant = vehicle.with_coefficients(load_coefficients(args.coefficients)) if args.coefficients else vehicle
+    # --coefficients FILE overrides the scenario's plant.coefficients (the plant, never the model)
+    coefficients = str(args.coefficients) if args.coefficients else None
+    if coefficients is not None and not Path(coefficients).is_file():
+        raise ParameterError("--coefficients", f"cannot read {coefficients}")
     if args.bag:
         from ..trials.bagio import BagWriter
 
         with BagWriter(args.bag, overwrite=True) as rec:
-            res = simulate_mission(mission, scenario, vehicle=vehicle, plant=plant, recorder=rec)
+            res = simulate_mission(mission, scenario, vehicle=vehicle, coefficients=coefficients, recorder=rec)
     else:
-        res = simulate_mission(mission, scenario, vehicle=vehicle, plant=plant)
+        res = simulate_mission(mission, scenario, vehicle=vehicle, coefficients=coefficients)
     s = res.summary
     if args.bag:
         s["bag"] = str(Path(args.bag))

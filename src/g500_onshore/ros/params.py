@@ -244,8 +244,8 @@ def load_mission_params(get: Getter) -> P.MissionSpec:
 
 def load_scenario_params(get: Getter) -> P.ScenarioParams:
     """``~scenario`` (a built-in name, ``paper`` or ``harsh``, or a scenario file; default
-    ``paper``), with the sections ``~current``, ``~navigation_noise`` and ``~link`` (and the
-    scalars ``~seed``, ``~max_time``) overriding the file's, key by key."""
+    ``paper``), with the sections ``~current``, ``~navigation_noise``, ``~link`` and ``~plant``
+    (and the scalars ``~seed``, ``~max_time``) overriding the file's, key by key."""
     name = get("~scenario", "paper")
     if not isinstance(name, str) or not name.strip():
         raise P.ParameterError("scenario", f"must be a scenario name or file, got {name!r}")
@@ -258,7 +258,7 @@ def load_scenario_params(get: Getter) -> P.ScenarioParams:
             raise P.ParameterError("scenario", f"{name!r} is neither a built-in scenario "
                                    f"({', '.join(P.BUILTIN_SCENARIOS)}) nor a readable file")
     data = dict(P.load_yaml(path, "scenario"))
-    for key in ("current", "navigation_noise", "link"):
+    for key in ("current", "navigation_noise", "link", "plant"):
         over = section(get, key)
         if over:
             merged = dict(data.get(key) or {})

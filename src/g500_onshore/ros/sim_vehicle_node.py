@@ -1,7 +1,8 @@
 """Simulated Girona500 behind the COLA2 topics (a thin rospy shell around ``vehicle/``).
 
-Subscribes ``cola2_msgs/Setpoints`` (5 values, thruster order of SPEC section 3), integrates
-:class:`~g500_onshore.vehicle.model.Girona500Model` in fixed steps, and publishes
+Subscribes ``cola2_msgs/Setpoints`` (5 values, thruster order of SPEC section 3), steps
+:class:`~g500_onshore.vehicle.plant.SimulatedVehicle` (the headless loop's plant: thruster
+curves, thrust scale and lag, the model with the plant's coefficients) in fixed steps, and publishes
 ``cola2_msgs/NavSts`` through :class:`~g500_onshore.vehicle.sensors.NavigationSensor` at
 ``~nav_rate`` (20 Hz) and the true state on ``~topics/ground_truth``.
 
@@ -19,7 +20,10 @@ the ROS time of the graph (wall time, or another clock).
 
 Parameters (private): ``scenario`` (paper/harsh/file: current and navigation noise),
 ``current``/``navigation_noise`` (override the scenario's), ``seed``, ``vehicle``,
-``coefficients`` (Table 2 file of the plant), ``initial_state`` ([N, E, D, psi] or all 8
+``coefficients`` (Table 2 file of the plant; overrides ``plant/coefficients``), ``plant``
+(``plant/coefficients``: current | previous | file, ``plant/thruster_time_constant`` [s],
+``plant/thrust_scale``; over the scenario's ``plant``, see ``vehicle/plant.py``),
+``initial_state`` ([N, E, D, psi] or all 8
 states; default: the scenario's ``start``, else the first waypoint of ``mission_file`` facing
 the first leg, as the headless simulator), ``dt`` (0.01 s), ``nav_rate`` (20 Hz), ``setpoint_timeout`` (0.3 s),
 ``publish_clock``, ``time_factor`` (1.0), ``clock_step`` (= dt), ``start_delay`` (wall
@@ -35,10 +39,9 @@ import time
 from typing import Any
 
 from .. import params as P
-from ..vehicle.cola2 import SETPOINT_TIMEOUT, SetpointWatchdog
-from ..vehicle.model import Girona500Model
-from ..vehicle.sensors import DEFAULT_ORIGIN, NavigationSensor
-from ..vehicle.thrusters import ThrusterModel
+from ..vehicle.cola2 import SETPOINT_TIMEOUT
+from ..vehicle.plant import SimulatedVehicle, plant_vehicle
+from ..vehicle.sensors import DEFAULT_ORIGIN
 from . import params as RP
 from .convert import ConversionError, safely, sample_to_navsts, setpoints_to_values, to_stamp
 
@@ -79,23 +82,26 @@ class SimVehicleNode:
             rospy.logwarn("sim_vehicle: publish_clock is set but /use_sim_time is false: the other nodes "
                           "will not follow this node's clock")
 
-        self.model = Girona500Model(self.vehicle, self.scenario.current_ned)
-        self.thrusters = ThrusterModel(self.vehicle.thrusters)
-        self.n_thrusters = self.vehicle.thrusters.count
+        if get("~coefficients", "") in ("", None):
+            # no ~coefficients: the plant's coefficients are the scenario's plant.coefficients
+            self.vehicle = plant_vehicle(self.vehicle, self.scenario.plant)
         try:
-            self.sensor = NavigationSensor(self.scenario.navigation_noise, seed=self.scenario.seed,
-                                           origin_latitude=origin[0], origin_longitude=origin[1],
-                                           seabed_depth=seabed)
+            # the simulated vehicle side, the same class as the headless loop's (vehicle/plant.py)
+            self.plant = SimulatedVehicle(self.vehicle, self.scenario.plant, self.scenario.current_ned,
+                                          noise=self.scenario.navigation_noise, seed=self.scenario.seed,
+                                          setpoint_timeout=self.setpoint_timeout, origin=origin,
+                                          seabed_depth=seabed)
         except P.ParameterError as exc:
             raise P.ParameterError("origin" if "origin" in exc.name else exc.name,
                                    str(exc).split(": ", 1)[-1]) from None
+        self.model = self.plant.model
+        self.sensor = self.plant.sensor
+        self.n_thrusters = self.plant.n_thrusters
 
         self._lock = threading.Lock()
         self._step = 0
         self._t = self.start_time
-        self.watchdog = SetpointWatchdog(self.setpoint_timeout, self.n_thrusters)
-        self._tau_for: tuple[float, ...] | None = None
-        self._tau: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)
+        self.watchdog = self.plant.watchdog
         self.received = 0
         self.rejected = 0
 
@@ -147,14 +153,6 @@ class SimVehicleNode:
         except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
             self.rospy.logwarn_throttle(5.0, f"sim_vehicle: setpoints callback failed: {exc!r}")
 
-    def _wrench(self, t: float) -> tuple[float, ...]:
-        with self._lock:
-            sp = self.watchdog.current(t)
-        if sp is not self._tau_for:
-            self._tau = tuple(self.thrusters.wrench_tuple_from_setpoints(sp))
-            self._tau_for = sp
-        return self._tau
-
     def _initial_state(self, get: RP.Getter) -> tuple[float, ...]:
         """``~initial_state`` ([N, E, D, psi] or 8 states); else the scenario's ``start``; else,
         as the headless simulator, at the first waypoint of ``~mission_file`` facing the first
@@ -191,8 +189,8 @@ class SimVehicleNode:
     def step_once(self) -> float:
         """Advance the model by one dt; publish what is due; return the new time."""
         t_prev = self._t
-        tau = self._wrench(t_prev)
-        x = self.model.step_tuple(self.x, tau, self.dt)
+        with self._lock:
+            x = self.plant.step(t_prev, self.x, self.dt)   # watchdog -> thrusters -> lag -> model
         with self._lock:
             self._step += 1
             self._t = self.start_time + self._step * self.dt

@@ -4,7 +4,8 @@ The loop runs exactly the pipeline the bridge runs (``gnc/cycle.py``): navigatio
 filter -> guidance -> control -> allocation -> setpoints, with the WiFi buoy link model in
 both directions and the vehicle's COLA2 setpoint watchdog. Time is simulated:
 
-* the plant (``vehicle/model.py``, Eq. 3-11) steps at ``dt`` = 0.05 s;
+* the plant (``vehicle/plant.py``: the model of Eq. 3-11 with the scenario's ``plant``
+  coefficients, thruster lag and thrust scale) steps at ``dt`` = 0.05 s;
 * the navigator publishes at 20 Hz (``vehicle/sensors.py``), up the link to shore;
 * the bridge runs its cycle at the controller rate (10 Hz), setpoints go down the link;
 * the vehicle applies the newest setpoints younger than 0.3 s (``vehicle/cola2.py``).
@@ -18,23 +19,22 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field, replace
-from typing import Any
+from pathlib import Path
+from typing import Any, Callable
 
 import numpy as np
 
 from ..gnc.coverage import mission_waypoints
 from ..gnc.cycle import ControlCycle
 from ..gnc.settings import BridgeSettings, load_bridge
-from ..params import (ControllerParams, MissionSpec, ParameterError, ScenarioParams, VehicleParams,
-                      load_controller, load_vehicle)
-from ..vehicle.cola2 import SetpointWatchdog
+from ..params import (ControllerParams, LinkParams, MissionSpec, ParameterError, ScenarioParams, VehicleParams,
+                      load_controller, load_mission, load_scenario, load_vehicle)
 from ..vehicle.link import LinkModel
-from ..vehicle.model import DEFAULT_DT, Girona500Model
-from ..vehicle.sensors import NavigationSensor
-from ..vehicle.thrusters import ThrusterModel
+from ..vehicle.model import DEFAULT_DT
+from ..vehicle.plant import SimulatedVehicle
 from .indicators import depth_indicators, table4
 
-__all__ = ["SimulationResult", "initial_state", "simulate_mission"]
+__all__ = ["SimulationResult", "MissionLoop", "initial_state", "simulate_mission"]
 
 NAV_RATE_HZ = 20.0
 
@@ -57,12 +57,208 @@ def initial_state(scenario: ScenarioParams, waypoints: list[tuple[float, float, 
     return [n0, e0, d0, math.atan2(e1 - e0, n1 - n0), 0.0, 0.0, 0.0, 0.0]
 
 
+class MissionLoop:
+    """The headless closed loop, once (see the module docstring): the bridge's
+    :class:`~g500_onshore.gnc.cycle.ControlCycle` on one side of two :class:`LinkModel`
+    directions, the :class:`~g500_onshore.vehicle.plant.SimulatedVehicle` on the other.
+
+    ``vehicle`` is the model the controller and the filter believe (``config/``); the plant is
+    built from ``scenario.plant`` (coefficients, thruster lag, thrust scale), its coefficients
+    replaced by ``plant`` (a VehicleParams) or ``coefficients`` (a file, as ``g500 simulate
+    --coefficients``) when given. ``uplink``/``downlink`` override the scenario's link per
+    direction. :meth:`run` advances the loop (it may be called again to continue); the
+    optional hooks let a test watch or tamper with it, at no cost when absent.
+    """
+
+    def __init__(self, mission: MissionSpec, scenario: ScenarioParams, *, vehicle: VehicleParams | None = None,
+                 plant: VehicleParams | None = None, coefficients: str | None = None,
+                 controller: ControllerParams | None = None, bridge: BridgeSettings | None = None,
+                 uplink: LinkParams | None = None, downlink: LinkParams | None = None,
+                 autostart: bool = True, recorder: Any | None = None, keep_series: bool = False) -> None:
+        vehicle = vehicle or load_vehicle()
+        mode = scenario.mode
+        controller = controller or load_controller(mode=mode)
+        if mode is not None and controller.mode != mode:
+            controller = replace(controller, mode=mode)
+        bridge = bridge or load_bridge()
+        waypoints = mission_waypoints(mission)
+        if len(waypoints) < 2:
+            raise ParameterError("mission.waypoints", "a simulated mission needs at least 2 waypoints")
+        self.mission, self.scenario, self.controller = mission, scenario, controller
+        self.waypoints = waypoints
+        if plant is not None:
+            self.vehicle = SimulatedVehicle(plant, scenario.plant, scenario.current_ned,
+                                            noise=scenario.navigation_noise, seed=scenario.seed)
+        else:
+            self.vehicle = SimulatedVehicle.from_scenario(scenario, vehicle, coefficients_override=coefficients)
+        self.uplink = LinkModel(uplink or scenario.link, seed=scenario.seed * 7919 + 1)
+        self.downlink = LinkModel(downlink or scenario.link, seed=scenario.seed * 7919 + 2)
+        self.cycle = ControlCycle(vehicle=vehicle, controller=controller, mission=mission, settings=bridge,
+                                  autostart=autostart)
+        self.dt = DEFAULT_DT
+        self.nav_every = max(1, round(1.0 / (NAV_RATE_HZ * self.dt)))
+        self.ctrl_every = max(1, round(1.0 / (controller.rate_hz * self.dt)))
+        self.x: tuple[float, ...] = tuple(initial_state(scenario, waypoints))
+        if not all(math.isfinite(v) for v in self.x):
+            raise ParameterError("scenario.start", f"the initial state must be finite, got {list(self.x)}")
+        self.k = 0
+        self.recorder = recorder
+        self.keep_series = keep_series
+        # Indicator samples at navigation instants while the autonomy tracks a leg.
+        self.e_true: list[float] = []
+        self.e_nav: list[float] = []
+        self.depth_t: list[float] = []
+        self.depth_err: list[float] = []
+        self.sat_cycles = 0
+        self.cycles = 0
+        self.series: dict[str, list] = {k: [] for k in ("t", "north", "east", "depth", "yaw", "e", "psi_d",
+                                                        "segment")}
+        self.done_at: float | None = None
+        self.last: Any = None
+        self.wall = 0.0
+        self._leg: Any = None
+        self._leg_frame: tuple[float, float, float, float, float] | None = None  # (n0, e0, d1, sin, cos)
+        self._tracking = False
+        if recorder is not None:
+            recorder.path(0.0, waypoints)
+            recorder.mission(0.0, mission)
+
+    def run(self, until: float | None = None, *,
+            hook: Callable[["MissionLoop", float], None] | None = None,
+            tamper: Callable[[Any, float], Any] | None = None,
+            on_cycle: Callable[["MissionLoop", float, Any], None] | None = None,
+            on_arrival: Callable[[float, float, tuple[float, ...]], None] | None = None,
+            on_step: Callable[["MissionLoop", float], None] | None = None,
+            stop_when_done: bool = True) -> "MissionLoop":
+        """Advance to ``until`` [s] (default: the scenario's ``max_time``) or the mission's end.
+
+        Hooks: ``hook(loop, t)`` before each bridge cycle; ``tamper(sample, t)`` may replace or
+        drop (None) each navigation sample as it arrives on shore; ``on_cycle(loop, t, result)``
+        after each cycle (its command is then sent down); ``on_arrival(t, sent, setpoints)`` for
+        each setpoint message the vehicle takes; ``on_step(loop, t)`` before each plant step.
+        """
+        dt = self.dt
+        until = self.scenario.max_time if until is None else until
+        k_end = int(math.floor(until / dt + 1e-9))
+        nav_every, ctrl_every = self.nav_every, self.ctrl_every
+        veh, rec = self.vehicle, self.recorder
+        measure, accept, plant_step = veh.measure, veh.accept, veh.step
+        up_send, up_receive = self.uplink.send_unchecked, self.uplink.receive_unchecked
+        down_send, down_receive = self.downlink.send_unchecked, self.downlink.receive_unchecked
+        down_timed = self.downlink.receive_timed
+        on_navigation, cycle_step = self.cycle.on_navigation, self.cycle.step
+        e_true, e_nav, depth_t, depth_err = self.e_true, self.e_nav, self.depth_t, self.depth_err
+        series, keep = self.series, self.keep_series
+        atan2, sin, cos = math.atan2, math.sin, math.cos
+        x, tracking, leg, leg_frame = self.x, self._tracking, self._leg, self._leg_frame
+        wall0 = time.perf_counter()
+        k = self.k
+        while k <= k_end:
+            t = k * dt
+            k += 1
+            # --- vehicle side: navigator publishes, setpoints arrive ------------------------
+            if (k - 1) % nav_every == 0:
+                meas = measure(t, x)
+                up_send(t, meas)
+                if rec is not None:
+                    rec.ground_truth(t, veh.truth(t, x))
+                if tracking:
+                    n0, e0, d1, s, c = leg_frame  # type: ignore[misc]
+                    e_true.append(-(x[0] - n0) * s + (x[1] - e0) * c)            # Eq. 16, true position
+                    e_nav.append(-(meas.north - n0) * s + (meas.east - e0) * c)  # Eq. 16, navigation
+                    depth_t.append(t)
+                    depth_err.append(x[2] - d1)
+            if on_arrival is None:
+                for item in down_receive(t):
+                    accept(t, item)
+            else:
+                for _arrival, sent, item in down_timed(t):
+                    on_arrival(t, sent, item)
+                    accept(t, item)
+            # --- shore side: the bridge's control cycle -------------------------------------
+            for sample in up_receive(t):
+                if tamper is not None:
+                    sample = tamper(sample, t)
+                    if sample is None:
+                        continue
+                on_navigation(sample, t)
+                if rec is not None:
+                    rec.nav(t, sample)
+            if (k - 1) % ctrl_every == 0:
+                if hook is not None:
+                    self.x, self.k = x, k
+                    hook(self, t)
+                last = self.last = cycle_step(t)
+                self.cycles += 1
+                cmd = last.command
+                self.sat_cycles += bool(cmd.saturated)
+                if on_cycle is not None:
+                    on_cycle(self, t, last)
+                down_send(t, cmd.setpoints)
+                if rec is not None:
+                    rec.setpoints(t, cmd)
+                    rec.progress(t, last.progress)
+                    rec.float64("cross_track_error", t, last.cross_track)
+                    rec.float64("desired_yaw", t, last.psi_d)
+                g = last.guidance
+                tracking = g is not None and last.progress.get("mode") == "autonomy" and g.phase != "done"
+                new_leg = (g.start, g.target) if g is not None else None
+                if new_leg != leg:
+                    leg = new_leg
+                    if leg is not None:
+                        (n0, e0, _), (n1, e1, d1) = leg
+                        chi = atan2(e1 - e0, n1 - n0)
+                        leg_frame = (n0, e0, d1, sin(chi), cos(chi))
+                if keep:
+                    series["t"].append(t)
+                    series["north"].append(x[0]); series["east"].append(x[1]); series["depth"].append(x[2])
+                    series["yaw"].append(x[3]); series["e"].append(last.cross_track)
+                    series["psi_d"].append(last.psi_d); series["segment"].append(g.segment if g else -1)
+                if g is not None and g.phase == "done" and self.done_at is None:
+                    self.done_at = t
+                    if stop_when_done:
+                        break
+            # --- plant ------------------------------------------------------------------------
+            if on_step is not None:
+                self.x, self.k = x, k
+                on_step(self, t)
+            x = plant_step(t, x, dt)
+        self.x, self.k = x, k
+        self._tracking, self._leg, self._leg_frame = tracking, leg, leg_frame
+        self.wall += time.perf_counter() - wall0
+        return self
+
+    def summary(self) -> dict[str, Any]:
+        """The run's figures (Table 4 on the true and the navigation cross-track error, depth,
+        saturation share, link and filter counters, speed)."""
+        last = self.last
+        sim_time = self.done_at if self.done_at is not None else (self.k - 1) * self.dt
+        s: dict[str, Any] = {
+            "scenario": self.scenario.name,
+            "mode": self.controller.mode,
+            "completed": self.done_at is not None,
+            "mission_time": sim_time,
+            "waypoints": len(self.waypoints),
+            "final_waypoint": last.guidance.active_waypoint if last and last.guidance else 0,
+        }
+        s.update(table4(np.asarray(self.e_true)))
+        s.update({f"nav_{k}": v for k, v in table4(np.asarray(self.e_nav)).items()})
+        s.update(depth_indicators(np.asarray(self.depth_t), np.asarray(self.depth_err)))
+        s["saturation_share"] = self.sat_cycles / self.cycles if self.cycles else 0.0
+        s["link"] = {"uplink": self.uplink.stats(), "downlink": self.downlink.stats()}
+        s["filter"] = self.cycle.filter_health()
+        s["wall_time"] = self.wall
+        s["real_time_factor"] = sim_time / self.wall if self.wall > 0 else math.inf
+        return s
+
+
 def simulate_mission(
     mission: MissionSpec,
     scenario: ScenarioParams,
     *,
     vehicle: VehicleParams | None = None,
     plant: VehicleParams | None = None,
+    coefficients: str | None = None,
     controller: ControllerParams | None = None,
     bridge: BridgeSettings | None = None,
     recorder: Any | None = None,
@@ -70,141 +266,14 @@ def simulate_mission(
 ) -> SimulationResult:
     """Fly ``mission`` in ``scenario``; return the summary (and series if asked).
 
-    ``vehicle`` is the model the controller believes (its feed-forward), ``plant`` the
-    simulated vehicle (default: the same). ``recorder`` (a :class:`trials.bagio.BagWriter`)
-    receives what a ``rosbag record`` on shore would: navigation as received, setpoints as
-    sent, mission progress, and the true state on the ground-truth topic.
+    ``vehicle`` is the model the controller believes (its feed-forward), the plant is
+    ``scenario.plant`` (its coefficients replaced by ``plant``'s or by the ``coefficients``
+    file when given). ``recorder`` (a :class:`trials.bagio.BagWriter`) receives what a
+    ``rosbag record`` on shore would: navigation as received, setpoints as sent, mission
+    progress, and the true state on the ground-truth topic.
     """
-    vehicle = vehicle or load_vehicle()
-    plant = plant or vehicle
-    mode = scenario.mode
-    controller = controller or load_controller(mode=mode)
-    if mode is not None and controller.mode != mode:
-        controller = replace(controller, mode=mode)
-    bridge = bridge or load_bridge()
-    waypoints = mission_waypoints(mission)
-    if len(waypoints) < 2:
-        raise ParameterError("mission.waypoints", "a simulated mission needs at least 2 waypoints")
-
-    model = Girona500Model(plant, scenario.current_ned)
-    thrusters = ThrusterModel(plant.thrusters)
-    sensor = NavigationSensor(scenario.navigation_noise, seed=scenario.seed)
-    uplink = LinkModel(scenario.link, seed=scenario.seed * 7919 + 1)
-    downlink = LinkModel(scenario.link, seed=scenario.seed * 7919 + 2)
-    watchdog = SetpointWatchdog()
-    cycle = ControlCycle(vehicle=vehicle, controller=controller, mission=mission, settings=bridge,
-                         autostart=True)
-
-    dt = DEFAULT_DT
-    nav_every = max(1, round(1.0 / (NAV_RATE_HZ * dt)))
-    ctrl_every = max(1, round(1.0 / (controller.rate_hz * dt)))
-    x = tuple(initial_state(scenario, waypoints))
-    if not all(math.isfinite(v) for v in x):
-        raise ParameterError("scenario.start", f"the initial state must be finite, got {list(x)}")
-    max_steps = int(math.ceil(scenario.max_time / dt))
-    step_tuple = model.step_tuple
-    # Internal fast paths (the same computations without the public entry points' checks:
-    # the loop's clock is a finite float, the RK4 state is checked finite by the model, and
-    # the watchdog hands over only setpoints it validated).
-    wrench_of = thrusters.wrench_tuple_unchecked
-    measure = sensor.measure_unchecked
-    up_send, up_receive = uplink.send_unchecked, uplink.receive_unchecked
-    down_send, down_receive = downlink.send_unchecked, downlink.receive_unchecked
-    accept, current = watchdog.accept, watchdog.current
-    on_navigation, cycle_step = cycle.on_navigation, cycle.step
-    atan2, sin, cos = math.atan2, math.sin, math.cos
-
-    # Indicator samples: (t, e_true, e_nav, depth_true, depth_ref) at navigation instants.
-    e_true: list[float] = []
-    e_nav: list[float] = []
-    depth_t: list[float] = []
-    depth_err: list[float] = []
-    sat_cycles = 0
-    cycles = 0
-    series: dict[str, list] = {k: [] for k in ("t", "north", "east", "depth", "yaw", "e", "psi_d", "segment")}
-    done_at: float | None = None
-    last = None
-    wall0 = time.perf_counter()
-    leg: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None
-    leg_frame: tuple[float, float, float, float, float] | None = None   # (n0, e0, d1, sin chi, cos chi)
-    tracking = False
-    if recorder is not None:
-        recorder.path(0.0, waypoints)
-        recorder.mission(0.0, mission)
-    sp_last: tuple[float, ...] | None = None
-    tau: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
-
-    for k in range(max_steps + 1):
-        t = k * dt
-        # --- vehicle side: navigator publishes, thrusters act ---------------------------
-        if k % nav_every == 0:
-            meas = measure(t, x)
-            up_send(t, meas)
-            if recorder is not None:
-                recorder.ground_truth(t, sensor.truth(t, x))
-            if tracking:
-                n0, e0, d1, s, c = leg_frame  # type: ignore[misc]
-                e_true.append(-(x[0] - n0) * s + (x[1] - e0) * c)            # Eq. 16, true position
-                e_nav.append(-(meas.north - n0) * s + (meas.east - e0) * c)  # Eq. 16, navigation
-                depth_t.append(t)
-                depth_err.append(x[2] - d1)
-        for item in down_receive(t):
-            accept(t, item)
-        # --- shore side: the bridge's control cycle ---------------------------------------
-        for sample in up_receive(t):
-            on_navigation(sample, t)
-            if recorder is not None:
-                recorder.nav(t, sample)
-        if k % ctrl_every == 0:
-            last = cycle_step(t)
-            cycles += 1
-            cmd = last.command
-            sat_cycles += bool(cmd.saturated)
-            down_send(t, cmd.setpoints)
-            if recorder is not None:
-                recorder.setpoints(t, cmd)
-                recorder.progress(t, last.progress)
-                recorder.float64("cross_track_error", t, last.cross_track)
-                recorder.float64("desired_yaw", t, last.psi_d)
-            g = last.guidance
-            tracking = g is not None and last.progress.get("mode") == "autonomy" and g.phase != "done"
-            new_leg = (g.start, g.target) if g is not None else None
-            if new_leg != leg:
-                leg = new_leg
-                if leg is not None:
-                    (n0, e0, _), (n1, e1, d1) = leg
-                    chi = atan2(e1 - e0, n1 - n0)
-                    leg_frame = (n0, e0, d1, sin(chi), cos(chi))
-            if keep_series:
-                series["t"].append(t)
-                series["north"].append(x[0]); series["east"].append(x[1]); series["depth"].append(x[2])
-                series["yaw"].append(x[3]); series["e"].append(last.cross_track)
-                series["psi_d"].append(last.psi_d); series["segment"].append(g.segment if g else -1)
-            if g is not None and g.phase == "done" and done_at is None:
-                done_at = t
-                break
-        # --- plant ------------------------------------------------------------------------
-        sp = current(t)
-        if sp is not sp_last:          # setpoints change at 10 Hz at most: allocate once
-            sp_last, tau = sp, wrench_of(sp)
-        x = step_tuple(x, tau, dt)
-    wall = time.perf_counter() - wall0
-
-    sim_time = done_at if done_at is not None else max_steps * dt
-    summary: dict[str, Any] = {
-        "scenario": scenario.name,
-        "mode": controller.mode,
-        "completed": done_at is not None,
-        "mission_time": sim_time,
-        "waypoints": len(waypoints),
-        "final_waypoint": last.guidance.active_waypoint if last and last.guidance else 0,
-    }
-    summary.update(table4(np.asarray(e_true)))
-    summary.update({f"nav_{k}": v for k, v in table4(np.asarray(e_nav)).items()})
-    summary.update(depth_indicators(np.asarray(depth_t), np.asarray(depth_err)))
-    summary["saturation_share"] = sat_cycles / cycles if cycles else 0.0
-    summary["link"] = {"uplink": uplink.stats(), "downlink": downlink.stats()}
-    summary["filter"] = cycle.filter_health()
-    summary["wall_time"] = wall
-    summary["real_time_factor"] = sim_time / wall if wall > 0 else math.inf
-    return SimulationResult(summary, {k: np.asarray(v) for k, v in series.items()} if keep_series else {})
+    loop = MissionLoop(mission, scenario, vehicle=vehicle, plant=plant, coefficients=coefficients,
+                       controller=controller, bridge=bridge, recorder=recorder, keep_series=keep_series)
+    loop.run()
+    series = {k: np.asarray(v) for k, v in loop.series.items()} if keep_series else {}
+    return SimulationResult(loop.summary(), series)

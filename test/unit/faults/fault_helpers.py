@@ -1,7 +1,7 @@
 """Shared helpers of the fault-matrix tests (issue 8).
 
-:class:`ClosedLoop` mirrors ``trials/simulate.py``'s loop (plant -> navigator -> uplink ->
-``ControlCycle`` -> downlink -> COLA2 setpoint watchdog -> plant) through the public API,
+:class:`ClosedLoop` is ``trials/simulate.py``'s loop (plant -> navigator -> uplink ->
+``ControlCycle`` -> downlink -> COLA2 setpoint watchdog -> plant) run through its hooks,
 and records every command the bridge sends and every setpoint message the vehicle receives,
 so that the tests can look at what happens during and after a link fault. Hooks let a test
 tamper with navigation, add joystick/safety messages or call services at given times.
@@ -20,11 +20,7 @@ from g500_onshore.gnc.settings import BridgeSettings, load_bridge
 from g500_onshore.params import (LinkParams, MissionSpec, ScenarioParams, load_controller, load_mission,
                                  load_vehicle, parse_mission)
 from g500_onshore.samples import NavSample
-from g500_onshore.vehicle.cola2 import SetpointWatchdog
-from g500_onshore.vehicle.link import LinkModel
-from g500_onshore.vehicle.model import DEFAULT_DT, Girona500Model
-from g500_onshore.vehicle.sensors import NavigationSensor
-from g500_onshore.vehicle.thrusters import ThrusterModel
+from g500_onshore.trials.simulate import MissionLoop
 
 ZERO = (0.0,) * 5
 VEHICLE = load_vehicle()
@@ -60,7 +56,8 @@ class Record:
 
 @dataclass
 class ClosedLoop:
-    """Headless closed loop with the bridge's commands exposed (see the module docstring)."""
+    """The headless closed loop (``trials.simulate.MissionLoop``) with the bridge's commands
+    exposed (see the module docstring)."""
 
     scenario: ScenarioParams
     mission: MissionSpec | None = None
@@ -71,26 +68,39 @@ class ClosedLoop:
     records: list[Record] = field(default_factory=list)
     arrivals: list[tuple[float, float]] = field(default_factory=list)   # (received, sent) at the vehicle
     thrust_on: list[tuple[float, bool]] = field(default_factory=list)   # (t, watchdog output non-zero)
-    done_at: float | None = None
 
     def __post_init__(self) -> None:
-        sc = self.scenario
         self.mission = self.mission or load_mission()
-        controller = load_controller(mode=sc.mode)
-        self.cycle = ControlCycle(vehicle=VEHICLE, controller=controller, mission=self.mission,
-                                  settings=self.bridge or BRIDGE, autostart=self.autostart)
-        self.model = Girona500Model(VEHICLE, sc.current_ned)
-        self.thrusters = ThrusterModel(VEHICLE.thrusters)
-        self.sensor = NavigationSensor(sc.navigation_noise, seed=sc.seed)
-        self.uplink = LinkModel(self.uplink_params or sc.link, seed=sc.seed * 7919 + 1)
-        self.downlink = LinkModel(self.downlink_params or sc.link, seed=sc.seed * 7919 + 2)
-        self.watchdog = SetpointWatchdog()
-        wps = self.cycle.waypoints
-        (n0, e0, d0), (n1, e1, _) = wps[0], wps[1]
-        self.x = (n0, e0, d0, math.atan2(e1 - e0, n1 - n0), 0.0, 0.0, 0.0, 0.0)
-        self.k = 0
-        self.ctrl_every = round(1.0 / (controller.rate_hz * DEFAULT_DT))
-        self.nav_every = max(1, round(1.0 / (20.0 * DEFAULT_DT)))
+        self.loop = MissionLoop(self.mission, self.scenario, vehicle=VEHICLE, bridge=self.bridge or BRIDGE,
+                                uplink=self.uplink_params, downlink=self.downlink_params,
+                                autostart=self.autostart)
+        self.cycle = self.loop.cycle
+        self.watchdog = self.loop.vehicle.watchdog
+
+    @property
+    def k(self) -> int:
+        return self.loop.k
+
+    @property
+    def x(self) -> tuple[float, ...]:
+        return self.loop.x
+
+    @property
+    def done_at(self) -> float | None:
+        return self.loop.done_at
+
+    def _record(self, loop: MissionLoop, t: float, res: CycleResult) -> None:
+        cmd, p = res.command, res.progress
+        last = self.cycle.filter.last_stamp
+        self.records.append(Record(t, cmd.setpoints, cmd.source, cmd.reason, p["mode"], p["phase"],
+                                   p["active_waypoint"], res.cross_track,
+                                   t - last if math.isfinite(last) else math.inf, res))
+
+    def _arrival(self, t: float, sent: float, _item: Any) -> None:
+        self.arrivals.append((t, sent))      # when the vehicle's loop takes it
+
+    def _step(self, loop: MissionLoop, t: float) -> None:
+        self.thrust_on.append((t, not is_zero(loop.vehicle.setpoints(t))))
 
     def run(self, until: float, *, hook: Callable[["ClosedLoop", float], None] | None = None,
             tamper: Callable[[NavSample, float], NavSample | None] | None = None,
@@ -98,39 +108,9 @@ class ClosedLoop:
         """Advance to ``until`` [s] (or mission end). ``hook(loop, t)`` runs before each bridge
         cycle; ``tamper(sample, t)`` may replace or drop (None) each navigation sample as it
         arrives on shore."""
-        dt = DEFAULT_DT
-        while self.k * dt <= until + 1e-9:
-            t = self.k * dt
-            k = self.k
-            self.k += 1
-            if k % self.nav_every == 0:
-                self.uplink.send(t, self.sensor.measure(t, self.x))
-            for _arrival, sent, item in self.downlink.receive_timed(t):
-                self.arrivals.append((t, sent))      # when the vehicle's loop takes it
-                self.watchdog.accept(t, item)
-            for sample in self.uplink.receive(t):
-                if tamper is not None:
-                    sample = tamper(sample, t)
-                    if sample is None:
-                        continue
-                self.cycle.on_navigation(sample, t)
-            if k % self.ctrl_every == 0:
-                if hook is not None:
-                    hook(self, t)
-                res = self.cycle.step(t)
-                cmd, p = res.command, res.progress
-                last = self.cycle.filter.last_stamp
-                self.records.append(Record(t, cmd.setpoints, cmd.source, cmd.reason, p["mode"], p["phase"],
-                                           p["active_waypoint"], res.cross_track,
-                                           t - last if math.isfinite(last) else math.inf, res))
-                self.downlink.send(t, cmd.setpoints)
-                if res.guidance is not None and res.guidance.phase == "done" and self.done_at is None:
-                    self.done_at = t
-                    if stop_when_done:
-                        break
-            sp = self.watchdog.current(t)
-            self.thrust_on.append((t, not is_zero(sp)))
-            self.x = self.model.step_tuple(self.x, self.thrusters.wrench_tuple_from_setpoints(sp), dt)
+        self.loop.run(until, hook=None if hook is None else (lambda _l, t: hook(self, t)), tamper=tamper,
+                      on_cycle=self._record, on_arrival=self._arrival, on_step=self._step,
+                      stop_when_done=stop_when_done)
         return self
 
 
