@@ -12,14 +12,33 @@ los:   {kp: 0.0333, ki: 0.0}      # Table 3, LOS row: chi_r = arctan(-Kp e - Ki 
 # Mode-specific settings (ControllerParams.extra). The Table 3 PIDs above are used by both.
 modes:
   paper: {}                   # the article's scheme exactly as printed: no feed-forward
-  pathframe:
+  pathframe:                  # the product's default, robust by design (docs/control_design.md)
     cruise_speed: 0.6         # along-track speed on a leg [m/s]
     approach_deceleration: 0.04  # along-track speed limit sqrt(2 a d) near the target [m/s^2]
-    speed_kp: 400.0           # along-track speed loop [N per m/s]
-    speed_ki: 40.0            # [N per m]
-    cross_track_ki: 8.0       # integral on the cross-track error, rejects current [N/(m s)]
-    integral_limit: 60.0      # |Ki * integral| bound of the current-rejecting integrals [N]
-    buoyancy_feedforward: true   # cancel B - W (Eq. 7-8) in heave
-    depth_ki: 4.0             # depth integral [N/(m s)] for what the feed-forward misses
     los_kp: 0.0333            # LOS gains in this mode (Eq. 15); heading only orients the sensor
     los_ki: 0.0
+    # bandwidths [rad/s] of the loops with no delay; gains by pole placement on the model's
+    # inertia (K_P = M w^2, K_D = 2 zeta M w, K_I = M w^3 / integral_ratio)
+    bandwidth_position: 1.0   # cross-track and station keeping (Table 3 gives sqrt(151/761) = 0.45)
+    bandwidth_depth: 0.7
+    bandwidth_yaw: 0.8
+    bandwidth_speed: 0.8      # along-track speed loop (P + I)
+    damping_ratio: 1.0
+    integral_ratio: 6.0       # integral pole w / 6 below the PD's
+    speed_integral_ratio: 4.0
+    delay_phase: 1.0          # w = w0 / (1 + w0 T / delay_phase), T the loop delay [rad]
+    integral_limit: 120.0     # |K_I * integral| bound of the position/depth/speed integrals [N]
+    yaw_integral_limit: 10.0  # [N m]
+    surge_headroom: 0.8       # along-track force bound: 2 surge thrusters x min max force x this
+    buoyancy_feedforward: true   # cancel B - W (Eq. 7-8) in heave
+    damping_feedforward: true    # the model's D(U_d) U_d along the track (Eq. 9-11)
+    disturbance_feedforward: true  # cancel the predictor's online disturbance estimate
+    crab_into_disturbance: true    # yaw the surge thrusters into a steady cross force
+    max_crab_deg: 50.0
+    prediction:               # gnc/prediction.py: the loop delay predicted through the model
+      transit: auto           # downlink transit [s]; auto = the fixes' measured age (symmetric link)
+      lag: 0.1                # expected thruster time constant [s]
+      step: 0.1               # rollout step [s]
+      observer_time_constant: 4.0   # online disturbance estimate [s] (0: none)
+      disturbance_limit: [150.0, 150.0, 150.0, 30.0]  # N, E, D [N], yaw [N m]
+      max_horizon: 2.0        # longest rollout [s]

@@ -28,8 +28,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any, Mapping, Sequence
 
-from ..params import ControllerParams, PidGains, VehicleParams
+from ..params import ControllerParams, ParameterError, PidGains, VehicleParams
 
 _PI = math.pi
 _TWO_PI = 2.0 * math.pi
@@ -106,8 +107,69 @@ class ControlOutput:
     speed_reference: float
 
 
+def _setting(x: Mapping[str, Any], key: str, mode: str) -> float:
+    """A number of ``modes.<mode>`` in ``config/controller.yaml`` (no default in code)."""
+    name = f"controller.modes.{mode}.{key}"
+    if key not in x:
+        raise ParameterError(name, "missing (config/controller.yaml)")
+    v = x[key]
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0.0:
+        raise ParameterError(name, f"must be a finite number >= 0, got {v!r}")
+    return float(v)
+
+
+def _flag(x: Mapping[str, Any], key: str, mode: str) -> bool:
+    name = f"controller.modes.{mode}.{key}"
+    if key not in x:
+        raise ParameterError(name, "missing (config/controller.yaml)")
+    if not isinstance(x[key], bool):
+        raise ParameterError(name, f"must be true or false, got {x[key]!r}")
+    return bool(x[key])
+
+
+class _Axis:
+    """A PID of the robust mode with gains from a bandwidth (pole placement on the model's
+    inertia M: K_P = M w^2, K_D = 2 zeta M w, K_I = M w^3 / integral_ratio) and conditional
+    anti-windup: while the output saturated in the previous cycle the integral moves only when
+    its increment pulls the output back inside (never further into the saturation), so a long
+    stretch of saturation neither winds it up nor freezes it at a stale value."""
+
+    __slots__ = ("inertia", "zeta", "ratio", "limit", "integral", "kp", "kd", "ki", "last")
+
+    def __init__(self, inertia: float, zeta: float, ratio: float, limit: float) -> None:
+        self.inertia, self.zeta, self.ratio, self.limit = inertia, zeta, ratio, limit
+        self.integral = 0.0
+        self.kp = self.kd = self.ki = 0.0
+        self.last = 0.0
+
+    def tune(self, w: float) -> None:
+        m = self.inertia
+        self.kp, self.kd = m * w * w, 2.0 * self.zeta * m * w
+        self.ki = m * w * w * w / self.ratio if self.ratio > 0.0 else 0.0
+
+    def reset(self) -> None:
+        self.integral = 0.0
+        self.last = 0.0
+
+    def update(self, error: float, rate: float, dt: float, saturated: bool) -> float:
+        ki = self.ki
+        if ki > 0.0 and dt > 0.0 and (not saturated or error * self.last < 0.0):
+            b = self.limit / ki
+            i = self.integral + error * dt
+            self.integral = b if i > b else -b if i < -b else i
+        out = self.kp * error + ki * self.integral - self.kd * rate
+        self.last = out
+        return out
+
+
 class Controller:
-    """The motion controller of one mode; ``update`` is called once per control cycle."""
+    """The motion controller of one mode; ``update`` is called once per control cycle.
+
+    ``loop_delay`` [s] (set by the cycle each cycle: the fix's age + the expected transit and
+    lag) schedules the robust mode's bandwidths (see :meth:`_schedule`); ``disturbance``
+    (North, East, Down [N], yaw [N m]) is the predictor's online estimate, fed forward when
+    the mode's ``disturbance_feedforward`` is set.
+    """
 
     def __init__(self, params: ControllerParams, vehicle: VehicleParams) -> None:
         self.params = params
@@ -115,27 +177,77 @@ class Controller:
         x = dict(params.extra)
         self._x = x
         pf = self.mode == "pathframe"
-        ilim = float(x.get("integral_limit", math.inf)) if pf else math.inf
-        self.north = Pid(params.north, ilim)
-        self.east = Pid(params.east, ilim)
+        # the paper mode: Table 3's PIDs exactly as printed
+        self.north = Pid(params.north)
+        self.east = Pid(params.east)
         self.down = Pid(params.down)
         self.yaw = Pid(params.yaw)
-        self.cross = Pid(PidGains(params.east.kp, float(x.get("cross_track_ki", 0.0)), params.east.kd), ilim)
-        self.speed = Pid(PidGains(float(x.get("speed_kp", 0.0)), float(x.get("speed_ki", 0.0)), 0.0), ilim)
-        if pf:
-            self.down = Pid(PidGains(params.down.kp, params.down.ki + float(x.get("depth_ki", 0.0)), params.down.kd),
-                            float(x.get("integral_limit", math.inf)))
-        self.cruise = float(x.get("cruise_speed", 0.5))
-        self.decel = float(x.get("approach_deceleration", 0.05))
-        self.z_ff = vehicle.net_buoyancy if (pf and x.get("buoyancy_feedforward", True)) else 0.0
+        self.saturated = False   # set by the caller after allocation
+        self.loop_delay = 0.0
+        self.disturbance: Sequence[float] = (0.0, 0.0, 0.0, 0.0)
+        self._last_t: float | None = None
         c = vehicle.coefficients
         self._xu, self._xuu = c.X_u, c.X_uu
-        self._last_t: float | None = None
-        self.saturated = False   # set by the caller after allocation (freezes integrators)
+        if not pf:
+            return
+        m = self.mode
+        self.cruise = _setting(x, "cruise_speed", m)
+        self.decel = _setting(x, "approach_deceleration", m)
+        self.z_ff = vehicle.net_buoyancy if _flag(x, "buoyancy_feedforward", m) else 0.0
+        self.damping_ff = _flag(x, "damping_feedforward", m)
+        self.dist_ff = _flag(x, "disturbance_feedforward", m)
+        self.crab = _flag(x, "crab_into_disturbance", m)
+        self.max_crab = math.radians(_setting(x, "max_crab_deg", m))
+        self.phase = _setting(x, "delay_phase", m)
+        zeta = _setting(x, "damping_ratio", m)
+        ratio = _setting(x, "integral_ratio", m)
+        ilim = _setting(x, "integral_limit", m)
+        mass = (vehicle.mass - c.X_udot, vehicle.mass - c.Y_vdot, vehicle.mass - c.Z_wdot,
+                vehicle.inertia_z - c.N_rdot)
+        self.inertia = mass
+        self.w0 = {k: _setting(x, f"bandwidth_{k}", m) for k in ("position", "depth", "yaw", "speed")}
+        m_h = 0.5 * (mass[0] + mass[1])
+        self.ax_cross = _Axis(mass[1], zeta, ratio, ilim)
+        self.ax_north = _Axis(m_h, zeta, ratio, ilim)
+        self.ax_east = _Axis(m_h, zeta, ratio, ilim)
+        self.ax_down = _Axis(mass[2], zeta, ratio, ilim)
+        self.ax_yaw = _Axis(mass[3], zeta, ratio, _setting(x, "yaw_integral_limit", m))
+        self.ax_speed = _Axis(mass[0], 0.0, 0.0, ilim)     # a P+I speed loop: tuned in _schedule
+        self.speed_ratio = _setting(x, "speed_integral_ratio", m)
+        th = vehicle.thrusters
+        fmax = min(th.positive.max_force, th.negative.max_force)
+        self.along_limit = 2.0 * fmax * _setting(x, "surge_headroom", m)
+        self._tuned_for = math.nan
+        self._schedule(0.0)
+
+    def _schedule(self, delay: float) -> None:
+        """Bandwidths against the loop delay T: w = w0 / (1 + w0 T / phase), i.e. w -> w0 for
+        a prompt loop and w T -> phase (the phase the delay may take at crossover) for a slow
+        one. Gains follow by pole placement on the configured model's inertia."""
+        if abs(delay - self._tuned_for) < 0.02:
+            return
+        self._tuned_for = delay
+        ph = self.phase
+
+        def w(k: str) -> float:
+            w0 = self.w0[k]
+            return w0 / (1.0 + w0 * delay / ph) if ph > 0.0 else w0
+
+        wp, wd, wy, ws = w("position"), w("depth"), w("yaw"), w("speed")
+        for a in (self.ax_cross, self.ax_north, self.ax_east):
+            a.tune(wp)
+        self.ax_down.tune(wd)
+        self.ax_yaw.tune(wy)
+        sp = self.ax_speed
+        sp.kp, sp.kd = sp.inertia * ws, 0.0
+        sp.ki = sp.inertia * ws * ws / self.speed_ratio if self.speed_ratio > 0.0 else 0.0
 
     def reset(self) -> None:
-        for p in (self.north, self.east, self.down, self.yaw, self.cross, self.speed):
+        for p in (self.north, self.east, self.down, self.yaw):
             p.reset()
+        if self.mode == "pathframe":
+            for a in (self.ax_cross, self.ax_north, self.ax_east, self.ax_down, self.ax_yaw, self.ax_speed):
+                a.reset()
         self._last_t = None
         self.saturated = False
 
@@ -158,37 +270,70 @@ class Controller:
         cycle's path: no records built); returns the :class:`ControlOutput` fields
         (wrench, force_ned, yaw_error, speed_reference) as a tuple."""
         dt = self._dt(t)
+        if self.mode != "pathframe":
+            return self._paper(north, east, depth, yaw, v_north, v_east, v_down, yaw_rate, target, psi_d, dt)
+        return self._robust(north, east, depth, yaw, v_north, v_east, v_down, yaw_rate, start, target, psi_d,
+                            holding, dt)
+
+    def _paper(self, north: float, east: float, depth: float, yaw: float, v_north: float, v_east: float,
+               v_down: float, yaw_rate: float, target: tuple[float, float, float], psi_d: float, dt: float
+               ) -> tuple[tuple[float, float, float, float], tuple[float, float, float], float, float]:
+        """The article's scheme as printed: NED PIDs on the active waypoint, yaw PID on psi_d,
+        integrators frozen while the allocation saturated in the previous cycle."""
         freeze = self.saturated
         yaw_err = (psi_d - yaw + _PI) % _TWO_PI - _PI      # wrap_angle
         m_yaw = self.yaw.update(yaw_err, yaw_rate, dt, freeze)
-        f_d = self.down.update(target[2] - depth, v_down, dt, freeze) + self.z_ff
+        f_d = self.down.update(target[2] - depth, v_down, dt, freeze)
+        f_n = self.north.update(target[0] - north, v_north, dt, freeze)
+        f_e = self.east.update(target[1] - east, v_east, dt, freeze)
+        c, s = math.cos(yaw), math.sin(yaw)         # ned_to_body
+        return (c * f_n + s * f_e, -s * f_n + c * f_e, f_d, m_yaw), (f_n, f_e, f_d), yaw_err, 0.0
+
+    def _robust(self, north: float, east: float, depth: float, yaw: float, v_north: float, v_east: float,
+                v_down: float, yaw_rate: float, start: tuple[float, float, float],
+                target: tuple[float, float, float], psi_d: float, holding: bool, dt: float
+                ) -> tuple[tuple[float, float, float, float], tuple[float, float, float], float, float]:
+        """The product's default (module docstring), on the state predicted over the loop delay."""
+        self._schedule(self.loop_delay)
+        sat = self.saturated
+        dn, de, dd, dr = self.disturbance if self.dist_ff else (0.0, 0.0, 0.0, 0.0)
+        f_d = self.ax_down.update(target[2] - depth, v_down, dt, sat) + self.z_ff - dd
         speed_ref = 0.0
-        if self.mode == "paper" or holding:
-            f_n = self.north.update(target[0] - north, v_north, dt, freeze)
-            f_e = self.east.update(target[1] - east, v_east, dt, freeze)
-            if self.mode == "pathframe":
-                self.cross.update(0.0, 0.0, 0.0)
+        chi = psi_d
+        if holding:
+            f_n = self.ax_north.update(target[0] - north, v_north, dt, sat) - dn
+            f_e = self.ax_east.update(target[1] - east, v_east, dt, sat) - de
+            self.ax_cross.reset()
+            self.ax_speed.reset()
         else:
-            f_n, f_e, speed_ref = self._pathframe(north, east, v_north, v_east, start, target, dt, freeze)
+            (n0, e0, _), (n1, e1, _) = start, target
+            chi = math.atan2(e1 - e0, n1 - n0)                     # Eq. 14
+            c, s = math.cos(chi), math.sin(chi)
+            e = -(north - n0) * s + (east - e0) * c                # Eq. 16
+            along_to_go = (n1 - north) * c + (e1 - east) * s
+            v_t = v_north * c + v_east * s
+            v_n = -v_north * s + v_east * c
+            u_d = min(self.cruise, math.sqrt(2.0 * self.decel * max(along_to_go, 0.0)))
+            speed_ref = u_d
+            # feed-forwards: the model's damping at the reference speed (Eq. 9-11) and the
+            # online disturbance estimate in the path frame
+            ff = -(self._xu * u_d + self._xuu * abs(u_d) * u_d) if self.damping_ff else 0.0
+            d_t, d_c = dn * c + de * s, -dn * s + de * c
+            lim = self.along_limit
+            f_t = ff - d_t + self.ax_speed.update(u_d - v_t, 0.0, dt, sat)
+            f_t = lim if f_t > lim else -lim if f_t < -lim else f_t
+            f_c = self.ax_cross.update(-e, v_n, dt, sat) - d_c
+            f_n, f_e = c * f_t - s * f_c, s * f_t + c * f_c
+            self.ax_north.reset()
+            self.ax_east.reset()
+            if self.crab:
+                # point the surge thrusters partly into a steady cross force (current): the
+                # slow part of the cross demand (integral and disturbance) over the along one
+                slow_c = self.ax_cross.ki * self.ax_cross.integral - d_c
+                beta = math.atan2(slow_c, max(abs(f_t), 1.0))
+                beta = min(max(beta, -self.max_crab), self.max_crab)
+                psi_d = psi_d + beta
+        yaw_err = (psi_d - yaw + _PI) % _TWO_PI - _PI      # wrap_angle
+        m_yaw = self.ax_yaw.update(yaw_err, yaw_rate, dt, sat) - dr
         c, s = math.cos(yaw), math.sin(yaw)         # ned_to_body
         return (c * f_n + s * f_e, -s * f_n + c * f_e, f_d, m_yaw), (f_n, f_e, f_d), yaw_err, speed_ref
-
-    def _pathframe(self, north: float, east: float, v_north: float, v_east: float,
-                   start: tuple[float, float, float], target: tuple[float, float, float], dt: float,
-                   freeze: bool) -> tuple[float, float, float]:
-        (n0, e0, _), (n1, e1, _) = start, target
-        chi = math.atan2(e1 - e0, n1 - n0)                     # Eq. 14
-        c, s = math.cos(chi), math.sin(chi)
-        dn, de = north - n0, east - e0
-        e = -dn * s + de * c                                   # Eq. 16
-        along_to_go = (n1 - north) * c + (e1 - east) * s
-        v_t = v_north * c + v_east * s
-        v_n = -v_north * s + v_east * c
-        u_d = min(self.cruise, math.sqrt(2.0 * self.decel * max(along_to_go, 0.0)))
-        # Feed-forward: the model's damping at the reference speed (Eq. 9-11).
-        ff = -(self._xu * u_d + self._xuu * abs(u_d) * u_d)
-        f_t = ff + self.speed.update(u_d - v_t, 0.0, dt, freeze)
-        f_c = self.cross.update(-e, v_n, dt, freeze)
-        # keep the NED position integrators from carrying stale values into the next hold
-        self.north.integral = self.east.integral = 0.0
-        return c * f_t - s * f_c, s * f_t + c * f_c, u_d

@@ -33,6 +33,7 @@ from .control import Controller
 from .coverage import mission_tolerances, mission_waypoints
 from .guidance import GuidanceOutput, PathGuidance, along_track, cross_track_error
 from .navigation import Estimate, NavigationFilter, Verdict
+from .prediction import LoopPredictor, predictor_settings
 from .settings import BridgeSettings
 
 __all__ = ["ControlCycle", "CycleResult", "SATURATION_MODE"]
@@ -84,6 +85,14 @@ class ControlCycle:
         self.filter = NavigationFilter(settings.navigation)
         self.control = Controller(controller, vehicle)
         self.thrusters = ThrusterModel(vehicle.thrusters, saturation=SATURATION_MODE)
+        # delay-aware wiring (robust mode): fix ages, the wrenches sent, the prediction
+        self.predictor: LoopPredictor | None = None
+        self._auto_transit = False
+        if controller.mode == "pathframe":
+            ps, self._auto_transit = predictor_settings(controller)
+            self.predictor = LoopPredictor(vehicle, ps)
+        self._fix_age = math.nan        # running mean of a fix's age when it arrives [s]
+        self._fix_stamp = math.nan      # stamp of the newest fix handed to the predictor
         self.arbiter = PriorityArbiter(settings.arbiter, self._allocate_setpoints, N_THRUSTERS)
         self.autostart = autostart
         self._last_verdict: Verdict | None = None
@@ -102,7 +111,19 @@ class ControlCycle:
         self._last_verdict = v
         if v.accepted:
             self._last_nav_arrival = now
+            age = now - sample.stamp
+            if math.isfinite(age) and age >= 0.0:
+                a = self._fix_age
+                self._fix_age = age if not math.isfinite(a) else a + 0.05 * (age - a)
+                if self._auto_transit and self.predictor is not None:
+                    # a symmetric link: the setpoints take as long down as the fixes up
+                    self.predictor.set_transit(self._fix_age)
         return v
+
+    @property
+    def fix_age(self) -> float:
+        """Running mean of the accepted fixes' age on arrival (``now - header.stamp``) [s]."""
+        return self._fix_age
 
     def on_joystick(self, joy: JoySample, now: float) -> None:
         """A joystick message arrived (``joy.stamp`` = arrival time). Buttons act at once, so
@@ -187,6 +208,21 @@ class ControlCycle:
                 self._resume_pending = False
                 self.control.reset()
             _, n, e, d, yaw, _, _, _, r, (vn, ve, vd), *_ = est
+            pr = self.predictor
+            if pr is not None:
+                stamp = self.filter.last_stamp
+                if stamp != self._fix_stamp:
+                    fx = self.filter.estimate(stamp)
+                    if fx is not None:
+                        self._fix_stamp = stamp
+                        pr.on_fix(stamp, (fx.north, fx.east, fx.depth, fx.yaw, fx.u, fx.v, fx.w, fx.r))
+                p = pr.predict(now)
+                if p is not None:
+                    # the state the command computed now will meet (gnc/prediction.py)
+                    n, e, d, yaw, vn, ve, vd, r = (p.north, p.east, p.depth, p.yaw, p.v_north, p.v_east,
+                                                   p.v_down, p.yaw_rate)
+                    self.control.loop_delay = (now - stamp) + pr.delay
+                    self.control.disturbance = pr.disturbance
             g = self.guidance.update(now, n, e, d, yaw)
             if g.phase != "done":
                 # Controller.update(ControlInput(...)) without building the records
@@ -213,6 +249,8 @@ class ControlCycle:
         elif g is not None:
             self._last_g = g
         cmd = decision.command(saturated and decision.source == "autonomy")
+        if self.predictor is not None:
+            self.predictor.record(now, self.thrusters.wrench_tuple_unchecked(cmd.setpoints))
         mode = decision.source
         if mode not in _DRIVING:
             mode = _MODE_LABELS.get(decision.mode, "idle")        # as _mode_label

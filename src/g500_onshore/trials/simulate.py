@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any, Callable
 
@@ -27,14 +27,15 @@ import numpy as np
 from ..gnc.coverage import mission_waypoints
 from ..gnc.cycle import ControlCycle
 from ..gnc.settings import BridgeSettings, load_bridge
-from ..params import (ControllerParams, LinkParams, MissionSpec, ParameterError, ScenarioParams, VehicleParams,
-                      load_controller, load_mission, load_scenario, load_vehicle)
+from ..params import (BUILTIN_SCENARIOS, CONFIG_DIR, ControllerParams, LinkParams, MissionSpec, ParameterError,
+                      ScenarioParams, VehicleParams, load_controller, load_mission, load_scenario, load_vehicle,
+                      load_yaml, parse_scenario)
 from ..vehicle.link import LinkModel
 from ..vehicle.model import DEFAULT_DT
 from ..vehicle.plant import SimulatedVehicle
 from .indicators import depth_indicators, table4
 
-__all__ = ["SimulationResult", "MissionLoop", "initial_state", "simulate_mission"]
+__all__ = ["SimulationResult", "MissionLoop", "initial_state", "simulate_mission", "scenario_case"]
 
 NAV_RATE_HZ = 20.0
 
@@ -277,3 +278,33 @@ def simulate_mission(
     loop.run()
     series = {k: np.asarray(v) for k, v in loop.series.items()} if keep_series else {}
     return SimulationResult(loop.summary(), series)
+
+
+def scenario_case(base: str | ScenarioParams, overrides: dict[str, Any] | None = None) -> ScenarioParams:
+    """A scenario with dotted keys overridden (``link.delay``, ``plant.coefficients``, ``seed``):
+    one case of a campaign grid (SPEC section 10), validated like a scenario file."""
+    if isinstance(base, ScenarioParams):
+        sc = base
+        data: dict[str, Any] = {
+            "name": sc.name, "mode": sc.mode, "max_time": sc.max_time, "seed": sc.seed,
+            "current": {"speed": sc.current_speed, "direction_deg": sc.current_direction_deg},
+            "navigation_noise": asdict(sc.navigation_noise),
+            "link": {**asdict(sc.link), "outages": [list(o) for o in sc.link.outages]},
+            "plant": asdict(sc.plant),
+        }
+        if sc.start is not None:
+            data["start"] = dict(zip(("north", "east", "depth", "yaw_deg"), sc.start))
+    else:
+        name = str(base)
+        p = CONFIG_DIR / "scenarios" / f"{name}.yaml" if name in BUILTIN_SCENARIOS else Path(name)
+        data = dict(load_yaml(p, "scenario"))
+        data.setdefault("name", p.stem)
+    for key, value in (overrides or {}).items():
+        parts = str(key).split(".")
+        node = data
+        for part in parts[:-1]:
+            child = node.get(part)
+            node[part] = child = dict(child) if isinstance(child, dict) else {}
+            node = child
+        node[parts[-1]] = value
+    return parse_scenario(data)

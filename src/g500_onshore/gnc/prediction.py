@@ -1,0 +1,218 @@
+"""Prediction over the loop delay (a Smith-predictor-like state predictor) and an online
+disturbance estimate.
+
+The onshore loop is late three times: a navigation fix is ``age`` seconds old when the bridge
+uses it (the uplink's transit, known exactly from ``header.stamp`` against the bridge's
+clock), the setpoints computed now act on the vehicle ``transit`` seconds later (the
+downlink), and the thrusters need about their time constant ``lag`` to deliver a new force.
+:class:`LoopPredictor` rolls the configured model (Eq. 3-11, ``config/``'s coefficients:
+never the plant's) forward from the newest fix to ``now + transit + lag`` with the wrenches
+the bridge has already sent and the vehicle has not felt yet, each applied ``transit + lag``
+after it was sent (a first-order lag approximated by a pure delay of its time constant). The
+controller then acts on the state its command will meet.
+
+Model error: the rollout starts from each new fix (the measured state), so the error of the
+model only accumulates over one horizon (at most ~1.3 s), never in a loop. What the model
+misses (current, wrong damping or mass, thrust loss, buoyancy) is estimated online as a
+disturbance force ``d`` [N, N, N, N m] (North, East, Down, yaw): at each new fix the
+velocity the rollout predicted from the previous fix is compared with the measured one and
+``d += M (v_measured - v_predicted) / observer_time_constant`` (a first-order observer of
+time constant ``observer_time_constant``, M the model's inertia per axis). The rollout uses
+``d``, so in steady state the prediction is unbiased; the controller may feed ``-d`` forward.
+
+Nothing here reads a clock: times are passed in.
+"""
+from __future__ import annotations
+
+import math
+from bisect import bisect_right
+from collections import deque
+from dataclasses import dataclass
+from typing import Any
+
+from ..params import ControllerParams, ParameterError, VehicleParams
+
+__all__ = ["PredictorSettings", "LoopPredictor", "Prediction", "predictor_settings"]
+
+
+@dataclass(frozen=True)
+class PredictorSettings:
+    """Expected downlink transit [s] and thruster lag [s] (``config/controller.yaml``,
+    ``prediction``), the rollout step [s], the observer's time constant [s] and the bound of
+    the disturbance estimate per axis [N, N, N, N m]."""
+
+    transit: float = 0.0
+    lag: float = 0.0
+    step: float = 0.1
+    observer_time_constant: float = 0.0     # 0: no disturbance estimate
+    disturbance_limit: tuple[float, float, float, float] = (150.0, 150.0, 150.0, 30.0)
+    max_horizon: float = 2.0
+
+
+def predictor_settings(controller: ControllerParams) -> tuple[PredictorSettings, bool]:
+    """``modes.<mode>.prediction`` of ``config/controller.yaml`` -> settings, and whether the
+    transit is ``auto`` (taken as the fixes' measured age: a symmetric link)."""
+    name = f"controller.modes.{controller.mode}.prediction"
+    m = controller.extra.get("prediction")
+    if not isinstance(m, dict):
+        raise ParameterError(name, "missing (config/controller.yaml)")
+    known = {"transit", "lag", "step", "observer_time_constant", "disturbance_limit", "max_horizon"}
+    for k in m:
+        if k not in known:
+            raise ParameterError(f"{name}.{k}", f"unknown key; expected one of {', '.join(sorted(known))}")
+    for k in known:
+        if k not in m:
+            raise ParameterError(f"{name}.{k}", "missing (config/controller.yaml)")
+
+    def num(k: str, v: Any, positive: bool = False) -> float:
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0.0 \
+                or (positive and v <= 0.0):
+            raise ParameterError(f"{name}.{k}", f"must be a finite number {'>' if positive else '>='} 0, got {v!r}")
+        return float(v)
+
+    auto = m["transit"] == "auto"
+    lim = m["disturbance_limit"]
+    if not isinstance(lim, (list, tuple)) or len(lim) != 4:
+        raise ParameterError(f"{name}.disturbance_limit", "must be 4 numbers (N, E, D [N], yaw [N m])")
+    return PredictorSettings(
+        transit=0.0 if auto else num("transit", m["transit"]),
+        lag=num("lag", m["lag"]),
+        step=num("step", m["step"], positive=True),
+        observer_time_constant=num("observer_time_constant", m["observer_time_constant"]),
+        disturbance_limit=tuple(num("disturbance_limit", v) for v in lim),  # type: ignore[arg-type]
+        max_horizon=num("max_horizon", m["max_horizon"], positive=True),
+    ), auto
+
+
+@dataclass(frozen=True, slots=True)
+class Prediction:
+    """The state predicted to ``stamp``: NED position, yaw, NED velocity, heave rate, yaw rate."""
+
+    stamp: float
+    north: float
+    east: float
+    depth: float
+    yaw: float
+    v_north: float
+    v_east: float
+    v_down: float
+    yaw_rate: float
+
+
+class LoopPredictor:
+    """See the module docstring. ``record(t, wrench)`` each command sent; ``on_fix(...)`` each
+    new fix (updates the disturbance estimate); ``predict(...)`` the state at a later time."""
+
+    def __init__(self, vehicle: VehicleParams, settings: PredictorSettings) -> None:
+        c = vehicle.coefficients
+        m, iz = vehicle.mass, vehicle.inertia_z
+        self.settings = settings
+        self.mass = (m - c.X_udot, m - c.Y_vdot, m - c.Z_wdot, iz - c.N_rdot)
+        self._lin = (-c.X_u, -c.Y_v, -c.Z_w, -c.N_r)
+        self._quad = (-c.X_uu, -c.Y_vv, -c.Z_ww, -c.N_rr)
+        self._gz = -(vehicle.weight - vehicle.buoyancy)
+        self.transit = settings.transit
+        self.delay = settings.transit + settings.lag
+        self._t: deque[float] = deque()
+        self._w: deque[tuple[float, float, float, float]] = deque()
+        self.disturbance = [0.0, 0.0, 0.0, 0.0]     # N, E, D [N], yaw [N m]
+        self._fix: tuple[float, tuple[float, ...]] | None = None
+
+    def set_transit(self, transit: float) -> None:
+        """The expected downlink transit [s] (e.g. the measured age of the fixes)."""
+        self.transit = transit
+        self.delay = transit + self.settings.lag
+
+    def reset(self) -> None:
+        self._t.clear()
+        self._w.clear()
+        self.disturbance = [0.0, 0.0, 0.0, 0.0]
+        self._fix = None
+
+    # ------------------------------------------------------------------ history
+    def record(self, t: float, wrench: tuple[float, float, float, float]) -> None:
+        """The body wrench [X, Y, Z, N] of the setpoints sent at ``t`` (held until the next)."""
+        ts, ws = self._t, self._w
+        ts.append(t)
+        ws.append(wrench)
+        keep = t - self.settings.max_horizon - self.delay - 1.0
+        while len(ts) > 2 and ts[1] < keep:
+            ts.popleft()
+            ws.popleft()
+
+    def _wrench_at(self, s: float) -> tuple[float, float, float, float]:
+        """The wrench the vehicle feels at ``s``: the one sent at or before ``s - delay``."""
+        i = bisect_right(self._t, s - self.delay) - 1
+        return self._w[i] if i >= 0 else (0.0, 0.0, 0.0, 0.0)
+
+    # ------------------------------------------------------------------ rollout
+    def rollout(self, t0: float, x: tuple[float, ...], t1: float) -> tuple[float, ...]:
+        """The model's state [N, E, D, psi, u, v, w, r] at ``t1`` from ``x`` at ``t0`` under the
+        sent wrenches and the disturbance estimate (semi-implicit Euler, steps <= ``step``)."""
+        span = min(t1 - t0, self.settings.max_horizon)
+        if span <= 0.0:
+            return x
+        n_steps = max(1, int(math.ceil(span / self.settings.step - 1e-9)))
+        h = span / n_steps
+        n, e, d, psi, u, v, w, r = x
+        m1, m2, m3, m4 = self.mass
+        l1, l2, l3, l4 = self._lin
+        q1, q2, q3, q4 = self._quad
+        dn, de, dd, dr = self.disturbance
+        gz = self._gz
+        cos, sin = math.cos, math.sin
+        s = t0
+        for _ in range(n_steps):
+            X, Y, Z, Nm = self._wrench_at(s)
+            c, sn = cos(psi), sin(psi)
+            # disturbance (NED) seen in the body frame
+            bx = c * dn + sn * de
+            by = -sn * dn + c * de
+            u += h * (X + bx - (l1 + q1 * abs(u)) * u) / m1
+            v += h * (Y + by - (l2 + q2 * abs(v)) * v) / m2
+            w += h * (Z + dd - (l3 + q3 * abs(w)) * w - gz) / m3
+            r += h * (Nm + dr - (l4 + q4 * abs(r)) * r) / m4
+            psi_m = psi + 0.5 * h * r
+            cm, sm = cos(psi_m), sin(psi_m)
+            n += h * (cm * u - sm * v)
+            e += h * (sm * u + cm * v)
+            d += h * w
+            psi += h * r
+            s += h
+        return (n, e, d, psi, u, v, w, r)
+
+    # ------------------------------------------------------------------ observer
+    def on_fix(self, stamp: float, x: tuple[float, ...]) -> None:
+        """A new fix: the filter's state ``x`` (8, body velocities) at its ``stamp``."""
+        prev = self._fix
+        self._fix = (stamp, x)
+        tc = self.settings.observer_time_constant
+        if prev is None or tc <= 0.0:
+            return
+        t0, x0 = prev
+        dt = stamp - t0
+        if not (0.0 < dt <= 1.0):
+            return                      # a gap (outage, restart): no velocity comparison
+        xp = self.rollout(t0, x0, stamp)
+        psi = x[3]
+        c, s = math.cos(psi), math.sin(psi)
+        eu, ev, ew, er = x[4] - xp[4], x[5] - xp[5], x[6] - xp[6], x[7] - xp[7]
+        m1, m2, m3, m4 = self.mass
+        k = 1.0 / max(tc, dt)           # d += M err / tc (at most the whole error in one fix)
+        fu, fv = m1 * eu * k, m2 * ev * k
+        dist = self.disturbance
+        lim = self.settings.disturbance_limit
+        upd = (c * fu - s * fv, s * fu + c * fv, m3 * ew * k, m4 * er * k)
+        for i in range(4):
+            val = dist[i] + upd[i]
+            dist[i] = min(max(val, -lim[i]), lim[i])
+
+    def predict(self, now: float) -> Prediction | None:
+        """The state at ``now + transit + lag`` from the newest fix (None before one)."""
+        if self._fix is None:
+            return None
+        t0, x0 = self._fix
+        target = now + self.delay
+        n, e, d, psi, u, v, w, r = self.rollout(t0, x0, target)
+        c, s = math.cos(psi), math.sin(psi)
+        return Prediction(target, n, e, d, psi, c * u - s * v, s * u + c * v, w, r)
