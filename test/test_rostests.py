@@ -27,7 +27,7 @@ PACKAGE = "g500_onshore"
 
 #: Wall-clock limit per rostest [s] (the graphs run 10x faster than real time).
 DEFAULT_TIMEOUT = 150.0
-TIMEOUTS = {"mission_paper": 180.0, "mission_harsh": 200.0}
+TIMEOUTS = {"mission_paper": 180.0, "mission_harsh": 200.0, "robust_plant": 200.0}
 
 
 def _results(ros_home: Path) -> tuple[int, list[str]]:

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import itertools
 import os
 import random
 import sys
@@ -20,22 +19,10 @@ from multiprocessing import Pool
 import yaml
 
 from g500_onshore.params import load_controller, load_mission, load_yaml
-from g500_onshore.trials.simulate import scenario_case, simulate_mission
+from g500_onshore.trials.simulate import campaign_cases, scenario_case, simulate_mission
 
 FIELDS = ("completed", "mission_time", "rmse", "mae", "sd", "max_abs", "depth_rmse", "saturation_share",
           "wall_time")
-
-
-def cases(campaign: dict) -> list[dict]:
-    grid = campaign.get("grid", {})
-    seeds = campaign.get("seeds", [1])
-    seeds = list(range(1, seeds + 1)) if isinstance(seeds, int) else list(seeds)
-    keys = list(grid)
-    out = []
-    for values in itertools.product(*(grid[k] for k in keys)):
-        for seed in seeds:
-            out.append({**dict(zip(keys, values)), "seed": seed})
-    return out
 
 
 def run_case(args: tuple) -> dict:
@@ -84,7 +71,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--sample", type=int, default=0, help="a seeded random sample of N cases")
     a = ap.parse_args(argv)
     camp = load_yaml(a.campaign, "campaign")
-    todo = cases(camp)
+    todo = campaign_cases(camp)
     for f in a.filter:
         k, v = f.split("=", 1)
         todo = [c for c in todo if str(c.get(k)) == v]

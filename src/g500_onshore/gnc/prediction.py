@@ -26,11 +26,12 @@ from __future__ import annotations
 
 import math
 from bisect import bisect_right
-from collections import deque
 from dataclasses import dataclass
 from typing import Any
 
 from ..params import ControllerParams, ParameterError, VehicleParams
+
+_ZERO = (0.0, 0.0, 0.0, 0.0)
 
 __all__ = ["PredictorSettings", "LoopPredictor", "Prediction", "predictor_settings"]
 
@@ -113,8 +114,8 @@ class LoopPredictor:
         self._gz = -(vehicle.weight - vehicle.buoyancy)
         self.transit = settings.transit
         self.delay = settings.transit + settings.lag
-        self._t: deque[float] = deque()
-        self._w: deque[tuple[float, float, float, float]] = deque()
+        self._t: list[float] = []
+        self._w: list[tuple[float, float, float, float]] = []
         self.disturbance = [0.0, 0.0, 0.0, 0.0]     # N, E, D [N], yaw [N m]
         self._fix: tuple[float, tuple[float, ...]] | None = None
 
@@ -135,20 +136,22 @@ class LoopPredictor:
         ts, ws = self._t, self._w
         ts.append(t)
         ws.append(wrench)
-        keep = t - self.settings.max_horizon - self.delay - 1.0
-        while len(ts) > 2 and ts[1] < keep:
-            ts.popleft()
-            ws.popleft()
+        if len(ts) > 64:                 # keep the last few seconds (longest rollout + delay)
+            keep = t - self.settings.max_horizon - self.delay - 1.0
+            j = bisect_right(ts, keep) - 1
+            if j > 0:
+                del ts[:j], ws[:j]
 
-    def _wrench_at(self, s: float) -> tuple[float, float, float, float]:
+    def wrench_at(self, s: float) -> tuple[float, float, float, float]:
         """The wrench the vehicle feels at ``s``: the one sent at or before ``s - delay``."""
-        i = bisect_right(self._t, s - self.delay) - 1
-        return self._w[i] if i >= 0 else (0.0, 0.0, 0.0, 0.0)
+        i = bisect_right(self._t, s - self.delay + 1e-9) - 1
+        return self._w[i] if i >= 0 else _ZERO
 
     # ------------------------------------------------------------------ rollout
     def rollout(self, t0: float, x: tuple[float, ...], t1: float) -> tuple[float, ...]:
         """The model's state [N, E, D, psi, u, v, w, r] at ``t1`` from ``x`` at ``t0`` under the
-        sent wrenches and the disturbance estimate (semi-implicit Euler, steps <= ``step``)."""
+        sent wrenches and the disturbance estimate (explicit Euler on the velocities, the
+        kinematics on each step's mean velocity; steps <= ``step``)."""
         span = min(t1 - t0, self.settings.max_horizon)
         if span <= 0.0:
             return x
@@ -161,23 +164,32 @@ class LoopPredictor:
         dn, de, dd, dr = self.disturbance
         gz = self._gz
         cos, sin = math.cos, math.sin
+        ts, ws, delay = self._t, self._w, self.delay
+        nt = len(ts)
+        i = bisect_right(ts, t0 - delay + 1e-9) - 1   # the wrench felt at t0
         s = t0
         for _ in range(n_steps):
-            X, Y, Z, Nm = self._wrench_at(s)
+            while i + 1 < nt and ts[i + 1] <= s - delay + 1e-9:
+                i += 1
+            X, Y, Z, Nm = ws[i] if i >= 0 else _ZERO
             c, sn = cos(psi), sin(psi)
             # disturbance (NED) seen in the body frame
             bx = c * dn + sn * de
-            by = -sn * dn + c * de
-            u += h * (X + bx - (l1 + q1 * abs(u)) * u) / m1
-            v += h * (Y + by - (l2 + q2 * abs(v)) * v) / m2
-            w += h * (Z + dd - (l3 + q3 * abs(w)) * w - gz) / m3
-            r += h * (Nm + dr - (l4 + q4 * abs(r)) * r) / m4
-            psi_m = psi + 0.5 * h * r
+            by = c * de - sn * dn
+            u1 = u + h * (X + bx - (l1 + q1 * abs(u)) * u) / m1
+            v1 = v + h * (Y + by - (l2 + q2 * abs(v)) * v) / m2
+            w1 = w + h * (Z + dd - (l3 + q3 * abs(w)) * w - gz) / m3
+            r1 = r + h * (Nm + dr - (l4 + q4 * abs(r)) * r) / m4
+            # kinematics on the step's mean velocities (trapezoidal)
+            rm = 0.5 * (r + r1)
+            um, vm = 0.5 * (u + u1), 0.5 * (v + v1)
+            psi_m = psi + 0.5 * h * rm
             cm, sm = cos(psi_m), sin(psi_m)
-            n += h * (cm * u - sm * v)
-            e += h * (sm * u + cm * v)
-            d += h * w
-            psi += h * r
+            n += h * (cm * um - sm * vm)
+            e += h * (sm * um + cm * vm)
+            d += h * 0.5 * (w + w1)
+            psi += h * rm
+            u, v, w, r = u1, v1, w1, r1
             s += h
         return (n, e, d, psi, u, v, w, r)
 

@@ -35,7 +35,7 @@ from ..vehicle.model import DEFAULT_DT
 from ..vehicle.plant import SimulatedVehicle
 from .indicators import depth_indicators, table4
 
-__all__ = ["SimulationResult", "MissionLoop", "initial_state", "simulate_mission", "scenario_case"]
+__all__ = ["SimulationResult", "MissionLoop", "initial_state", "simulate_mission", "scenario_case", "campaign_cases"]
 
 NAV_RATE_HZ = 20.0
 
@@ -308,3 +308,21 @@ def scenario_case(base: str | ScenarioParams, overrides: dict[str, Any] | None =
             node = child
         node[parts[-1]] = value
     return parse_scenario(data)
+
+
+def campaign_cases(campaign: dict[str, Any]) -> list[dict[str, Any]]:
+    """The runs of a campaign file's ``grid`` x ``seeds`` (SPEC section 10): one dict of
+    dotted scenario keys (and ``seed``) per run, in the grid's order."""
+    import itertools
+
+    grid = campaign.get("grid") or {}
+    if not isinstance(grid, dict) or not all(isinstance(v, list) and v for v in grid.values()):
+        raise ParameterError("campaign.grid", "must map dotted scenario keys to non-empty lists")
+    seeds = campaign.get("seeds", [1])
+    if isinstance(seeds, int) and not isinstance(seeds, bool):
+        seeds = list(range(1, seeds + 1))
+    if not isinstance(seeds, list) or not seeds:
+        raise ParameterError("campaign.seeds", "must be a count n or a list of seeds")
+    keys = list(grid)
+    return [{**dict(zip(keys, values)), "seed": seed}
+            for values in itertools.product(*(grid[k] for k in keys)) for seed in seeds]
