@@ -23,7 +23,8 @@ modes:
     bandwidth_depth: 0.7
     bandwidth_yaw: 0.8
     bandwidth_speed: 0.8      # along-track speed loop (P + I)
-    damping_ratio: 1.0
+    damping_ratio: 1.4        # position, speed and depth loops: overdamped, for plants heavier than the model
+    yaw_damping_ratio: 1.4    # yaw (its own key: the light plants, previous I_z - N_rdot = 41 vs 85, saturate in yaw)
     integral_ratio: 6.0       # integral pole w / 6 below the PD's
     speed_integral_ratio: 4.0
     delay_phase: 1.0          # w = w0 / (1 + w0 T / delay_phase), T the loop delay [rad]
@@ -36,6 +37,7 @@ modes:
     crab_into_disturbance: true    # yaw the surge thrusters into a steady cross force
     max_crab_deg: 50.0
     prediction:               # gnc/prediction.py: the loop delay predicted through the model
+      enabled: true           # false: control on the filter's estimate (ablation)
       transit: auto           # downlink transit [s]; auto = the fixes' measured age (symmetric link)
       lag: 0.1                # expected thruster time constant [s]
       step: 0.1               # rollout step [s]

@@ -28,7 +28,12 @@ FIELDS = ("completed", "mission_time", "rmse", "mae", "sd", "max_abs", "depth_rm
 def run_case(args: tuple) -> dict:
     base, mode, mission_path, case, ctrl = args
     mission = load_mission(mission_path) if mission_path else load_mission()
-    row = dict(case)
+    row = {}
+    for k, v in case.items():                  # mapping values (current: {...}) as dotted columns
+        if isinstance(v, dict):
+            row.update({f"{k}.{kk}": vv for kk, vv in v.items()})
+        else:
+            row[k] = v
     try:
         sc = scenario_case(base, {**case, **({"mode": mode} if mode else {})})
         c = load_controller(mode=sc.mode)
@@ -72,9 +77,9 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     camp = load_yaml(a.campaign, "campaign")
     todo = campaign_cases(camp)
-    for f in a.filter:
-        k, v = f.split("=", 1)
-        todo = [c for c in todo if str(c.get(k)) == v]
+    for f in a.filter:           # key=value, or alternatives key=v1|key2=v2,key3=v3 (any group)
+        groups = [dict(p.split("=", 1) for p in g.split(",")) for g in f.split("|")]
+        todo = [c for c in todo if any(all(str(c.get(k)) == v for k, v in g.items()) for g in groups)]
     if a.sample:
         todo = random.Random(11).sample(todo, min(a.sample, len(todo)))
     ctrl = {k: yaml.safe_load(v) for k, v in (x.split("=", 1) for x in a.set)}
@@ -87,7 +92,7 @@ def main(argv: list[str] | None = None) -> int:
             rows.append(row)
             if (i + 1) % 50 == 0:
                 print(f"  {i + 1}/{len(todo)} runs, {time.time() - t0:.0f} s", file=sys.stderr)
-    keys = list(todo[0]) if todo else []
+    keys = [k for k in rows[0] if k not in FIELDS and k != "error"] if rows else []
     with open(a.out, "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=keys + list(FIELDS) + ["error"])
         w.writeheader()

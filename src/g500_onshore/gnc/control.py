@@ -1,6 +1,6 @@
 """Motion control (article Section 3.2, Table 3): position/yaw PIDs -> body wrench.
 
-Two modes share the Table 3 PIDs:
+Two modes:
 
 ``paper`` — the article's scheme as printed. Separate PIDs on North, East and Down drive the
 vehicle to the active target waypoint (N_{k+1}, E_{k+1}, D_{k+1}) and a yaw PID tracks the
@@ -8,21 +8,31 @@ LOS heading psi_d of Eq. 13. The NED forces are rotated into the body frame (Eq.
 kinematics, J(psi)^T) to give [X, Y, Z, N]. No compensation of environmental forces: the
 Down PID alone leaves the steady error (B - W) / K_P ~ 0.54 m against the 81 N of buoyancy.
 
-``pathframe`` — the product's default, the article's future work (compensate environmental
-forces, less oscillation). The position error is split along and across the active leg:
+``pathframe`` — the product's default, robust by design (docs/control_design.md). It acts on
+the state predicted over the whole loop delay (``gnc/prediction.py``: fix age + downlink
+transit + thruster lag, rolled through the configured model with the wrenches already sent)
+and splits the position error along and across the active leg:
 
-* along-track: a speed loop to a speed profile U_d = min(U_cruise, sqrt(2 a d)) with the
-  model's own damping D(U_d) U_d as feed-forward (Eq. 9-11) and an integral against current;
-* cross-track: the Table 3 position PID on e (Eq. 16) plus an integral that rejects current;
-* heave: the Down PID plus the buoyancy feed-forward B - W (Eq. 7-8) and an integral;
-* yaw: the Table 3 yaw PID on psi_d of the LOS law (Eq. 13-15).
+* along-track: a P+I speed loop to U_d = min(U_cruise, sqrt(2 a d)), feed-forward of the
+  model's damping D(U_d) U_d (Eq. 9-11) and of the online disturbance estimate, bounded to
+  what the surge thrusters give (so that the allocation's direction-keeping scaling never
+  takes authority from the cross-track force);
+* cross-track: a PID on e (Eq. 16) and the disturbance estimate; a steady cross force
+  (current) turns the heading into it (crab), so the surge thrusters carry part of it;
+* heave: a PID + the buoyancy feed-forward B - W (Eq. 7-8) + the disturbance estimate;
+* yaw: a PID on psi_d of the LOS law (Eq. 13-15) plus the crab angle.
+
+Gains are not Table 3's: each loop's bandwidth w is set by pole placement on the configured
+inertia M (K_P = M w^2, K_D = 2 zeta M w, K_I = M w^3 / ratio) and lowered against the loop
+delay T, w = w0 / (1 + w0 T / phase). Integrators use conditional anti-windup: while the
+allocation saturated they only move back out of the saturation. Every value comes from
+``config/controller.yaml``; none is defaulted here.
 
 While turning at a waypoint (cascade switching, Section 3.1) both modes hold position on the
-waypoint with the NED PIDs (the pathframe mode with its feed-forwards and integrals).
+waypoint with NED PIDs (the pathframe mode with its feed-forwards and integrals).
 
-Derivative terms act on the filter's estimated velocity, never on differentiated noisy
-positions (K_D ~ 1081 N s/m). Integrators are clamped (anti-windup) and frozen while the
-allocation saturated in the previous cycle. Angles are wrapped.
+Derivative terms act on the filter's estimated (or predicted) velocity, never on
+differentiated noisy positions. Angles are wrapped.
 """
 from __future__ import annotations
 
@@ -211,7 +221,7 @@ class Controller:
         self.ax_north = _Axis(m_h, zeta, ratio, ilim)
         self.ax_east = _Axis(m_h, zeta, ratio, ilim)
         self.ax_down = _Axis(mass[2], zeta, ratio, ilim)
-        self.ax_yaw = _Axis(mass[3], zeta, ratio, _setting(x, "yaw_integral_limit", m))
+        self.ax_yaw = _Axis(mass[3], _setting(x, "yaw_damping_ratio", m), ratio, _setting(x, "yaw_integral_limit", m))
         self.ax_speed = _Axis(mass[0], 0.0, 0.0, ilim)     # a P+I speed loop: tuned in _schedule
         self.speed_ratio = _setting(x, "speed_integral_ratio", m)
         th = vehicle.thrusters

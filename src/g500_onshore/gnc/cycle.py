@@ -11,6 +11,11 @@ Per cycle (Section 3.4, Fig. 9 of the article):
 
 1. the EKF (``navigation.py``) predicts the vehicle state to ``now`` from the newest accepted
    ``header.stamp`` (the WiFi link delays navigation by 100-200 ms);
+   in the robust (``pathframe``) mode, ``prediction.py`` then rolls the configured model on
+   from the newest fix over the rest of the loop delay (the fix's age, measured from its
+   stamp; the downlink transit, taken as the fixes' mean age on a symmetric link or set in
+   ``config/controller.yaml``; the thrusters' lag) with the wrenches already sent, and keeps
+   an online disturbance estimate;
 2. guidance (``guidance.py``, Eq. 13-17) gives the active leg, the LOS heading psi_d and the
    cross-track error e, and switches waypoints (sphere of acceptance + yaw threshold);
 3. control (``control.py``, Table 3) turns the errors into a body wrench [X, Y, Z, N];
@@ -216,13 +221,13 @@ class ControlCycle:
                     if fx is not None:
                         self._fix_stamp = stamp
                         pr.on_fix(stamp, (fx.north, fx.east, fx.depth, fx.yaw, fx.u, fx.v, fx.w, fx.r))
-                p = pr.predict(now)
+                self.control.loop_delay = (now - stamp) + pr.delay
+                self.control.disturbance = pr.disturbance
+                p = pr.predict(now) if pr.settings.enabled else None
                 if p is not None:
                     # the state the command computed now will meet (gnc/prediction.py)
                     n, e, d, yaw, vn, ve, vd, r = (p.north, p.east, p.depth, p.yaw, p.v_north, p.v_east,
                                                    p.v_down, p.yaw_rate)
-                    self.control.loop_delay = (now - stamp) + pr.delay
-                    self.control.disturbance = pr.disturbance
             g = self.guidance.update(now, n, e, d, yaw)
             if g.phase != "done":
                 # Controller.update(ControlInput(...)) without building the records

@@ -44,6 +44,7 @@ class PredictorSettings:
 
     transit: float = 0.0
     lag: float = 0.0
+    enabled: bool = True                    # False: the controller acts on the filter's estimate
     step: float = 0.1
     observer_time_constant: float = 0.0     # 0: no disturbance estimate
     disturbance_limit: tuple[float, float, float, float] = (150.0, 150.0, 150.0, 30.0)
@@ -57,7 +58,7 @@ def predictor_settings(controller: ControllerParams) -> tuple[PredictorSettings,
     m = controller.extra.get("prediction")
     if not isinstance(m, dict):
         raise ParameterError(name, "missing (config/controller.yaml)")
-    known = {"transit", "lag", "step", "observer_time_constant", "disturbance_limit", "max_horizon"}
+    known = {"enabled", "transit", "lag", "step", "observer_time_constant", "disturbance_limit", "max_horizon"}
     for k in m:
         if k not in known:
             raise ParameterError(f"{name}.{k}", f"unknown key; expected one of {', '.join(sorted(known))}")
@@ -72,10 +73,13 @@ def predictor_settings(controller: ControllerParams) -> tuple[PredictorSettings,
         return float(v)
 
     auto = m["transit"] == "auto"
+    if not isinstance(m["enabled"], bool):
+        raise ParameterError(f"{name}.enabled", f"must be true or false, got {m['enabled']!r}")
     lim = m["disturbance_limit"]
     if not isinstance(lim, (list, tuple)) or len(lim) != 4:
         raise ParameterError(f"{name}.disturbance_limit", "must be 4 numbers (N, E, D [N], yaw [N m])")
     return PredictorSettings(
+        enabled=m["enabled"],
         transit=0.0 if auto else num("transit", m["transit"]),
         lag=num("lag", m["lag"]),
         step=num("step", m["step"], positive=True),

@@ -113,6 +113,9 @@ class SimVehicleNode:
         self.pub_clock = rospy.Publisher("/clock", Clock, queue_size=20) if self.publish_clock else None
         self.sub = rospy.Subscriber(self.topics["thruster_setpoints"], Setpoints, self._on_setpoints,
                                     queue_size=20, tcp_nodelay=True)
+        pl = self.scenario.plant
+        rospy.loginfo("sim_vehicle: plant coefficients %s, thruster time constant %.3g s, thrust scale %.3g",
+                      self.vehicle.coefficients, pl.thruster_time_constant, pl.thrust_scale)
         rospy.loginfo(
             "sim_vehicle: scenario %s (current %.2f m/s towards %.0f deg, noise %s), dt %.3f s, NavSts at "
             "%.1f Hz on %s, %s", self.scenario.name, self.scenario.current_speed,

@@ -194,6 +194,7 @@ class MissionLoop:
                 cmd = last.command
                 self.sat_cycles += bool(cmd.saturated)
                 if on_cycle is not None:
+                    self.x, self.k = x, k
                     on_cycle(self, t, last)
                 down_send(t, cmd.setpoints)
                 if rec is not None:
