@@ -292,9 +292,14 @@ class ControlCycle:
         h = self.filter.health()
         nav_level = 0 if (est is not None and est.healthy) else 2
         nav_msg = "ok" if nav_level == 0 else ("no navigation" if est is None else est.status)
+        nav_values = {k: str(v) for k, v in h.items()}
+        # the link's one-way delay as the bridge sees it (README: measuring the transit)
+        nav_values["fix_age_on_arrival"] = f"{self._fix_age:.3f}"
+        if self.predictor is not None:
+            nav_values["predicted_delay"] = f"{self.predictor.delay:.3f}"
+            nav_values["disturbance"] = " ".join(f"{v:.1f}" for v in self.predictor.disturbance)
         return [
-            ("g500_onshore: navigation filter", nav_level, nav_msg,
-             {k: str(v) for k, v in h.items()}),
+            ("g500_onshore: navigation filter", nav_level, nav_msg, nav_values),
             ("g500_onshore: arbiter", 0 if decision is None or decision.source in ("autonomy", "joystick") else 1,
              "no cycle yet" if decision is None else (decision.reason or decision.source),
              {k: str(v) for k, v in self.arbiter.status().items()}),
