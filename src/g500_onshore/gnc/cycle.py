@@ -255,7 +255,12 @@ class ControlCycle:
             self._last_g = g
         cmd = decision.command(saturated and decision.source == "autonomy")
         if self.predictor is not None:
-            self.predictor.record(now, self.thrusters.wrench_tuple_unchecked(cmd.setpoints))
+            # the wrench the vehicle will feel from what is sent: the controller's own when
+            # autonomy drives unsaturated (the allocation delivers it), else the setpoints'
+            if auto is not None and not saturated and decision.source == "autonomy":
+                self.predictor.record(now, wrench)
+            else:
+                self.predictor.record(now, self.thrusters.wrench_tuple_unchecked(cmd.setpoints))
         mode = decision.source
         if mode not in _DRIVING:
             mode = _MODE_LABELS.get(decision.mode, "idle")        # as _mode_label
