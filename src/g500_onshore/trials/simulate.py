@@ -28,7 +28,7 @@ from ..gnc.coverage import mission_waypoints
 from ..gnc.cycle import ControlCycle
 from ..gnc.settings import BridgeSettings, load_bridge
 from ..params import (BUILTIN_SCENARIOS, CONFIG_DIR, ControllerParams, LinkParams, MissionSpec, ParameterError,
-                      ScenarioParams, VehicleParams, load_controller, load_mission, load_scenario, load_vehicle,
+                      ScenarioParams, VehicleParams, load_controller, load_vehicle,
                       load_yaml, parse_scenario)
 from ..vehicle.link import LinkModel
 from ..vehicle.model import DEFAULT_DT
