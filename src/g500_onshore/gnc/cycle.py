@@ -217,10 +217,8 @@ class ControlCycle:
             if pr is not None:
                 stamp = self.filter.last_stamp
                 if stamp != self._fix_stamp:
-                    fx = self.filter.estimate(stamp)
-                    if fx is not None:
-                        self._fix_stamp = stamp
-                        pr.on_fix(stamp, (fx.north, fx.east, fx.depth, fx.yaw, fx.u, fx.v, fx.w, fx.r))
+                    self._fix_stamp = stamp
+                    pr.on_fix(stamp, self.filter.state)    # the filtered state at the newest fix
                 self.control.loop_delay = (now - stamp) + pr.delay
                 self.control.disturbance = pr.disturbance
                 p = pr.predict(now) if pr.settings.enabled else None

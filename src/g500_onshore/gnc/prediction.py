@@ -122,6 +122,8 @@ class LoopPredictor:
         self._w: list[tuple[float, float, float, float]] = []
         self.disturbance = [0.0, 0.0, 0.0, 0.0]     # N, E, D [N], yaw [N m]
         self._fix: tuple[float, tuple[float, ...]] | None = None
+        self._h = math.nan
+        self._hm: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
 
     def set_transit(self, transit: float) -> None:
         """The expected downlink transit [s] (e.g. the measured age of the fixes)."""
@@ -152,6 +154,13 @@ class LoopPredictor:
         return self._w[i] if i >= 0 else _ZERO
 
     # ------------------------------------------------------------------ rollout
+    def _hinv(self, h: float) -> tuple[float, float, float, float]:
+        """h / M per axis (cached for the usual step)."""
+        if h != self._h:
+            self._h = h
+            self._hm = tuple(h / m for m in self.mass)  # type: ignore[assignment]
+        return self._hm
+
     def rollout(self, t0: float, x: tuple[float, ...], t1: float) -> tuple[float, ...]:
         """The model's state [N, E, D, psi, u, v, w, r] at ``t1`` from ``x`` at ``t0`` under the
         sent wrenches and the disturbance estimate (explicit Euler on the velocities, the
@@ -162,7 +171,7 @@ class LoopPredictor:
         n_steps = max(1, int(math.ceil(span / self.settings.step - 1e-9)))
         h = span / n_steps
         n, e, d, psi, u, v, w, r = x
-        m1, m2, m3, m4 = self.mass
+        m1, m2, m3, m4 = self._hinv(h)
         l1, l2, l3, l4 = self._lin
         q1, q2, q3, q4 = self._quad
         dn, de, dd, dr = self.disturbance
@@ -180,10 +189,10 @@ class LoopPredictor:
             # disturbance (NED) seen in the body frame
             bx = c * dn + sn * de
             by = c * de - sn * dn
-            u1 = u + h * (X + bx - (l1 + q1 * abs(u)) * u) / m1
-            v1 = v + h * (Y + by - (l2 + q2 * abs(v)) * v) / m2
-            w1 = w + h * (Z + dd - (l3 + q3 * abs(w)) * w - gz) / m3
-            r1 = r + h * (Nm + dr - (l4 + q4 * abs(r)) * r) / m4
+            u1 = u + (X + bx - (l1 + q1 * abs(u)) * u) * m1
+            v1 = v + (Y + by - (l2 + q2 * abs(v)) * v) * m2
+            w1 = w + (Z + dd - (l3 + q3 * abs(w)) * w - gz) * m3
+            r1 = r + (Nm + dr - (l4 + q4 * abs(r)) * r) * m4
             # kinematics on the step's mean velocities (trapezoidal)
             rm = 0.5 * (r + r1)
             um, vm = 0.5 * (u + u1), 0.5 * (v + v1)
