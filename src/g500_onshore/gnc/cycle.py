@@ -11,6 +11,11 @@ Per cycle (Section 3.4, Fig. 9 of the article):
 
 1. the EKF (``navigation.py``) predicts the vehicle state to ``now`` from the newest accepted
    ``header.stamp`` (the WiFi link delays navigation by 100-200 ms);
+   in the robust (``pathframe``) mode, ``prediction.py`` then rolls the configured model on
+   from the newest fix over the rest of the loop delay (the fix's age, measured from its
+   stamp; the downlink transit, taken as the fixes' mean age on a symmetric link or set in
+   ``config/controller.yaml``; the thrusters' lag) with the wrenches already sent, and keeps
+   an online disturbance estimate;
 2. guidance (``guidance.py``, Eq. 13-17) gives the active leg, the LOS heading psi_d and the
    cross-track error e, and switches waypoints (sphere of acceptance + yaw threshold);
 3. control (``control.py``, Table 3) turns the errors into a body wrench [X, Y, Z, N];
@@ -33,6 +38,7 @@ from .control import Controller
 from .coverage import mission_tolerances, mission_waypoints
 from .guidance import GuidanceOutput, PathGuidance, along_track, cross_track_error
 from .navigation import Estimate, NavigationFilter, Verdict
+from .prediction import LoopPredictor, predictor_settings
 from .settings import BridgeSettings
 
 __all__ = ["ControlCycle", "CycleResult", "SATURATION_MODE"]
@@ -84,6 +90,14 @@ class ControlCycle:
         self.filter = NavigationFilter(settings.navigation)
         self.control = Controller(controller, vehicle)
         self.thrusters = ThrusterModel(vehicle.thrusters, saturation=SATURATION_MODE)
+        # delay-aware wiring (robust mode): fix ages, the wrenches sent, the prediction
+        self.predictor: LoopPredictor | None = None
+        self._auto_transit = False
+        if controller.mode == "pathframe":
+            ps, self._auto_transit = predictor_settings(controller)
+            self.predictor = LoopPredictor(vehicle, ps)
+        self._fix_age = math.nan        # running mean of a fix's age when it arrives [s]
+        self._fix_stamp = math.nan      # stamp of the newest fix handed to the predictor
         self.arbiter = PriorityArbiter(settings.arbiter, self._allocate_setpoints, N_THRUSTERS)
         self.autostart = autostart
         self._last_verdict: Verdict | None = None
@@ -102,7 +116,19 @@ class ControlCycle:
         self._last_verdict = v
         if v.accepted:
             self._last_nav_arrival = now
+            age = now - sample.stamp
+            if math.isfinite(age) and age >= 0.0:
+                a = self._fix_age
+                self._fix_age = age if not math.isfinite(a) else a + 0.05 * (age - a)
+                if self._auto_transit and self.predictor is not None:
+                    # a symmetric link: the setpoints take as long down as the fixes up
+                    self.predictor.set_transit(self._fix_age)
         return v
+
+    @property
+    def fix_age(self) -> float:
+        """Running mean of the accepted fixes' age on arrival (``now - header.stamp``) [s]."""
+        return self._fix_age
 
     def on_joystick(self, joy: JoySample, now: float) -> None:
         """A joystick message arrived (``joy.stamp`` = arrival time). Buttons act at once, so
@@ -187,6 +213,19 @@ class ControlCycle:
                 self._resume_pending = False
                 self.control.reset()
             _, n, e, d, yaw, _, _, _, r, (vn, ve, vd), *_ = est
+            pr = self.predictor
+            if pr is not None:
+                stamp = self.filter.last_stamp
+                if stamp != self._fix_stamp:
+                    self._fix_stamp = stamp
+                    pr.on_fix(stamp, self.filter.state)    # the filtered state at the newest fix
+                self.control.loop_delay = (now - stamp) + pr.delay
+                self.control.disturbance = pr.disturbance
+                p = pr.predict(now) if pr.settings.enabled else None
+                if p is not None:
+                    # the state the command computed now will meet (gnc/prediction.py)
+                    n, e, d, yaw, vn, ve, vd, r = (p.north, p.east, p.depth, p.yaw, p.v_north, p.v_east,
+                                                   p.v_down, p.yaw_rate)
             g = self.guidance.update(now, n, e, d, yaw)
             if g.phase != "done":
                 # Controller.update(ControlInput(...)) without building the records
@@ -213,6 +252,13 @@ class ControlCycle:
         elif g is not None:
             self._last_g = g
         cmd = decision.command(saturated and decision.source == "autonomy")
+        if self.predictor is not None:
+            # the wrench the vehicle will feel from what is sent: the controller's own when
+            # autonomy drives unsaturated (the allocation delivers it), else the setpoints'
+            if auto is not None and not saturated and decision.source == "autonomy":
+                self.predictor.record(now, wrench)
+            else:
+                self.predictor.record(now, self.thrusters.wrench_tuple_unchecked(cmd.setpoints))
         mode = decision.source
         if mode not in _DRIVING:
             mode = _MODE_LABELS.get(decision.mode, "idle")        # as _mode_label
@@ -249,9 +295,14 @@ class ControlCycle:
         h = self.filter.health()
         nav_level = 0 if (est is not None and est.healthy) else 2
         nav_msg = "ok" if nav_level == 0 else ("no navigation" if est is None else est.status)
+        nav_values = {k: str(v) for k, v in h.items()}
+        # the link's one-way delay as the bridge sees it (README: measuring the transit)
+        nav_values["fix_age_on_arrival"] = f"{self._fix_age:.3f}"
+        if self.predictor is not None:
+            nav_values["predicted_delay"] = f"{self.predictor.delay:.3f}"
+            nav_values["disturbance"] = " ".join(f"{v:.1f}" for v in self.predictor.disturbance)
         return [
-            ("g500_onshore: navigation filter", nav_level, nav_msg,
-             {k: str(v) for k, v in h.items()}),
+            ("g500_onshore: navigation filter", nav_level, nav_msg, nav_values),
             ("g500_onshore: arbiter", 0 if decision is None or decision.source in ("autonomy", "joystick") else 1,
              "no cycle yet" if decision is None else (decision.reason or decision.source),
              {k: str(v) for k, v in self.arbiter.status().items()}),
