@@ -6,11 +6,15 @@ simulated graph (sim vehicle + bridge, private master) gives it something to ech
 """
 from __future__ import annotations
 
+import contextlib
+import json
 import os
+import sys
 import shutil
 import subprocess
 import time
 from pathlib import Path
+from typing import Iterator
 
 import pytest
 
@@ -57,55 +61,49 @@ def _echo(topic: str, env: dict[str, str], timeout: float = 60.0) -> str:
     return out.stdout
 
 
-def test_rostopic_echo_during_a_simulated_mission(cola2_env: dict[str, str], tmp_path: Path) -> None:
-    assert shutil.which("rostopic", path=cola2_env["PATH"]), "Debian's rostopic is not installed"
-    port = free_port()
-    env = dict(cola2_env, ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_IP="127.0.0.1")
-    log = open(tmp_path / "roslaunch.log", "w")
-    proc = subprocess.Popen(["roslaunch", "-p", str(port), str(PACKAGE_ROOT / "launch_xml" / "sim.launch"),
+@contextlib.contextmanager
+def _sim_graph(env: dict[str, str], log_path: Path, wait_topic: str) -> Iterator[subprocess.Popen]:
+    """The simulated mission (sim vehicle + bridge, paper scenario, 2x) on the master of ``env``;
+    yields once ``wait_topic`` is advertised; always stopped again."""
+    port = env["ROS_MASTER_URI"].rsplit(":", 1)[1]
+    log = open(log_path, "w")
+    proc = subprocess.Popen(["roslaunch", "-p", port, str(PACKAGE_ROOT / "launch_xml" / "sim.launch"),
                              "scenario:=paper", "link:=false", "time_factor:=2", "bridge_output:=log"],
                             env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     try:
         deadline = time.monotonic() + 60.0
-        while True:
-            topics = subprocess.run(["rostopic", "list"], env=env, capture_output=True, text=True, timeout=30)
-            if "/girona500/controller/thruster_setpoints" in topics.stdout.split():
-                break
-            assert proc.poll() is None, f"roslaunch ended early (exit {proc.returncode})"
+        while wait_topic not in subprocess.run(["rostopic", "list"], env=env, capture_output=True, text=True,
+                                               timeout=30).stdout.split():
+            assert proc.poll() is None, f"roslaunch ended early (exit {proc.returncode}; see {log_path})"
             assert time.monotonic() < deadline, "the simulated graph did not come up within 60 s"
             time.sleep(0.5)
+        yield proc
+    finally:
+        stop_group(proc, grace=10.0)
+        log.close()
+
+
+def _master_env(base: dict[str, str]) -> dict[str, str]:
+    return dict(base, ROS_MASTER_URI=f"http://127.0.0.1:{free_port()}", ROS_IP="127.0.0.1")
+
+
+def test_rostopic_echo_during_a_simulated_mission(cola2_env: dict[str, str], tmp_path: Path) -> None:
+    assert shutil.which("rostopic", path=cola2_env["PATH"]), "Debian's rostopic is not installed"
+    env = _master_env(cola2_env)
+    with _sim_graph(env, tmp_path / "roslaunch.log", "/girona500/controller/thruster_setpoints"):
         nav = _echo("/girona500/navigator/navigation", env)
         for field in ("global_position:", "latitude:", "body_velocity:", "orientation_rate:", "yaw:"):
             assert field in nav, nav
         sp = _echo("/girona500/controller/thruster_setpoints", env)
         assert "setpoints:" in sp and "frame_id:" in sp, sp
-    finally:
-        stop_group(proc, grace=10.0)
-        log.close()
 
 
 def test_monitor_json_on_a_live_graph(tmp_path: Path) -> None:
     """``g500 monitor --json`` on a running simulated mission: one JSON object per refresh."""
-    import json
-    import sys
-
-    port = free_port()
-    env = ros_env(tmp_path / "ros_home", f"http://127.0.0.1:{port}", "127.0.0.1")
-    log = open(tmp_path / "roslaunch.log", "w")
-    proc = subprocess.Popen(["roslaunch", "-p", str(port), str(PACKAGE_ROOT / "launch_xml" / "sim.launch"),
-                             "scenario:=paper", "link:=false", "time_factor:=2", "bridge_output:=log"],
-                            env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
-    try:
-        deadline = time.monotonic() + 60.0
-        while "/girona500/onshore/odometry" not in subprocess.run(["rostopic", "list"], env=env, capture_output=True,
-                                                                  text=True, timeout=30).stdout:
-            assert proc.poll() is None and time.monotonic() < deadline, "the simulated graph did not come up"
-            time.sleep(0.5)
+    env = _master_env(ros_env(tmp_path / "ros_home"))
+    with _sim_graph(env, tmp_path / "roslaunch.log", "/girona500/onshore/odometry"):
         out = subprocess.run([sys.executable, "-m", "g500_onshore.cli", "monitor", "--json", "--count", "6"],
                              env=env, capture_output=True, text=True, timeout=120)
-    finally:
-        stop_group(proc, grace=10.0)
-        log.close()
     assert out.returncode == 0, out.stderr
     lines = [json.loads(ln) for ln in out.stdout.splitlines()]
     assert len(lines) == 6
