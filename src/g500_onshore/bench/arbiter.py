@@ -10,7 +10,7 @@ import time
 
 from g500_onshore.gnc.arbiter import NavStatus, PriorityArbiter
 from g500_onshore.gnc.settings import load_bridge
-from g500_onshore.samples import JoySample
+from g500_onshore.records import JoySample
 
 from .figure import Bar, Figure, percentile
 

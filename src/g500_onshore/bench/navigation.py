@@ -20,7 +20,7 @@ import numpy as np
 from g500_onshore.geometry import wrap_angle
 from g500_onshore.gnc.navigation import NavigationFilter
 from g500_onshore.gnc.navigation.model import fill_jacobian, propagate
-from g500_onshore.samples import NavSample
+from g500_onshore.records import NavSample
 
 from .figure import Bar, Figure, percentile
 

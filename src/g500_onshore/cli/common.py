@@ -17,7 +17,7 @@ import math
 import sys
 from typing import Any, Sequence
 
-from ..jsonsafe import json_safe
+from ..records import json_safe
 
 __all__ = ["CommandError", "emit_json", "parse_pair", "finite_float", "join_pair_values", "PAIR_OPTIONS"]
 

@@ -55,7 +55,7 @@ import math
 from dataclasses import dataclass
 from typing import Any, Callable, NamedTuple, Sequence
 
-from g500_onshore.samples import Command, JoySample, SafetySample
+from g500_onshore.records import Command, JoySample, SafetySample
 
 from .joystick import JoystickInput
 from .settings import ArbiterSettings
@@ -114,7 +114,7 @@ class Decision:
     safety_reason: str = ""
 
     def command(self, saturated: bool = False) -> Command:
-        """The :class:`~g500_onshore.samples.Command` to publish; ``saturated`` (e.g. the
+        """The :class:`~g500_onshore.records.Command` to publish; ``saturated`` (e.g. the
         allocation behind autonomy setpoints saturated) is or-ed with :attr:`saturated`."""
         return Command(self.stamp, self.setpoints, self.frame_id, self.source, self.saturated or saturated,
                        self.reason, self.wrench, {"owner": self.owner, "mode": self.mode, "safety": self.safety_reason})

@@ -26,7 +26,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from ..params import ControllerParams, MissionSpec, VehicleParams
-from ..samples import Command, JoySample, NavSample, SafetySample
+from ..records import Command, Driver, JoySample, MissionState, NavSample, Phase, Progress, SafetySample
 from ..vehicle.thrusters import ThrusterModel
 from .arbiter import Decision, PriorityArbiter
 from .control import Controller
@@ -40,8 +40,6 @@ __all__ = ["ControlCycle", "CycleResult", "SATURATION_MODE"]
 #: Allocation saturation mode used by the cycle (see ``vehicle/thrusters.py``).
 SATURATION_MODE = "priority"
 N_THRUSTERS = 5
-_DRIVING = ("autonomy", "joystick", "stop", "safety")      # sources that are their own progress "mode"
-_MODE_LABELS = {"paused": "paused", "aborted": "aborted", "completed": "done"}
 
 
 @dataclass
@@ -49,7 +47,7 @@ class CycleResult:
     """One cycle's outputs: the command to publish and what to tell the operator."""
 
     command: Command
-    progress: dict[str, Any]
+    progress: Progress
     cross_track: float
     psi_d: float
     guidance: GuidanceOutput | None
@@ -213,34 +211,22 @@ class ControlCycle:
         elif g is not None:
             self._last_g = g
         cmd = decision.command(saturated and decision.source == "autonomy")
-        mode = decision.source
-        if mode not in _DRIVING:
-            mode = _MODE_LABELS.get(decision.mode, "idle")        # as _mode_label
+        source, state = Driver(decision.source), MissionState(decision.mode)
         if g is not None:
             xte, psi_d = g.cross_track, g.psi_d
-            progress = {
-                "t": now, "segment": g.segment, "start": list(g.start), "target": list(g.target),
-                "active_waypoint": g.active_waypoint, "n_waypoints": len(self.waypoints), "phase": g.phase,
-                "mode": mode, "reason": decision.reason, "cross_track": xte, "along_track": g.along_track,
-                "psi_d": psi_d, "saturated": cmd.saturated,
-            }
+            progress = Progress(
+                t=now, source=source, mission_state=state, phase=Phase(g.phase), segment=g.segment,
+                start=tuple(g.start), target=tuple(g.target), active_waypoint=g.active_waypoint,
+                n_waypoints=len(self.waypoints), reason=decision.reason, cross_track=xte,
+                along_track=g.along_track, psi_d=psi_d, saturated=cmd.saturated)
         else:
             xte = psi_d = math.nan
-            progress = {
-                "t": now, "segment": -1, "start": None, "target": None,
-                "active_waypoint": self.guidance.active_waypoint, "n_waypoints": len(self.waypoints),
-                "phase": self.guidance.phase, "mode": mode, "reason": decision.reason, "cross_track": xte,
-                "along_track": math.nan, "psi_d": psi_d, "saturated": cmd.saturated,
-            }
+            progress = Progress(
+                t=now, source=source, mission_state=state, phase=Phase(self.guidance.phase),
+                active_waypoint=self.guidance.active_waypoint, n_waypoints=len(self.waypoints),
+                reason=decision.reason, saturated=cmd.saturated)
         self._last = (est, decision)
         return CycleResult(cmd, progress, xte, psi_d, g, est, decision)
-
-    @staticmethod
-    def _mode_label(d: Decision) -> str:
-        """The progress "mode": who drives, or why nobody does."""
-        if d.source in _DRIVING:
-            return d.source
-        return _MODE_LABELS.get(d.mode, "idle")
 
     def diagnostics(self) -> list[tuple[str, int, str, dict[str, str]]]:
         """(name, level 0/1/2, message, values) of the filter and the arbiter after the last

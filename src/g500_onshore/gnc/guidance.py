@@ -28,7 +28,7 @@ from dataclasses import asdict, dataclass
 from typing import Any, Mapping, Sequence
 
 from ..params import PidGains
-from ..samples import wrap_angle
+from ..geometry import wrap_angle
 
 __all__ = [
     "cross_track_error",

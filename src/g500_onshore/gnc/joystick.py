@@ -1,6 +1,6 @@
 """The operator's joystick as the arbiter needs it: checked messages, button presses, a wrench.
 
-:class:`JoystickInput` looks at each :class:`~g500_onshore.samples.JoySample` once (in
+:class:`JoystickInput` looks at each :class:`~g500_onshore.records.JoySample` once (in
 arrival order) and
 
 * ignores a malformed one -- too few axes/buttons, non-finite or |axis| > 1, a non-finite

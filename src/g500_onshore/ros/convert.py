@@ -1,4 +1,4 @@
-"""Conversions between ROS messages and the core's plain records (``samples.py``).
+"""Conversions between ROS messages and the core's plain records (``records.py``).
 
 This is the only place where the ROS message layout meets the core. Two rules:
 
@@ -26,8 +26,7 @@ from typing import Any, Callable, Iterable, Mapping, Sequence, TypeVar
 import genpy
 
 from ..interfaces import rospy_class
-from ..jsonsafe import json_safe
-from ..samples import Command, JoySample, NavSample, SafetySample, split_stamp
+from ..records import Command, JoySample, NavSample, SafetySample, json_safe, split_stamp
 
 __all__ = [
     "ConversionError",
@@ -41,8 +40,6 @@ __all__ = [
     "values_to_setpoints",
     "joy_to_sample",
     "safety_to_sample",
-    "progress_record",
-    "progress_json",
     "diagnostics_to_msg",
     "waypoints_to_path",
     "WORLD_FRAME",
@@ -232,35 +229,6 @@ def safety_to_sample(msg: Any, received: float) -> SafetySample:
 
 
 # --------------------------------------------------------------------------- outputs
-
-#: Keys of the mission-progress JSON object (the analysis reads these).
-PROGRESS_KEYS = ("t", "segment", "start", "target", "active_waypoint", "n_waypoints", "phase",
-                 "mode", "reason", "cross_track", "psi_d", "saturated")
-
-
-def progress_record(t: float, progress: Mapping[str, Any], *, cross_track: float, psi_d: float,
-                    saturated: bool, mode: str | None = None, reason: str | None = None) -> dict[str, Any]:
-    """The mission-progress object of one cycle, with every key of :data:`PROGRESS_KEYS`.
-
-    ``progress`` is the cycle's progress dict; keys it lacks are ``None``; extra keys are kept.
-    """
-    rec: dict[str, Any] = {k: None for k in PROGRESS_KEYS}
-    rec.update({str(k): v for k, v in progress.items()})
-    rec["t"] = float(t)
-    rec["cross_track"] = float(cross_track)
-    rec["psi_d"] = float(psi_d)
-    rec["saturated"] = bool(saturated)
-    if mode is not None and rec.get("mode") is None:
-        rec["mode"] = mode
-    if reason is not None and not rec.get("reason"):
-        rec["reason"] = reason
-    return json_safe(rec)
-
-
-def progress_json(record: Mapping[str, Any]) -> str:
-    """One progress record -> compact JSON text (strict JSON: NaN becomes null)."""
-    return json.dumps(json_safe(record), separators=(",", ":"), allow_nan=False)
-
 
 def diagnostics_to_msg(diagnostics: Iterable[Sequence[Any]], stamp: float, hardware_id: str = "girona500",
                        prefix: str = "") -> Any:

@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from ..params import CONFIG_DIR, load_mission
+from ..records import Progress
 from ..trials.indicators import ARTICLE_TABLE4
 from .processes import free_port, ros_env, stop_group
 
@@ -35,47 +36,46 @@ class _Monitor:
     """Subscribes to the bridge's progress and prints one line per change (or per 10 s)."""
 
     def __init__(self) -> None:
-        self.last: dict[str, Any] = {}
+        self.last: Progress | None = None
         self.t0: float | None = None
-        self._printed = (None, None)
+        self._printed: tuple = (None, None)
         self._last_print = -math.inf
 
     @staticmethod
-    def _fraction(p: dict[str, Any], k: int, n: int) -> float:
+    def _fraction(p: Progress, k: int, n: int) -> float:
         """Share of the mission flown: legs behind plus the along-track part of this one."""
-        if p.get("phase") == "done":
+        if p.phase == "done":
             return 1.0
         if n < 2 or k < 1:
             return 0.0
-        start, target, along = p.get("start"), p.get("target"), p.get("along_track")
         part = 0.0
-        if start and target and isinstance(along, (int, float)) and math.isfinite(along):
-            leg = math.dist(start[:2], target[:2])
-            part = min(1.0, max(0.0, along / leg)) if leg > 0 else 1.0
+        if p.start and p.target and math.isfinite(p.along_track):
+            leg = math.dist(p.start[:2], p.target[:2])
+            part = min(1.0, max(0.0, p.along_track / leg)) if leg > 0 else 1.0
         return min(1.0, (k - 1 + part) / (n - 1))
 
     def on_progress(self, text: str) -> None:
         try:
-            p = json.loads(text)
+            p = Progress.from_json(text)
         except ValueError:
             return
-        t = float(p.get("t", 0.0))
-        if self.t0 is None and p.get("mode") == "autonomy":
+        t = p.t if math.isfinite(p.t) else 0.0
+        if self.t0 is None and p.source == "autonomy":
             self.t0 = t
         self.last = p
-        k, n = int(p.get("active_waypoint") or 0), int(p.get("n_waypoints") or 0)
-        mode, phase = str(p.get("mode") or "-"), str(p.get("phase") or "-")
+        k, n = p.active_waypoint, p.n_waypoints
+        driver, phase = str(p.source), str(p.phase)
         elapsed = t - self.t0 if self.t0 is not None else 0.0
         frac = self._fraction(p, k, n)
         eta = (elapsed / frac - elapsed) if frac > 0.05 else math.nan
-        key = (k, mode if phase != "done" else "done")
+        key = (k, driver if phase != "done" else "done")
         now = time.monotonic()
         if key != self._printed or now - self._last_print > 2.0:
             self._printed, self._last_print = key, now
             eta_s = f"ETA {eta:5.0f} s" if math.isfinite(eta) else "ETA   --"
-            reason = f" ({p.get('reason')})" if p.get("reason") else ""
-            print(f"  waypoint {min(k + 1, n)}/{n}  {phase:8s} mode {mode:9s} "
-                  f"elapsed {elapsed:6.1f} s  {eta_s}  e = {float(p.get('cross_track') or math.nan):+.3f} m{reason}",
+            reason = f" ({p.reason})" if p.reason else ""
+            print(f"  waypoint {min(k + 1, n)}/{n}  {phase:8s} driver {driver:9s} "
+                  f"elapsed {elapsed:6.1f} s  {eta_s}  e = {p.cross_track:+.3f} m{reason}",
                   flush=True)
 
 

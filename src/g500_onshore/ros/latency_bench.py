@@ -227,7 +227,7 @@ def _client(duration: float, warmup: float, start_timeout: float, out: str, seed
     from std_msgs.msg import Float64MultiArray
 
     from ..interfaces import rospy_class
-    from ..samples import NavSample
+    from ..records import NavSample
     from .convert import sample_to_navsts, to_sec
 
     rospy.init_node("latency_bench_client", disable_signals=True)

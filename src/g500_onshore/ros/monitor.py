@@ -14,7 +14,7 @@ import sys
 import time
 from typing import IO, Any
 
-from ..jsonsafe import json_safe
+from ..records import json_safe
 from ..trials.monitor import LiveMonitor, render
 
 __all__ = ["run_monitor", "MasterUnreachable"]

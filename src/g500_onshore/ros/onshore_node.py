@@ -7,8 +7,8 @@ parameters, converts messages, calls the cycle and publishes:
   (``sensor_msgs/Joy``) and, when its topic is set, the safety supervisor status;
 * every ``1 / controller.rate_hz`` (10 Hz) of ROS time calls ``cycle.step(now)`` and publishes
   ``cola2_msgs/Setpoints`` (frame_id from the command: COLA2's setpoint selector ranks by it),
-  the mission progress (``std_msgs/String``, one JSON object: t, segment, start, target,
-  active_waypoint, n_waypoints, phase, mode, reason, cross_track, psi_d, saturated), the
+  the mission progress (``std_msgs/String``, one :class:`~g500_onshore.records.Progress` as
+  JSON: t, source, mission_state, phase, segment, start, target, ..., frame_id), the
   cross-track error and desired yaw (``std_msgs/Float64``), a latched ``nav_msgs/Path`` of the
   waypoints and ``/diagnostics``;
 * services ``~start``, ``~pause``, ``~resume``, ``~abort`` (``std_srvs/Trigger``);
@@ -44,6 +44,7 @@ on the log and stderr, exit status 2.
 """
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import math
@@ -62,8 +63,6 @@ from .convert import (
     diagnostics_to_msg,
     joy_to_sample,
     navsts_to_sample,
-    progress_json,
-    progress_record,
     safely,
     safety_to_sample,
     waypoints_to_path,
@@ -500,13 +499,10 @@ class OnshoreNode:
         cmd = result.command
         self.pub_sp.publish(command_to_setpoints(cmd))
         self._sent_this_tick = True
-        rec = progress_record(now, result.progress, cross_track=result.cross_track, psi_d=result.psi_d,
-                              saturated=cmd.saturated, mode=cmd.source, reason=cmd.reason)
-        rec["source"] = cmd.source        # who drove this cycle: joystick, stop, safety, autonomy, idle
-        rec["frame_id"] = cmd.frame_id
+        rec = dataclasses.replace(result.progress, t=now, frame_id=cmd.frame_id)
         with self._lock:
-            rec["clock"] = self.clock.describe()   # the measured clock offset, in plain words ("" when fine)
-        self.pub_progress.publish(String(data=progress_json(rec)))
+            rec = dataclasses.replace(rec, clock=self.clock.describe())  # the measured clock offset ("" when fine)
+        self.pub_progress.publish(String(data=rec.to_json()))
         if math.isfinite(result.cross_track):
             self.pub_xte.publish(Float64(data=float(result.cross_track)))
         if math.isfinite(result.psi_d):
@@ -532,18 +528,18 @@ class OnshoreNode:
     def _log_changes(self, now: float, result: Any) -> None:
         """One log line when the driver or the active waypoint changes (the operator's view)."""
         p = result.progress
-        key = (result.command.source, p.get("active_waypoint"), p.get("phase") == "done")
+        key = (result.command.source, p.active_waypoint, p.phase == "done")
         if key == self._last_logged:
             return
         self._last_logged = key
         source, k, done = key
-        n = p.get("n_waypoints")
+        n = p.n_waypoints
         if done:
             self.rospy.loginfo(f"onshore: t={now:.1f} s: mission done (waypoint {k} of {n})")
         elif source == "autonomy":
-            self.rospy.loginfo(f"onshore: t={now:.1f} s: autonomy, waypoint {k} of {n} ({p.get('phase')})")
+            self.rospy.loginfo(f"onshore: t={now:.1f} s: autonomy, waypoint {k} of {n} ({p.phase})")
         else:
-            self.rospy.logwarn(f"onshore: t={now:.1f} s: {source} drives: {result.command.reason or p.get('mode')} "
+            self.rospy.logwarn(f"onshore: t={now:.1f} s: {source} drives: {result.command.reason or p.mission_state} "
                                f"(waypoint {k} of {n})")
 
     def _check_end(self, now: float, result: Any) -> None:
@@ -556,7 +552,7 @@ class OnshoreNode:
                 self.rospy.signal_shutdown(self._end_reason)
             return
         prog = result.progress
-        if self.exit_when_done and (prog.get("phase") == "done" or prog.get("mode") == "done"):
+        if self.exit_when_done and (prog.phase == "done" or prog.mission_state == "completed"):
             self._end_reason = f"mission complete after {now - self._t_first:.1f} s"
             self._end_at = now + 2.0   # let the last messages reach recorders
             self.rospy.loginfo(f"onshore: {self._end_reason}; shutting down")
@@ -571,8 +567,9 @@ class OnshoreNode:
         try:
             with self._lock:
                 snap = self.cycle.snapshot()
-            prog = self._last_result.progress if self._last_result is not None else {}
-            key = (prog.get("active_waypoint"), prog.get("phase"), prog.get("mode"))
+            prog = self._last_result.progress if self._last_result is not None else None
+            key = (None if prog is None else
+                   (prog.active_waypoint, prog.phase, prog.source, prog.mission_state))
             if force or key != self._last_key or now - self._last_save >= 5.0 or now < self._last_save:
                 self.state.save(snap, now)
                 self._last_key, self._last_save = key, now

@@ -8,19 +8,19 @@ Rules (documented here once; the report repeats them):
 
 * **Active leg of each navigation sample.** With a ``mission_progress`` stream (the bridge's
   and the simulator's bags), a sample takes the leg (``start`` -> ``target``), ``phase`` and
-  ``mode`` of the latest progress record at or before its bag time (both are stamped by the
+  ``source`` (who drove) of the latest progress record at or before its bag time (both are stamped by the
   same recorder clock, immune to a vehicle/shore clock offset); a record older than 1 s leaves
   the sample without a leg. Without progress (a plain ``rosbag record`` on the vehicle:
   navigation, setpoints, maybe joy) the legs are replayed offline with the bridge's own
   cascade switching, :class:`~g500_onshore.gnc.guidance.PathGuidance` (Eq. 13-17), on the
   waypoints of ``--mission`` (else the bag's ``path`` topic with the mission defaults of
   ``config/mission_harbour.yaml`` for the radii and tolerances), fed with every valid sample
-  from the mission start on. The mode then comes from the setpoints: the latest setpoint
+  from the mission start on. Who drove then comes from the setpoints: the latest setpoint
   message within 1 s with ``frame_id`` "open_loop"/"radio_open_loop" means joystick, any other
   frame autonomy, none within 1 s idle; no setpoint topic at all means autonomy throughout.
   The mission starts at the first autonomy sample.
 * **Samples counted in Table 4.** Cross-track error e (Eq. 16) relative to the active leg,
-  over the navigation samples under autonomy (mode "autonomy") until the mission is done:
+  over the navigation samples under autonomy (source "autonomy") until the mission is done:
   the ``tracking`` and ``turning`` phases (while turning at waypoint k+1 the leg is still
   k -> k+1, as in the bridge and the headless simulator, so ``g500 analyse`` of a simulator
   bag agrees with ``g500 simulate``); ``include_turning=False`` counts tracking only, and
@@ -136,13 +136,13 @@ def _valid_mask(nav: NavSeries, warnings: list[str], label: str) -> np.ndarray:
 
 
 class _Legs:
-    """Per-sample leg, phase, mode, psi_d and active waypoint of one position series."""
+    """Per-sample leg, phase, who drove (source), psi_d and active waypoint of one position series."""
 
     def __init__(self, n: int) -> None:
         self.start = np.full((n, 3), np.nan)
         self.target = np.full((n, 3), np.nan)
         self.phase = np.full(n, "", dtype=object)
-        self.mode = np.full(n, "", dtype=object)
+        self.source = np.full(n, "", dtype=object)
         self.psi_d = np.full(n, np.nan)
         self.active = np.full(n, -1, dtype=np.int64)
 
@@ -158,14 +158,14 @@ def _legs_from_progress(data: TrialData, t: np.ndarray) -> _Legs:
     legs.start[ok] = pr.start[j]
     legs.target[ok] = pr.target[j]
     legs.phase[ok] = pr.phase[j]
-    legs.mode[ok] = pr.mode[j]
+    legs.source[ok] = pr.source[j]
     legs.psi_d[ok] = pr.psi_d[j]
     aw = pr.active_waypoint[j]
     legs.active[ok] = np.where(np.isfinite(aw), aw, -1).astype(np.int64)
     return legs
 
 
-def _modes_from_setpoints(data: TrialData, t: np.ndarray) -> np.ndarray:
+def _sources_from_setpoints(data: TrialData, t: np.ndarray) -> np.ndarray:
     sp = data.setpoints
     if sp is None or len(sp) == 0:
         return np.full(t.size, "autonomy", dtype=object)
@@ -201,9 +201,9 @@ def _legs_from_replay(data: TrialData, t: np.ndarray, n: np.ndarray, e: np.ndarr
 
     wps, radii, tols, _ = plan
     legs = _Legs(t.size)
-    mode = _modes_from_setpoints(data, t)
-    legs.mode[:] = mode
-    auto = np.flatnonzero(valid & (mode == "autonomy"))
+    source = _sources_from_setpoints(data, t)
+    legs.source[:] = source
+    auto = np.flatnonzero(valid & (source == "autonomy"))
     if auto.size == 0:
         return legs
     g = PathGuidance(wps, load_controller().los, radii, tols)
@@ -213,7 +213,7 @@ def _legs_from_replay(data: TrialData, t: np.ndarray, n: np.ndarray, e: np.ndarr
     for i in np.flatnonzero(valid)[np.flatnonzero(valid) >= first]:
         if done:
             legs.phase[i] = "done"
-            legs.mode[i] = "done"
+            legs.source[i] = "idle"
             continue
         out = g.update(float(t[i]), float(n[i]), float(e[i]), float(d[i]), float(psi[i]))
         legs.start[i] = out.start
@@ -223,11 +223,11 @@ def _legs_from_replay(data: TrialData, t: np.ndarray, n: np.ndarray, e: np.ndarr
         legs.active[i] = out.active_waypoint
         if out.phase == "done":
             done = True
-            legs.mode[i] = "done"
+            legs.source[i] = "idle"
     return legs
 
 
-def _events(t: np.ndarray, phase: np.ndarray, active: np.ndarray, mode: np.ndarray, t0: float) -> list[dict]:
+def _events(t: np.ndarray, phase: np.ndarray, active: np.ndarray, t0: float) -> list[dict]:
     """Waypoint arrivals (entering the sphere: phase -> turning/done) and turn durations."""
     out: list[dict] = []
     cur: dict | None = None
@@ -265,7 +265,7 @@ def _one_series(data: TrialData, nav: NavSeries, label: str, plan: Any, warnings
         legs = _legs_from_replay(data, t, nav.north, nav.east, nav.depth, nav.yaw, valid, plan)
     err = cross_track(nav.north, nav.east, legs.start, legs.target)
     phases = ("tracking", "turning") if include_turning else ("tracking",)
-    counted = valid & (legs.mode == "autonomy") & np.isin(legs.phase, phases) & np.isfinite(err)
+    counted = valid & (legs.source == "autonomy") & np.isin(legs.phase, phases) & np.isfinite(err)
     yaw_err = _wrap(nav.yaw - legs.psi_d)
     return {"valid": valid, "legs": legs, "e": err, "counted": counted, "yaw_err": yaw_err}
 
@@ -326,7 +326,7 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
     # yaw error (psi - psi_d), over the counted navigation samples and over autonomy samples
     legs = nv["legs"]
     ye = nv["yaw_err"]
-    auto = nv["valid"] & (legs.mode == "autonomy") & np.isfinite(ye)
+    auto = nv["valid"] & (legs.source == "autonomy") & np.isfinite(ye)
     yi = indicators(np.degrees(ye[nv["counted"] & np.isfinite(ye)]))
     res.update({"yaw_rmse_deg": yi["rmse"], "yaw_mae_deg": yi["mae"], "yaw_sd_deg": yi["sd"],
                 "yaw_max_abs_deg": yi["max_abs"]})
@@ -337,14 +337,16 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
     if has_progress:
         pr = data.progress
         assert pr is not None
-        ev_t, ev_phase, ev_wp, ev_mode = pr.t, pr.phase, np.where(np.isfinite(pr.active_waypoint),
-                                                                  pr.active_waypoint, -1).astype(int), pr.mode
+        ev_t, ev_phase, ev_wp, ev_source = pr.t, pr.phase, np.where(np.isfinite(pr.active_waypoint),
+                                                                    pr.active_waypoint, -1).astype(int), pr.source
+        ev_done = (ev_phase == "done") | (pr.mission_state == "completed")
         n_wp = int(np.nanmax(pr.n_waypoints)) if np.isfinite(pr.n_waypoints).any() else None
     else:
-        ev_t, ev_phase, ev_wp, ev_mode = nav.t, legs.phase, legs.active, legs.mode
+        ev_t, ev_phase, ev_wp, ev_source = nav.t, legs.phase, legs.active, legs.source
+        ev_done = ev_phase == "done"
         n_wp = len(plan[0])  # type: ignore[index]
-    auto_ev = np.flatnonzero(ev_mode == "autonomy")
-    done_ev = np.flatnonzero((ev_phase == "done") | (ev_mode == "done"))
+    auto_ev = np.flatnonzero(ev_source == "autonomy")
+    done_ev = np.flatnonzero(ev_done)
     completed = bool(done_ev.size)
     if auto_ev.size:
         t_start = float(ev_t[auto_ev[0]])
@@ -354,14 +356,15 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
     else:
         t_start = t_end = math.nan
         completed = False
-    events = _events(ev_t, ev_phase, ev_wp, ev_mode, t0)
+    events = _events(ev_t, ev_phase, ev_wp, t0)
     res.update({"completed": completed, "mission_time": t_end - t_start, "mission_start": t_start - t0,
                 "mission_end": t_end - t0, "n_waypoints": n_wp,
                 "waypoints_reached": len({e["waypoint"] for e in events}),
                 "turn_time_total": float(sum(e["turn_time"] or 0.0 for e in events)),
                 "waypoint_events": events})
     if has_progress:
-        aborted = np.flatnonzero(np.isin(data.progress.mode, ("aborted", "safety")))  # type: ignore[union-attr]
+        pr = data.progress
+        aborted = np.flatnonzero((pr.mission_state == "aborted") | (pr.source == "safety"))  # type: ignore[union-attr]
         if aborted.size:
             res["abort_reasons"] = sorted({str(r) for r in data.progress.reason[aborted] if r})  # type: ignore[union-attr]
 
@@ -373,7 +376,7 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
     # depth error after first reaching the mission depth
     al = act_s["legs"]
     derr = act.depth - al.target[:, 2]
-    dmask = act_s["valid"] & (al.mode == "autonomy") & np.isfinite(derr)
+    dmask = act_s["valid"] & (al.source == "autonomy") & np.isfinite(derr)
     di = depth_indicators(act.t[dmask] - t0, derr[dmask], depth_tolerance)
     res.update(di)
     if di["depth_reached"]:
@@ -405,7 +408,7 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
         res["saturation_share"] = None
         teleop_sp = np.zeros(0, bool)
     if has_progress:
-        pa = data.progress.mode == "autonomy"  # type: ignore[union-attr]
+        pa = data.progress.source == "autonomy"  # type: ignore[union-attr]
         res["progress_saturated_share"] = float(np.mean(data.progress.saturated[pa])) if pa.any() else math.nan  # type: ignore[union-attr]
 
     # navigation stream health
@@ -423,7 +426,7 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
 
     # joystick override intervals
     if has_progress:
-        res["joystick_intervals"] = _intervals(data.progress.t, data.progress.mode == "joystick", t0)  # type: ignore[union-attr]
+        res["joystick_intervals"] = _intervals(data.progress.t, data.progress.source == "joystick", t0)  # type: ignore[union-attr]
     elif sp is not None and len(sp):
         res["joystick_intervals"] = _intervals(sp.t, teleop_sp, t0)
     else:
@@ -447,7 +450,7 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
     series: dict[str, Any] = {
         "t": nav.t - t0, "north": nav.north, "east": nav.east, "depth": nav.depth, "yaw": nav.yaw,
         "ref": legs.target, "psi_d": legs.psi_d, "e": nv["e"], "counted": nv["counted"], "yaw_err": ye,
-        "mode": legs.mode, "waypoints": waypoints,
+        "source": legs.source, "waypoints": waypoints,
         "rectangle": coverage_rectangle(cov) if cov is not None else None,
     }
     if gt is not None and tv is not None:

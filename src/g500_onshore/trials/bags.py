@@ -45,7 +45,7 @@ import numpy as np
 
 from .. import interfaces
 from ..params import CONFIG_DIR, load_yaml
-from ..samples import Command, JoySample, NavSample, split_stamp
+from ..records import Command, JoySample, NavSample, Progress, json_safe, split_stamp
 
 __all__ = [
     "Topics",
@@ -296,9 +296,11 @@ class BagWriter:
         b = json.dumps(mission_to_mapping(spec), separators=(",", ":")).encode("utf-8")
         self.write_raw(self.topics.mission, _STRING, t, struct.pack("<I", len(b)) + b, latching=1)
 
-    def progress(self, t: float, record: Mapping[str, Any]) -> None:
-        """One mission-progress JSON object (``std_msgs/String``) on mission_progress."""
-        self.string(self.topics.mission_progress, t, json.dumps(record, separators=(",", ":"), allow_nan=True))
+    def progress(self, t: float, record: Progress | Mapping[str, Any]) -> None:
+        """One mission-progress record (``std_msgs/String``, strict JSON) on mission_progress."""
+        text = (record.to_json() if isinstance(record, Progress)
+                else json.dumps(json_safe(record), separators=(",", ":"), allow_nan=False))
+        self.string(self.topics.mission_progress, t, text)
 
     def float64(self, topic: str, t: float, value: float) -> None:
         """A ``std_msgs/Float64`` (topic may be a :class:`Topics` key such as ``"desired_yaw"``)."""
@@ -409,15 +411,13 @@ class SetpointSeries:
         return int(self.t.shape[0])
 
 
-_PROGRESS_NUM = ("segment", "active_waypoint", "n_waypoints", "cross_track", "psi_d")
-_PROGRESS_STR = ("phase", "mode", "reason")
-
-
 @dataclass
 class ProgressSeries:
-    """Mission progress records as columns (``t`` = bag time, ``stamp`` = the record's "t").
+    """Mission progress records (:class:`~g500_onshore.records.Progress`) as columns
+    (``t`` = bag time, ``stamp`` = the record's "t").
 
-    Missing keys become NaN / "" / False. ``records`` keeps the decoded dicts.
+    Missing keys become NaN / "" / False; ``source`` / ``mission_state`` follow
+    :meth:`Progress.labels` (old records' ``mode`` included). ``records`` keeps the decoded dicts.
     """
 
     t: np.ndarray
@@ -428,7 +428,8 @@ class ProgressSeries:
     start: np.ndarray      # (n, 3)
     target: np.ndarray     # (n, 3)
     phase: np.ndarray      # object (str)
-    mode: np.ndarray       # object (str)
+    source: np.ndarray     # object (str): who drove (Driver)
+    mission_state: np.ndarray  # object (str): MissionState
     reason: np.ndarray     # object (str)
     cross_track: np.ndarray
     psi_d: np.ndarray
@@ -464,8 +465,11 @@ class ProgressSeries:
         def txt(key: str) -> np.ndarray:
             return np.array([str(r.get(key, "") or "") for r in records], dtype=object)
 
+        labels = [Progress.labels(r) for r in records]
         return cls(np.asarray(t, dtype=float), num("t"), num("segment"), num("active_waypoint"),
-                   num("n_waypoints"), vec("start"), vec("target"), txt("phase"), txt("mode"),
+                   num("n_waypoints"), vec("start"), vec("target"), txt("phase"),
+                   np.array([s.value for s, _, _ in labels], dtype=object),
+                   np.array([m.value for _, m, _ in labels], dtype=object),
                    txt("reason"), num("cross_track"), num("psi_d"),
                    np.array([bool(r.get("saturated", False)) for r in records], dtype=bool),
                    [dict(r) for r in records])

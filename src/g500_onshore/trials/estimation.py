@@ -37,7 +37,7 @@ from typing import Any, Iterable, Mapping, Sequence
 import numpy as np
 from scipy.optimize import least_squares
 
-from ..jsonsafe import json_safe
+from ..records import json_safe
 from ..vehicle.cola2 import SETPOINT_TIMEOUT
 from ..params import CONFIG_DIR, HydroCoefficients, VehicleParams, load_coefficients, load_vehicle
 

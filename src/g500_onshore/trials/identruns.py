@@ -150,7 +150,7 @@ def fly_run(run: IdentRun, vehicle: VehicleParams, noise: NavigationNoise, seed:
     ``start``: the initial state x (default: at rest at the run's ``start_depth``)."""
     if start is None:
         start = (0.0, 0.0, run.start_depth, 0.0, 0.0, 0.0, 0.0, 0.0)
-    from ..samples import Command
+    from ..records import Command
     from ..vehicle.model import Girona500Model
     from ..vehicle.sensors import NavigationSensor
     from ..vehicle.thrusters import ThrusterModel

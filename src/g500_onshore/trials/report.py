@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from ..jsonsafe import json_safe
+from ..records import json_safe
 
 __all__ = ["write_report", "FIG_SIZE_PX", "render_figures"]
 

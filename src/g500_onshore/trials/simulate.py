@@ -167,7 +167,7 @@ def simulate_mission(
                 recorder.float64("cross_track_error", t, last.cross_track)
                 recorder.float64("desired_yaw", t, last.psi_d)
             g = last.guidance
-            tracking = g is not None and last.progress.get("mode") == "autonomy" and g.phase != "done"
+            tracking = g is not None and last.progress.source == "autonomy" and g.phase != "done"
             new_leg = (g.start, g.target) if g is not None else None
             if new_leg != leg:
                 leg = new_leg

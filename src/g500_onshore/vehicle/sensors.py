@@ -6,7 +6,7 @@ the navigator's *output* from the true state, with independent Gaussian errors o
 standard deviations in :class:`g500_onshore.params.NavigationNoise`, drawn from a seeded
 ``numpy.random.Generator`` (deterministic for a given seed and call sequence).
 
-Fields of a :class:`~g500_onshore.samples.NavSample` produced here:
+Fields of a :class:`~g500_onshore.records.NavSample` produced here:
 
 * ``north``, ``east``, ``depth`` [m] (+ noise ``position`` on N and E, ``depth`` on D);
 * ``yaw`` [rad] wrapped to [-π, π) (+ noise ``yaw_deg``), ``roll = pitch = 0``;
@@ -31,7 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..params import NavigationNoise, ParameterError
-from ..samples import NavSample
+from ..records import NavSample
 from .model import _floats
 
 __all__ = ["NavigationSensor", "ned_to_latlon", "latlon_to_ned", "earth_radii",

@@ -7,7 +7,7 @@ import pytest
 
 from g500_onshore.cli import main
 from g500_onshore.params import HydroCoefficients, load_coefficients, load_vehicle
-from g500_onshore.samples import Command
+from g500_onshore.records import Command
 from g500_onshore.trials import identruns as R
 from g500_onshore.trials.bags import BagWriter
 
@@ -19,7 +19,7 @@ SHORT = dict(hold=12.0, coast=8.0, zigzag_hold=10.0, zigzag_cycles=1)    # as te
 
 def _write_bag(path, seconds=30.0, setpoints=(0.0,) * 5, step_at=None, step=None):
     with BagWriter(path) as bw:
-        from g500_onshore.samples import NavSample
+        from g500_onshore.records import NavSample
         for k in range(int(seconds * 20)):
             t = k * 0.05
             bw.nav(t, NavSample(stamp=t, north=0.0, east=0.0, depth=5.0, yaw=0.0, latitude=41.0, longitude=3.0))

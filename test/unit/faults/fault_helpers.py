@@ -19,7 +19,7 @@ from g500_onshore.gnc.cycle import ControlCycle, CycleResult
 from g500_onshore.gnc.settings import BridgeSettings, load_bridge
 from g500_onshore.params import (LinkParams, MissionSpec, ScenarioParams, load_controller, load_mission,
                                  load_vehicle, parse_mission)
-from g500_onshore.samples import NavSample
+from g500_onshore.records import NavSample
 from g500_onshore.vehicle.cola2 import SetpointWatchdog
 from g500_onshore.vehicle.link import LinkModel
 from g500_onshore.vehicle.model import DEFAULT_DT, Girona500Model
@@ -50,7 +50,7 @@ class Record:
     setpoints: tuple[float, ...]
     source: str
     reason: str
-    mode: str
+    mission_state: str
     phase: str
     waypoint: int
     cross_track: float
@@ -120,8 +120,8 @@ class ClosedLoop:
                 res = self.cycle.step(t)
                 cmd, p = res.command, res.progress
                 last = self.cycle.filter.last_stamp
-                self.records.append(Record(t, cmd.setpoints, cmd.source, cmd.reason, p["mode"], p["phase"],
-                                           p["active_waypoint"], res.cross_track,
+                self.records.append(Record(t, cmd.setpoints, cmd.source, cmd.reason, p.mission_state, p.phase,
+                                           p.active_waypoint, res.cross_track,
                                            t - last if math.isfinite(last) else math.inf, res))
                 self.downlink.send(t, cmd.setpoints)
                 if res.guidance is not None and res.guidance.phase == "done" and self.done_at is None:

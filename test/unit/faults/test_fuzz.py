@@ -30,7 +30,7 @@ from g500_onshore.gnc.navigation import Reason
 from g500_onshore.interfaces import rospy_class
 from g500_onshore.ros.convert import (ConversionError, command_to_setpoints, joy_to_sample, navsts_to_sample,
                                       safety_to_sample, setpoints_to_values, to_stamp)
-from g500_onshore.samples import JoySample, NavSample, SafetySample
+from g500_onshore.records import JoySample, NavSample, SafetySample
 
 FUZZ = settings(derandomize=True, deadline=None, max_examples=400, database=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])

@@ -15,7 +15,7 @@ from g500_onshore.cli import main
 from g500_onshore.gnc.settings import load_bridge, parse_bridge
 from g500_onshore.params import (CONFIG_DIR, ParameterError, load_coefficients, load_controller, load_mission,
                                  load_scenario, load_vehicle, load_yaml, parse_mission, parse_scenario)
-from g500_onshore.samples import Command, NavSample
+from g500_onshore.records import Command, NavSample
 from g500_onshore.trials.bags import BagWriter
 
 BAD_NUMBERS = [-1.0, 0.0, "abc", math.nan, math.inf, -math.inf, None, True, [1.0], {"a": 1}]

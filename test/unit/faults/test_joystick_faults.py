@@ -12,7 +12,7 @@ import pytest
 
 from fault_helpers import CYCLE, JOY_TIMEOUT, drive, is_zero, straight_cycle, well_formed
 from g500_onshore.gnc.joystick import joystick_wrench
-from g500_onshore.samples import JoySample
+from g500_onshore.records import JoySample
 
 JS = straight_cycle().settings.arbiter.joystick
 N_AXES, N_BUTTONS = JS.min_axes, JS.min_buttons       # 5 axes, 2 buttons with config/bridge.yaml
@@ -94,12 +94,12 @@ def test_joystick_lost_while_in_control_gives_zero_then_needs_resume(case):
 
     out = drive(c, t, t + 3.0, joy=stream)
     z = _first_zero(out)
-    latency = z.progress["t"] - last_valid
+    latency = z.progress.t - last_valid
     print(f"\n[joy lost: {case}] zero {latency:.2f} s after the last valid message "
           f"(bar {JOY_TIMEOUT + CYCLE:.2f} s): source={z.command.source} reason={z.command.reason!r}")
     assert latency <= JOY_TIMEOUT + CYCLE + 1e-9
     assert z.command.source == "joystick" and "joystick lost" in z.command.reason
-    after = [r for r in out if r.progress["t"] >= z.progress["t"]]
+    after = [r for r in out if r.progress.t >= z.progress.t]
     assert all(is_zero(r.command.setpoints) and r.command.source == "joystick" for r in after)
     assert all(r.command.frame_id == "open_loop" for r in after)
     # autonomy does not come back by itself, not even with good navigation for 3 s ...

@@ -14,7 +14,7 @@ import pytest
 from fault_helpers import (BRIDGE, CYCLE, NAV_TIMEOUT, drive, is_zero, nav_at, straight_cycle, well_formed)
 from g500_onshore.gnc.navigation import Reason
 from g500_onshore.params import parse_mission
-from g500_onshore.samples import wrap_angle
+from g500_onshore.geometry import wrap_angle
 
 DELAY = 0.1       # navigation arrives 100 ms after its stamp
 T_BAD = 5.0       # when the fault is injected (the vehicle is mid-leg, autonomy driving)
@@ -112,14 +112,14 @@ def test_bad_stream_gives_no_thrust_and_mission_continues(case):
     assert all(well_formed(r.command.setpoints) for r in out)
     first_zero = next(r for r in out if is_zero(r.command.setpoints))
     latency = first_zero.estimate.age        # since the stamp of the newest accepted fix
-    during = [r for r in out if first_zero.progress["t"] <= r.progress["t"] < t_back - 1e-9]
-    back = next(r for r in out if r.progress["t"] >= t_back - 1e-9 and r.command.source == "autonomy")
+    during = [r for r in out if first_zero.progress.t <= r.progress.t < t_back - 1e-9]
+    back = next(r for r in out if r.progress.t >= t_back - 1e-9 and r.command.source == "autonomy")
     print(f"\n[nav stream {case}] reasons {sorted(bad_reasons)}; zero thrust {latency:.2f} s after the last "
-          f"good fix ({first_zero.command.reason!r}); autonomy back {back.progress['t'] - t_back:.2f} s "
+          f"good fix ({first_zero.command.reason!r}); autonomy back {back.progress.t - t_back:.2f} s "
           f"after good data")
     assert latency <= NAV_TIMEOUT + CYCLE + 1e-9
     assert all(is_zero(r.command.setpoints) and r.command.source == "safety" and r.command.reason for r in during)
-    assert back.progress["t"] - t_back <= CYCLE + 1e-9
+    assert back.progress.t - t_back <= CYCLE + 1e-9
     assert not is_zero(back.command.setpoints)
 
 
@@ -144,18 +144,18 @@ def test_frozen_stream_new_stamps_detected():
             out.append(c.step(now))
     first_frozen = next(t for t, r in reasons if r == Reason.FROZEN)
     first_zero = next(r for r in out if is_zero(r.command.setpoints))
-    back = next(r for r in out if r.progress["t"] >= t_back - 1e-9 and r.command.source == "autonomy")
+    back = next(r for r in out if r.progress.t >= t_back - 1e-9 and r.command.source == "autonomy")
     print(f"\n[nav frozen stream] frozen detected {first_frozen - T_BAD:.2f} s after the freeze "
-          f"(frozen_after {frozen_after:g} s); zero thrust at +{first_zero.progress['t'] - T_BAD:.2f} s "
-          f"({first_zero.command.reason!r}); autonomy back +{back.progress['t'] - t_back:.2f} s after fresh data")
+          f"(frozen_after {frozen_after:g} s); zero thrust at +{first_zero.progress.t - T_BAD:.2f} s "
+          f"({first_zero.command.reason!r}); autonomy back +{back.progress.t - t_back:.2f} s after fresh data")
     # until it counts as frozen, the still position disagrees with the reported 0.5 m/s:
     # outliers, possibly a re-initialisation on the still position
     assert {r for _, r in reasons} <= {Reason.ACCEPTED, Reason.OUTLIER, Reason.REINIT_JUMP, Reason.FROZEN}
     assert first_frozen - T_BAD <= frozen_after + 0.1 + 1e-9
-    assert first_zero.progress["t"] - T_BAD <= frozen_after + 0.1 + CYCLE + 1e-9
+    assert first_zero.progress.t - T_BAD <= frozen_after + 0.1 + CYCLE + 1e-9
     assert "frozen" in first_zero.command.reason
-    assert all(is_zero(r.command.setpoints) for r in out if first_zero.progress["t"] <= r.progress["t"] < t_back - 1e-9)
-    assert back.progress["t"] - t_back <= CYCLE + 1e-9
+    assert all(is_zero(r.command.setpoints) for r in out if first_zero.progress.t <= r.progress.t < t_back - 1e-9)
+    assert back.progress.t - t_back <= CYCLE + 1e-9
     assert all(well_formed(r.command.setpoints) for r in out)
 
 

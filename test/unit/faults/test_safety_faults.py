@@ -11,7 +11,7 @@ from __future__ import annotations
 import pytest
 
 from fault_helpers import drive, is_zero, straight_cycle, well_formed
-from g500_onshore.samples import JoySample, SafetySample
+from g500_onshore.records import JoySample, SafetySample
 
 NAMES = {2: "ABORT", 3: "ABORT_AND_SURFACE", 4: "EMERGENCY_SURFACE", 5: "DROP_WEIGHT"}
 
@@ -25,7 +25,7 @@ def test_supervisor_abort_or_surface_mid_leg(action):
     out = drive(c, 5.0, 8.0)
     first = out[0]
     print(f"\n[safety {NAMES[action]}] zero from the first cycle after the request "
-          f"(+{first.progress['t'] - 5.0:.2f} s); reason {first.command.reason!r}; frame {first.command.frame_id}")
+          f"(+{first.progress.t - 5.0:.2f} s); reason {first.command.reason!r}; frame {first.command.frame_id}")
     assert all(r.command.source == "safety" and is_zero(r.command.setpoints) for r in out)
     assert NAMES[action] in first.command.reason and "battery low" in first.command.reason
     assert first.command.frame_id == c.settings.arbiter.frame_ids["safety"]

@@ -10,7 +10,7 @@ from hypothesis import HealthCheck, given, settings as hsettings, strategies as 
 from g500_onshore.gnc.arbiter import AutonomyCommand, NavStatus, PriorityArbiter
 from g500_onshore.gnc.joystick import joystick_wrench
 from g500_onshore.gnc.settings import ArbiterSettings, JoystickSettings, load_bridge
-from g500_onshore.samples import JoySample, SafetySample
+from g500_onshore.records import JoySample, SafetySample
 
 # Eq. 5-6 configuration (SPEC section 4), a stand-in for vehicle/thrusters.py's allocator:
 # least-squares forces, linear 100 N per unit setpoint, scaled down (direction kept) to fit.

@@ -10,7 +10,7 @@ import pytest
 from g500_onshore.gnc.clock import ClockOffset, ClockSettings, parse_clock
 from g500_onshore.gnc.navigation import NavigationFilter, Reason
 from g500_onshore.params import CONFIG_DIR, ParameterError, load_yaml
-from g500_onshore.samples import NavSample
+from g500_onshore.records import NavSample
 
 CONFIG = parse_clock(load_yaml(CONFIG_DIR / "bridge.yaml", "bridge")["clock"])
 AUTO = dataclasses.replace(CONFIG, offset="auto")

@@ -8,10 +8,11 @@ import pytest
 from g500_onshore.gnc.cycle import ControlCycle
 from g500_onshore.gnc.settings import load_bridge
 from g500_onshore.params import load_controller, load_mission, load_vehicle, parse_mission
-from g500_onshore.samples import JoySample, NavSample, SafetySample
+from g500_onshore.records import JoySample, NavSample, SafetySample
 
-PROGRESS_KEYS = {"t", "segment", "start", "target", "active_waypoint", "n_waypoints", "phase", "mode",
-                 "reason", "cross_track", "along_track", "psi_d", "saturated"}
+PROGRESS_KEYS = {"t", "segment", "start", "target", "active_waypoint", "n_waypoints", "phase", "source",
+                 "mission_state", "reason", "cross_track", "along_track", "psi_d", "saturated", "frame_id",
+                 "clock"}
 
 
 def make_cycle(mode: str = "pathframe", autostart: bool = True, mission=None) -> ControlCycle:
@@ -38,7 +39,7 @@ def test_no_navigation_no_thrust_with_a_reason() -> None:
     r = c.step(0.0)
     assert r.command.setpoints == (0.0,) * 5
     assert r.command.reason
-    assert set(r.progress) == PROGRESS_KEYS
+    assert set(r.progress.as_dict()) == PROGRESS_KEYS
     assert math.isnan(r.cross_track)
 
 
@@ -47,8 +48,8 @@ def test_autonomy_drives_forward_on_the_first_leg() -> None:
     feed(c, 0.0, 1.0)
     r = c.step(1.0)
     assert r.command.source == "autonomy" and r.command.reason == ""
-    assert r.progress["mode"] == "autonomy" and r.progress["segment"] == 0
-    assert r.progress["active_waypoint"] == 1
+    assert r.progress.source == "autonomy" and r.progress.segment == 0
+    assert r.progress.active_waypoint == 1
     sp = r.command.setpoints
     assert len(sp) == 5 and all(-1.0 <= s <= 1.0 for s in sp)
     # surge pair pushes forward: negative setpoints through T's -1 entries (Eq. 6)
@@ -62,7 +63,7 @@ def test_without_autostart_the_mission_waits_for_start() -> None:
     c = make_cycle(autostart=False)
     feed(c, 0.0, 1.0)
     r = c.step(1.0)
-    assert r.command.setpoints == (0.0,) * 5 and r.progress["mode"] == "idle"
+    assert r.command.setpoints == (0.0,) * 5 and r.progress.source == "idle" and r.progress.mission_state == "idle"
     ok, _ = c.start(1.0)
     assert ok
     assert c.step(1.05).command.source == "autonomy"
@@ -126,29 +127,29 @@ def test_progress_survives_a_restart_and_waits_for_resume() -> None:
         c.on_navigation(nav(t, n=n, yaw=0.0 if n < 29.9 else math.pi / 2, u=0.5 if n < 29.9 else 0.0), t)
         if i % 2 == 0:
             r = c.step(t)
-    assert r.progress["active_waypoint"] == 2
+    assert r.progress.active_waypoint == 2
     state = c.snapshot()
     c2 = make_cycle()
     c2.restore(state)
     feed(c2, t, t + 1.0, n=30.0, yaw=math.pi / 2)
     r2 = c2.step(t + 1.0)
-    assert r2.command.setpoints == (0.0,) * 5 and r2.progress["mode"] == "paused"
-    assert r2.progress["active_waypoint"] == 2
+    assert r2.command.setpoints == (0.0,) * 5 and r2.progress.mission_state == "paused"
+    assert r2.progress.active_waypoint == 2
     assert c2.resume(t + 1.0)[0]
     r3 = c2.step(t + 1.05)
-    assert r3.command.source == "autonomy" and r3.progress["active_waypoint"] == 2
+    assert r3.command.source == "autonomy" and r3.progress.active_waypoint == 2
 
 
 def test_mission_done_goes_idle_with_zero_thrust() -> None:
     c = make_cycle(mission=parse_mission({"waypoints": [[0, 0, 4], [5, 0, 4]]}))
     feed(c, 0.0, 0.5, n=0.0)
-    assert c.step(0.5).progress["phase"] == "tracking"
+    assert c.step(0.5).progress.phase == "tracking"
     feed(c, 0.55, 1.5, n=5.0)            # (a jump the EKF takes in, < gate)
     r = c.step(1.5)
     for t in (1.6, 1.7, 1.8):
         feed(c, t - 0.05, t, n=5.0)
         r = c.step(t)
-    assert r.progress["phase"] == "done" and r.progress["mode"] == "done"
+    assert r.progress.phase == "done" and r.progress.mission_state == "completed"
     assert r.command.setpoints == (0.0,) * 5
 
 
@@ -157,7 +158,7 @@ def test_paper_mode_saturates_far_from_the_target_and_says_so() -> None:
     wp0 = c.waypoints[0]
     feed(c, 0.0, 1.0, n=wp0[0], e=wp0[1], yaw=0.4636)
     r = c.step(1.0)
-    assert r.command.saturated and r.progress["saturated"]
+    assert r.command.saturated and r.progress.saturated
     assert max(abs(s) for s in r.command.setpoints) == pytest.approx(1.0, abs=1e-6)
 
 

@@ -9,7 +9,7 @@ import pytest
 from g500_onshore.gnc.guidance import (GuidanceOutput, LosGuidance, PathGuidance, along_track,
                                        cross_track_error, path_angle)
 from g500_onshore.params import PidGains
-from g500_onshore.samples import wrap_angle
+from g500_onshore.geometry import wrap_angle
 
 DEG = math.radians(1.0)
 LOS = PidGains(kp=0.0333)

@@ -5,7 +5,7 @@ import math
 
 from g500_onshore.gnc.joystick import JoystickInput, Presses, joystick_wrench
 from g500_onshore.gnc.settings import load_bridge
-from g500_onshore.samples import JoySample
+from g500_onshore.records import JoySample
 
 JS = load_bridge().arbiter.joystick
 

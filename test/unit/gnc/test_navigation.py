@@ -13,7 +13,7 @@ import pytest
 from g500_onshore.gnc.navigation import NavigationFilter, Reason
 from g500_onshore.gnc.settings import NavFilterSettings, load_bridge, parse_bridge
 from g500_onshore.params import ParameterError
-from g500_onshore.samples import NavSample
+from g500_onshore.records import NavSample
 
 LAT, LON = 41.98, 3.21   # any valid position (lat = lon = 0 is COLA2's "invalid")
 

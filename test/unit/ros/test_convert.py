@@ -17,7 +17,7 @@ from g500_onshore.interfaces import rospy_class  # noqa: E402
 from g500_onshore.params import ParameterError  # noqa: E402
 from g500_onshore.ros import convert as C  # noqa: E402
 from g500_onshore.ros import params as RP  # noqa: E402
-from g500_onshore.samples import Command, NavSample  # noqa: E402
+from g500_onshore.records import Command, NavSample  # noqa: E402
 
 NavSts = rospy_class("NavSts")
 Setpoints = rospy_class("Setpoints")
@@ -172,24 +172,6 @@ def test_safety_to_sample() -> None:
 
 
 # ----------------------------------------------------------------------------- outputs
-
-def test_progress_record_has_every_key_and_is_strict_json() -> None:
-    rec = C.progress_record(3.0, {"segment": 1, "start": (0.0, 0.0, 4.0), "target": [10.0, 0.0, 4.0],
-                                  "active_waypoint": 2, "n_waypoints": 6, "phase": "track", "extra": 1},
-                            cross_track=math.nan, psi_d=0.5, saturated=False, mode="autonomy", reason="")
-    assert set(C.PROGRESS_KEYS) <= set(rec)
-    assert rec["cross_track"] is None and rec["psi_d"] == 0.5 and rec["mode"] == "autonomy"
-    assert rec["start"] == [0.0, 0.0, 4.0] and rec["extra"] == 1
-    text = C.progress_json(rec)
-    assert json.loads(text)["active_waypoint"] == 2
-    assert "NaN" not in text
-
-
-def test_progress_record_keeps_core_mode_and_reason() -> None:
-    rec = C.progress_record(1.0, {"mode": "safety", "reason": "navigation lost"}, cross_track=0.1, psi_d=0.0,
-                            saturated=True, mode="autonomy", reason="other")
-    assert rec["mode"] == "safety" and rec["reason"] == "navigation lost" and rec["saturated"] is True
-
 
 def test_diagnostics_to_msg() -> None:
     arr = C.diagnostics_to_msg([("ekf", "ok", "healthy", {"sigma": 0.12345678}), ("arbiter", 1, "joystick", None),

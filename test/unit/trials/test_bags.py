@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from g500_onshore import interfaces
-from g500_onshore.samples import Command, JoySample, NavSample
+from g500_onshore.records import Command, JoySample, NavSample
 from g500_onshore.trials import bags
 from g500_onshore.trials.bags import BagError, BagWriter, load_topics, read_trial
 

@@ -46,7 +46,7 @@ def test_report_renders_with_valid_figures(tmp_path: Path) -> None:
 
 def test_report_without_setpoints_or_mission(tmp_path: Path) -> None:
     bag = tmp_path / "p.bag"
-    from g500_onshore.samples import NavSample
+    from g500_onshore.records import NavSample
     from g500_onshore.trials.bags import BagWriter
 
     with BagWriter(bag) as w:

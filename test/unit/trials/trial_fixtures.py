@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from g500_onshore.samples import Command, JoySample, NavSample
+from g500_onshore.records import Command, JoySample, NavSample
 from g500_onshore.trials.bags import BagWriter
 
 AMP = 0.3                 # amplitude A of e(t) = A sin(w t) [m]

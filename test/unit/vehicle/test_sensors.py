@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from g500_onshore.params import NavigationNoise, ParameterError
-from g500_onshore.samples import NavSample
+from g500_onshore.records import NavSample
 from g500_onshore.vehicle.sensors import NavigationSensor, latlon_to_ned, ned_to_latlon
 
 X = np.array([12.0, -7.5, 4.2, 3.5, 0.6, -0.1, 0.05, 0.02])   # yaw 3.5 rad: wraps to 3.5 - 2 pi

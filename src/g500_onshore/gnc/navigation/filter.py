@@ -42,7 +42,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from g500_onshore.geometry import wrap_angle as _wrap
-from g500_onshore.samples import NavSample
+from g500_onshore.records import NavSample
 
 from ..settings import NavFilterSettings
 from .gates import FrozenCheck, JumpTracker, Reason, Verdict, component_d2, input_gate, sequence_gate
@@ -188,7 +188,7 @@ def spd6_inv(s: tuple[float, ...]) -> tuple[float, ...] | None:
 
 
 class NavigationFilter:
-    """Gated EKF over :class:`~g500_onshore.samples.NavSample` (module docstring)."""
+    """Gated EKF over :class:`~g500_onshore.records.NavSample` (module docstring)."""
 
     def __init__(self, settings: NavFilterSettings | None = None) -> None:
         self.settings = settings if settings is not None else NavFilterSettings()

@@ -26,7 +26,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from g500_onshore.samples import NavSample
+from g500_onshore.records import NavSample
 
 from ..settings import NavFilterSettings
 from .model import propagate

@@ -13,7 +13,7 @@ from reference import REFERENCES, reference_filter
 from g500_onshore.gnc.navigation import NavigationFilter
 from g500_onshore.gnc.navigation.filter import spd6_inv
 from g500_onshore.gnc.navigation.model import fill_jacobian, propagate
-from g500_onshore.samples import NavSample
+from g500_onshore.records import NavSample
 
 LAT, LON = 41.98, 3.21
 
