@@ -9,6 +9,7 @@ kwargs = dict(
     packages=[
         "g500_onshore",
         "g500_onshore.interfaces",
+        "g500_onshore.params",
         "g500_onshore.vehicle",
         "g500_onshore.gnc",
         "g500_onshore.trials",

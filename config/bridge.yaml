@@ -1,7 +1,7 @@
 # Onshore bridge parameters (SPEC section 6): navigation filter, priority arbiter, joystick
-# mapping and timeouts. Loaded by g500_onshore.gnc.settings.load_bridge(); every key may be
+# mapping and timeouts. Loaded by g500_onshore.params.load_bridge(); every key may be
 # overridden with a dotted name (e.g. "timeouts.joystick") from a launch file.
-# Topic names live in topics.yaml; other sections of this file belong to the bridge node.
+# Topic names live in topics.yaml. These values are the only defaults: code has none.
 
 timeouts:
   navigation: 1.0        # [s] newest accepted fix older than this -> no autonomous thrust (COLA2: 1 s)

@@ -9,7 +9,7 @@ pid:                          # Table 3: separate PIDs on North, East, Down and 
   yaw:   {kp: 63.425,  ki: 0.0037, kd: 271.85}
 los:   {kp: 0.0333, ki: 0.0}      # Table 3, LOS row: chi_r = arctan(-Kp e - Ki int e) (Eq. 15)
 
-# Mode-specific settings (ControllerParams.extra). The Table 3 PIDs above are used by both.
+# Mode-specific settings (ControllerParams.pathframe: every key required). The Table 3 PIDs above are used by both.
 modes:
   paper: {}                   # the article's scheme exactly as printed: no feed-forward
   pathframe:

@@ -15,7 +15,7 @@ from sensor_msgs.msg import Joy
 from rostest_helpers import BridgeGraph, call_trigger, is_zero
 
 from g500_onshore.gnc.joystick import joystick_wrench
-from g500_onshore.gnc.settings import load_bridge
+from g500_onshore.params import load_bridge
 from g500_onshore.params import load_vehicle
 from g500_onshore.vehicle.thrusters import ThrusterModel
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 import time
 
 from g500_onshore.gnc.arbiter import NavStatus, PriorityArbiter
-from g500_onshore.gnc.settings import load_bridge
+from g500_onshore.params import load_bridge
 from g500_onshore.records import JoySample
 
 from .figure import Bar, Figure, percentile

@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from ..gnc.cycle import ControlCycle
-from ..gnc.settings import load_bridge
+from ..params import load_bridge
 from ..params import CONFIG_DIR, load_controller, load_mission, load_scenario, load_vehicle
 from ..trials.simulate import simulate_mission
 from .figure import Bar, Figure, percentile

@@ -58,7 +58,7 @@ from typing import Any, Callable, NamedTuple, Sequence
 from g500_onshore.records import Command, JoySample, SafetySample
 
 from .joystick import JoystickInput
-from .settings import ArbiterSettings
+from ..params import ArbiterSettings, load_bridge
 
 __all__ = ["SOURCES", "NavStatus", "AutonomyCommand", "Decision", "PriorityArbiter", "Allocator"]
 
@@ -125,7 +125,7 @@ class PriorityArbiter:
 
     def __init__(self, settings: ArbiterSettings | None = None, allocate: Allocator | None = None,
                  n_thrusters: int = 5) -> None:
-        self.settings = settings if settings is not None else ArbiterSettings()
+        self.settings = settings if settings is not None else load_bridge().arbiter
         if n_thrusters < 1:
             raise ValueError(f"n_thrusters must be >= 1, got {n_thrusters}")
         self._allocate = allocate

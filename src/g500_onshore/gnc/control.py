@@ -112,22 +112,21 @@ class Controller:
     def __init__(self, params: ControllerParams, vehicle: VehicleParams) -> None:
         self.params = params
         self.mode = params.mode
-        x = dict(params.extra)
-        self._x = x
+        x = params.pathframe
         pf = self.mode == "pathframe"
-        ilim = float(x.get("integral_limit", math.inf)) if pf else math.inf
+        ilim = x.integral_limit if pf else math.inf
         self.north = Pid(params.north, ilim)
         self.east = Pid(params.east, ilim)
         self.down = Pid(params.down)
         self.yaw = Pid(params.yaw)
-        self.cross = Pid(PidGains(params.east.kp, float(x.get("cross_track_ki", 0.0)), params.east.kd), ilim)
-        self.speed = Pid(PidGains(float(x.get("speed_kp", 0.0)), float(x.get("speed_ki", 0.0)), 0.0), ilim)
+        # the path-frame loops (used in that mode only)
+        self.cross = Pid(PidGains(params.east.kp, x.cross_track_ki, params.east.kd), ilim)
+        self.speed = Pid(PidGains(x.speed_kp, x.speed_ki, 0.0), ilim)
         if pf:
-            self.down = Pid(PidGains(params.down.kp, params.down.ki + float(x.get("depth_ki", 0.0)), params.down.kd),
-                            float(x.get("integral_limit", math.inf)))
-        self.cruise = float(x.get("cruise_speed", 0.5))
-        self.decel = float(x.get("approach_deceleration", 0.05))
-        self.z_ff = vehicle.net_buoyancy if (pf and x.get("buoyancy_feedforward", True)) else 0.0
+            self.down = Pid(PidGains(params.down.kp, params.down.ki + x.depth_ki, params.down.kd), x.integral_limit)
+        self.cruise = x.cruise_speed
+        self.decel = x.approach_deceleration
+        self.z_ff = vehicle.net_buoyancy if (pf and x.buoyancy_feedforward) else 0.0
         c = vehicle.coefficients
         self._xu, self._xuu = c.X_u, c.X_uu
         self._last_t: float | None = None

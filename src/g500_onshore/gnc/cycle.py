@@ -25,7 +25,7 @@ import math
 from dataclasses import dataclass, replace
 from typing import Any
 
-from ..params import ControllerParams, MissionSpec, VehicleParams
+from ..params import BridgeSettings, ControllerParams, MissionSpec, VehicleParams
 from ..records import Command, Driver, JoySample, MissionState, NavSample, Phase, Progress, SafetySample
 from ..vehicle.thrusters import ThrusterModel
 from .arbiter import Decision, PriorityArbiter
@@ -33,7 +33,6 @@ from .control import Controller
 from .coverage import mission_tolerances, mission_waypoints
 from .guidance import GuidanceOutput, PathGuidance, along_track, cross_track_error
 from .navigation import Estimate, NavigationFilter, Verdict
-from .settings import BridgeSettings
 
 __all__ = ["ControlCycle", "CycleResult", "SATURATION_MODE"]
 
@@ -71,14 +70,7 @@ class ControlCycle:
         self.settings = settings
         self.waypoints = mission_waypoints(mission)
         radii, tolerances = mission_tolerances(mission)
-        los = controller.los
-        if controller.mode == "pathframe":
-            from ..params import PidGains
-
-            x = controller.extra
-            los = PidGains(float(x.get("los_kp", los.kp)), float(x.get("los_ki", los.ki)), 0.0,
-                           los.integral_limit)
-        self.guidance = PathGuidance(self.waypoints, los, radii, tolerances)
+        self.guidance = PathGuidance(self.waypoints, controller.los_gains, radii, tolerances)
         self.filter = NavigationFilter(settings.navigation)
         self.control = Controller(controller, vehicle)
         self.thrusters = ThrusterModel(vehicle.thrusters, saturation=SATURATION_MODE)

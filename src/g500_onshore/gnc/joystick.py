@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 from typing import Any, NamedTuple, Sequence
 
-from .settings import JoystickSettings
+from ..params import JoystickSettings
 
 __all__ = ["Presses", "JoystickInput", "joystick_wrench"]
 

@@ -2,9 +2,11 @@
 
 The launch files ``rosparam load`` the YAML files of ``config/`` into each node's private
 namespace (``~controller``, ``~bridge``, ``~topics``, ``~mission``, ``~vehicle``), so every
-value can be overridden with a ``<param>`` or ``<rosparam>`` in a launch file. The loaders of
-:mod:`g500_onshore.params` and :mod:`g500_onshore.gnc.settings` check the values and raise a
-:class:`~g500_onshore.params.ParameterError` with a dotted name (``controller.pid.north.kp``);
+value can be overridden with a ``<param>`` or ``<rosparam>`` in a launch file. What the
+parameter server holds is applied over the files as dotted-key overrides, the one override
+mechanism of :mod:`g500_onshore.params` (:func:`~g500_onshore.params.apply_overrides`), whose
+loaders check the values and raise a :class:`~g500_onshore.params.ParameterError` with a
+dotted name (``controller.pid.north.kp``);
 :func:`ros_name` turns that into the ROS parameter a user sets (``/onshore/controller/pid/north/kp``)
 so that a node can stop at start with a message naming it.
 
@@ -13,14 +15,12 @@ tested without a ROS master; rospy is only imported by :func:`rospy_getter`.
 """
 from __future__ import annotations
 
-import dataclasses
 import math
 import os
-from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
 
 from .. import params as P
-from ..trials.bags import load_topics
+from ..params.topics import OPTIONAL_TOPICS
 
 __all__ = [
     "Getter",
@@ -40,7 +40,6 @@ __all__ = [
     "load_scenario_params",
     "load_bridge_settings",
     "file_section",
-    "deep_merge",
     "default_state_file",
     "TOPIC_DEFAULTS",
 ]
@@ -57,11 +56,7 @@ MISSING: Any = _Missing()
 
 #: Girona500 default topic names (SPEC section 3): those of ``config/topics.yaml``, read
 #: through the same loader the bag tools use (one list of topics for the whole product).
-TOPIC_DEFAULTS: dict[str, str] = dataclasses.asdict(load_topics())
-
-
-#: Topics that may be switched off with an empty name.
-OPTIONAL_TOPICS = frozenset({"safety_status"})
+TOPIC_DEFAULTS: dict[str, str] = P.load_topics().as_dict()
 
 
 def rospy_getter() -> Getter:
@@ -104,7 +99,7 @@ def get_number(get: Getter, name: str, default: float, *, positive: bool = False
                lo: float | None = None, hi: float | None = None) -> float:
     """``~name`` as a finite float, checked (ParameterError naming ``name``)."""
     value = get(f"~{name}", default)
-    return P._number(name, value, positive=positive, nonneg=nonneg, lo=lo, hi=hi)
+    return P.number(name, value, positive=positive, nonneg=nonneg, lo=lo, hi=hi)
 
 
 def get_int(get: Getter, name: str, default: int, *, lo: int | None = None) -> int:
@@ -137,16 +132,9 @@ def get_str(get: Getter, name: str, default: str, *, allow_empty: bool = True) -
 
 
 def topic_names(get: Getter, keys: Sequence[str] | None = None) -> dict[str, str]:
-    """Topic names from ``~topics`` (loaded from ``config/topics.yaml``), Girona500 defaults."""
-    given = section(get, "topics")
-    out = dict(TOPIC_DEFAULTS)
-    for k, v in given.items():
-        if k in OPTIONAL_TOPICS and v in ("", None):
-            out[str(k)] = ""           # not used (e.g. no safety supervisor)
-            continue
-        if not isinstance(v, str) or not v.strip():
-            raise P.ParameterError(f"topics.{k}", f"must be a non-empty topic name, got {v!r}")
-        out[str(k)] = v.strip()
+    """Topic names: ``~topics`` over ``config/topics.yaml`` (the bag tools' loader); an empty
+    name switches an optional topic off (``safety_status``)."""
+    out = P.load_topics(overrides=section(get, "topics")).as_dict()
     if keys is not None:
         missing = [k for k in keys if k not in out]
         if missing:
@@ -171,18 +159,7 @@ def load_vehicle_params(get: Getter) -> P.VehicleParams:
         if not cpath.is_file():
             raise P.ParameterError("coefficients", f"no such file: {coeff}")
         coeff = str(cpath)
-    return P.load_vehicle(coefficients=coeff, overrides=overrides or None)
-
-
-def deep_merge(base: Mapping[str, Any], over: Mapping[str, Any]) -> dict[str, Any]:
-    """``over`` merged into a copy of ``base``, mapping by mapping (lists and scalars replace)."""
-    out = dict(base)
-    for k, v in over.items():
-        if isinstance(v, Mapping) and isinstance(out.get(k), Mapping):
-            out[k] = deep_merge(out[k], v)
-        else:
-            out[k] = v
-    return out
+    return P.load_vehicle(coefficients=coeff, overrides=P.flatten(overrides) or None)
 
 
 def file_section(get: Getter, name: str, default_file: str) -> tuple[dict[str, Any], str]:
@@ -190,8 +167,9 @@ def file_section(get: Getter, name: str, default_file: str) -> tuple[dict[str, A
     with the parameter-server mapping ``~<name>`` merged over it, key by key.
 
     So a launch file may ``rosparam load`` the whole file into ``~<name>`` or set only the values
-    it changes; and a file value the parameter server cannot hold (YAML ``null``: XML-RPC has no
-    nil) still comes from the file. Returns (mapping, description of the source).
+    it changes (each leaf is a dotted-key override, :func:`~g500_onshore.params.apply_overrides`);
+    and a file value the parameter server cannot hold (YAML ``null``: XML-RPC has no nil) still
+    comes from the file. Returns (mapping, description of the source).
     """
     fname = get(f"~{name}_file", "") or default_file
     if not isinstance(fname, str):
@@ -201,7 +179,7 @@ def file_section(get: Getter, name: str, default_file: str) -> tuple[dict[str, A
         raise P.ParameterError(f"{name}_file", f"no such file: {fname}")
     base = P.load_yaml(path, name)
     over = section(get, name)
-    return deep_merge(base, over), (f"{path} + ~{name}" if over else str(path))
+    return P.apply_overrides(base, P.flatten(over), name), (f"{path} + ~{name}" if over else str(path))
 
 
 def load_controller_params(get: Getter) -> P.ControllerParams:
@@ -212,15 +190,13 @@ def load_controller_params(get: Getter) -> P.ControllerParams:
     mode = None if mode is MISSING or mode in (None, "") else str(mode)
     if mode is None and get("~scenario", "") not in ("", None):
         mode = load_scenario_params(get).mode
-    return P.load_controller(mode=mode, overrides=data)
+    return P.parse_controller(data, mode)
 
 
 def load_bridge_settings(get: Getter) -> Any:
     """``~bridge`` over ``~bridge_file`` (``config/bridge.yaml``) -> ``BridgeSettings``."""
-    from ..gnc.settings import parse_bridge
-
-    data, source = file_section(get, "bridge", "bridge.yaml")
-    return parse_bridge(data, source=source)
+    data, origin = file_section(get, "bridge", "bridge.yaml")
+    return P.parse_bridge(data, origin=origin)
 
 
 def load_mission_params(get: Getter) -> P.MissionSpec:
@@ -230,7 +206,7 @@ def load_mission_params(get: Getter) -> P.MissionSpec:
     if data is not MISSING and data is not None:
         if not isinstance(data, Mapping):
             raise P.ParameterError("mission", f"must be a mapping (coverage: or waypoints:), got {data!r}")
-        return P.parse_mission(dict(data), source="rosparam ~mission")
+        return P.parse_mission(dict(data), origin="rosparam ~mission")
     path = get("~mission_file", "")
     if not path:
         return P.load_mission()
@@ -244,36 +220,26 @@ def load_mission_params(get: Getter) -> P.MissionSpec:
 
 def load_scenario_params(get: Getter) -> P.ScenarioParams:
     """``~scenario`` (a built-in name, ``paper`` or ``harsh``, or a scenario file; default
-    ``paper``), with the sections ``~current``, ``~navigation_noise`` and ``~link`` (and the
-    scalars ``~seed``, ``~max_time``) overriding the file's, key by key."""
+    ``paper``), with the sections ``~current``, ``~navigation_noise``, ``~link`` and ``~plant``
+    (and the scalars ``~seed``, ``~max_time``) overriding the file's, key by key (dotted-key
+    overrides, as a campaign grid names them)."""
     name = get("~scenario", "paper")
     if not isinstance(name, str) or not name.strip():
         raise P.ParameterError("scenario", f"must be a scenario name or file, got {name!r}")
-    name = name.strip()
-    if name in P.BUILTIN_SCENARIOS:
-        path = P.CONFIG_DIR / "scenarios" / f"{name}.yaml"
-    else:
-        path = Path(name)
-        if not path.is_file():
-            raise P.ParameterError("scenario", f"{name!r} is neither a built-in scenario "
-                                   f"({', '.join(P.BUILTIN_SCENARIOS)}) nor a readable file")
-    data = dict(P.load_yaml(path, "scenario"))
-    for key in ("current", "navigation_noise", "link"):
-        over = section(get, key)
-        if over:
-            merged = dict(data.get(key) or {})
-            merged.update(over)
-            data[key] = merged
+    path = P.scenario_path(name.strip())
+    overrides: dict[str, Any] = {}
+    for key in ("current", "navigation_noise", "link", "plant"):
+        overrides.update(P.flatten(section(get, key), key))
     for key in ("seed", "max_time"):
         v = get(f"~{key}", MISSING)
         if v is not MISSING and v is not None:
-            data[key] = v
+            overrides[key] = v
     try:
-        return P.parse_scenario(data, default_name=path.stem)
+        return P.scenario_from_mapping(P.load_yaml(path, "scenario"), overrides, default_name=path.stem)
     except P.ParameterError as exc:
         # "scenario.link.delay" -> the ROS parameter that overrides it is ~link/delay
         name = exc.name[len("scenario."):] if exc.name.startswith("scenario.") else exc.name
-        raise P.ParameterError(name, str(exc).split(": ", 1)[-1]) from None
+        raise P.ParameterError(name, exc.detail) from None
 
 
 def default_state_file() -> str:
@@ -295,7 +261,7 @@ def finite_vector(name: str, value: Any, n: int) -> tuple[float, ...]:
             value = yaml.safe_load(value)
         except yaml.YAMLError:
             raise P.ParameterError(name, f"must be a list of {n} numbers, got {value!r}") from None
-    vals = P._vector(name, value, n)
+    vals = P.vector(name, value, n)
     if not all(math.isfinite(v) for v in vals):
         raise P.ParameterError(name, "must be finite")
     return vals

@@ -185,7 +185,7 @@ def _mission_plan(mission: MissionSpec | None, data: TrialData) -> tuple[list, l
     if mission is not None:
         wps = mission_waypoints(mission)
         radii, tols = mission_tolerances(mission)
-        return wps, radii, tols, f"mission {mission.source or '(given)'}"
+        return wps, radii, tols, f"mission {mission.origin or '(given)'}"
     if data.waypoints is not None and len(data.waypoints) >= 2:
         default = load_mission()
         wps = [tuple(map(float, w)) for w in data.waypoints]
@@ -286,7 +286,7 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
     mission_source = "given" if mission is not None else "none"
     if mission is None and data.mission_json:
         try:
-            mission = parse_mission(json.loads(data.mission_json), source=f"{data.path} (mission topic)")
+            mission = parse_mission(json.loads(data.mission_json), origin=f"{data.path} (mission topic)")
             mission_source = "bag"
         except (ValueError, TypeError) as exc:   # ParameterError and JSON errors are ValueErrors
             warnings.append(f"the bag's recorded mission is unusable ({exc}); analysed without it")

@@ -37,19 +37,17 @@ import os
 import struct
 import sys
 import time as _time
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
 import numpy as np
 
 from .. import interfaces
-from ..params import CONFIG_DIR, load_yaml
+from ..params import Topics, load_topics
 from ..records import Command, JoySample, NavSample, Progress, json_safe, split_stamp
 
 __all__ = [
-    "Topics",
-    "load_topics",
     "BagError",
     "BagWriter",
     "NavSeries",
@@ -75,50 +73,6 @@ _STRING = "std_msgs/msg/String"
 _FLOAT64 = "std_msgs/msg/Float64"
 _JOY = "sensor_msgs/msg/Joy"
 _PATH = "nav_msgs/msg/Path"
-
-
-# =========================================================================== topics
-
-@dataclass(frozen=True)
-class Topics:
-    """Topic names of ``config/topics.yaml`` (SPEC section 3)."""
-
-    navigation: str = "/girona500/navigator/navigation"
-    thruster_setpoints: str = "/girona500/controller/thruster_setpoints"
-    joy: str = "/girona500/joy"
-    safety_status: str = "/girona500/safety_supervisor/status"
-    ground_truth: str = "/girona500/sim/ground_truth"
-    mission_progress: str = "/girona500/onshore/mission_progress"
-    cross_track_error: str = "/girona500/onshore/cross_track_error"
-    desired_yaw: str = "/girona500/onshore/desired_yaw"
-    path: str = "/girona500/onshore/path"
-    mission: str = "/girona500/onshore/mission"
-    odometry: str = "/girona500/onshore/odometry"
-    markers: str = "/girona500/onshore/markers"
-    track: str = "/girona500/onshore/track"
-    tf: str = "/tf"
-    navigator_odometry: str = "/girona500/navigator/odometry"
-
-
-def load_topics(path: str | os.PathLike[str] | None = None) -> Topics:
-    """Read ``config/topics.yaml`` (or ``path``) into :class:`Topics`.
-
-    Keys not in the file keep their Girona500 defaults; unknown keys or non-string values
-    raise :class:`~g500_onshore.params.ParameterError` naming the key.
-    """
-    from ..params import ParameterError
-
-    p = Path(path) if path is not None else CONFIG_DIR / "topics.yaml"
-    data = load_yaml(p, "topics")
-    names = {f.name for f in fields(Topics)}
-    kw: dict[str, str] = {}
-    for k, v in data.items():
-        if k not in names:
-            raise ParameterError(f"topics.{k}", f"unknown topic key; expected one of {', '.join(sorted(names))}")
-        if not isinstance(v, str) or not v.strip():
-            raise ParameterError(f"topics.{k}", f"must be a topic name string, got {v!r}")
-        kw[k] = v.strip()
-    return Topics(**kw)
 
 
 class BagError(ValueError):
@@ -208,7 +162,7 @@ class BagWriter:
             if self.filename.is_dir():
                 raise IsADirectoryError(f"bag path {self.filename} is a directory")
             self.filename.unlink()
-        self.topics = topics or Topics()
+        self.topics = topics or load_topics()
         self._writer = Writer(self.filename)
         if compression:
             if compression not in ("bz2", "lz4"):
@@ -1207,8 +1161,7 @@ def read_trial(path: str | os.PathLike[str], topics: Topics | None = None, *, pr
         raise FileNotFoundError(f"bag {p} does not exist")
     topics = topics or load_topics()
     if navigation_topic:
-        topics = Topics(**{**{f.name: getattr(topics, f.name) for f in fields(Topics)},
-                           "navigation": navigation_topic})
+        topics = replace(topics, navigation=navigation_topic)
     show = progress and sys.stderr.isatty() and p.stat().st_size > 8 << 20
     rb = _open_raw(p, lambda: _bar_factory(None, show, "reading index"))
     warnings: list[str] = []

@@ -24,7 +24,7 @@ import numpy as np
 
 from ..gnc.coverage import mission_waypoints
 from ..gnc.cycle import ControlCycle
-from ..gnc.settings import BridgeSettings, load_bridge
+from ..params import BridgeSettings, load_bridge
 from ..params import (ControllerParams, MissionSpec, ParameterError, ScenarioParams, VehicleParams,
                       load_controller, load_vehicle)
 from ..vehicle.cola2 import SetpointWatchdog

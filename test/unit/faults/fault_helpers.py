@@ -16,7 +16,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Callable
 
 from g500_onshore.gnc.cycle import ControlCycle, CycleResult
-from g500_onshore.gnc.settings import BridgeSettings, load_bridge
+from g500_onshore.params import BridgeSettings, load_bridge
 from g500_onshore.params import (LinkParams, MissionSpec, ScenarioParams, load_controller, load_mission,
                                  load_vehicle, parse_mission)
 from g500_onshore.records import NavSample

@@ -9,7 +9,7 @@ from hypothesis import HealthCheck, given, settings as hsettings, strategies as 
 
 from g500_onshore.gnc.arbiter import AutonomyCommand, NavStatus, PriorityArbiter
 from g500_onshore.gnc.joystick import joystick_wrench
-from g500_onshore.gnc.settings import ArbiterSettings, JoystickSettings, load_bridge
+from g500_onshore.params import load_bridge
 from g500_onshore.records import JoySample, SafetySample
 
 # Eq. 5-6 configuration (SPEC section 4), a stand-in for vehicle/thrusters.py's allocator:
@@ -179,7 +179,7 @@ def test_joystick_take_control_drives_open_loop_with_mapping():
 
 
 def test_joystick_mapping_signs_and_deadband():
-    js = JoystickSettings()
+    js = load_bridge().arbiter.joystick
     w = joystick_wrench((-1.0, 0.5, 0.0, 1.0, 1.0), js)       # stick right, half up, yaw left, heave up
     assert w[0] == pytest.approx(150.0 * (0.5 - 0.05) / 0.95)
     assert w[1] == pytest.approx(80.0)       # axes[0] = -1 (right) -> +Y starboard
@@ -334,7 +334,7 @@ def test_allocator_failures_never_escape():
         raise RuntimeError("singular")
 
     for alloc in (broken, lambda w: (math.nan,) * 5, lambda w: (0.1,) * 3, None):
-        a = PriorityArbiter(ArbiterSettings(), alloc)
+        a = PriorityArbiter(load_bridge().arbiter, alloc)
         a.start()
         take_control(a, 0.0)
         d = a.step(0.1, joy=joy(0.1, (0.0, 1.0, 0, 0, 0, 0)), nav=GOOD, autonomy=CMD)

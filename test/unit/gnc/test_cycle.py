@@ -6,7 +6,7 @@ import math
 import pytest
 
 from g500_onshore.gnc.cycle import ControlCycle
-from g500_onshore.gnc.settings import load_bridge
+from g500_onshore.params import load_bridge
 from g500_onshore.params import load_controller, load_mission, load_vehicle, parse_mission
 from g500_onshore.records import JoySample, NavSample, SafetySample
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 import math
 
 from g500_onshore.gnc.joystick import JoystickInput, Presses, joystick_wrench
-from g500_onshore.gnc.settings import load_bridge
+from g500_onshore.params import load_bridge
 from g500_onshore.records import JoySample
 
 JS = load_bridge().arbiter.joystick

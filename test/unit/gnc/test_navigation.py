@@ -11,8 +11,7 @@ import numpy as np
 import pytest
 
 from g500_onshore.gnc.navigation import NavigationFilter, Reason
-from g500_onshore.gnc.settings import NavFilterSettings, load_bridge, parse_bridge
-from g500_onshore.params import ParameterError
+from g500_onshore.params import load_bridge
 from g500_onshore.records import NavSample
 
 LAT, LON = 41.98, 3.21   # any valid position (lat = lon = 0 is COLA2's "invalid")
@@ -42,39 +41,6 @@ def feed(f, samples, delay=0.0):
     return [f.update(s, s.stamp + delay) for s in samples]
 
 
-# ------------------------------------------------------------------ settings
-
-def test_default_settings_load_and_gate_threshold():
-    b = load_bridge()
-    assert b.navigation.max_age == 1.0
-    assert b.navigation.gate_threshold == pytest.approx(25.90, abs=0.01)   # chi2(3) at 0.99999
-    assert b.arbiter.joystick.timeout == 0.5 and b.arbiter.nav_timeout == 1.0
-
-
-@pytest.mark.parametrize("key,value,name", [
-    ("navigation_filter.max_age", -1.0, "bridge.navigation_filter.max_age"),
-    ("navigation_filter.sigma_floor.north", 0.0, "bridge.navigation_filter.sigma_floor.north"),
-    ("navigation_filter.reinit_after", 0, "bridge.navigation_filter.reinit_after"),
-    ("navigation_filter.backend", "dense", "bridge.navigation_filter.backend"),   # removed: one filter
-    ("navigation_filter.bogus", 1, "bridge.navigation_filter.bogus"),
-    ("timeouts.joystick", "soon", "bridge.timeouts.joystick"),
-    ("joystick.axes.surge", 0, "bridge.joystick.axes"),
-    ("joystick.buttons.stop", 0, "bridge.joystick.buttons.stop"),
-    ("arbiter.abort_level", 9, "bridge.arbiter.abort_level"),
-])
-def test_bad_parameter_is_named(key, value, name):
-    data = {}
-    with pytest.raises(ParameterError) as exc:
-        parse_bridge(data, {key: value})
-    assert exc.value.name == name
-
-
-def test_overrides_apply():
-    b = load_bridge(overrides={"timeouts.joystick": 1.5, "navigation_filter.frozen_after": None})
-    assert b.arbiter.joystick.timeout == 1.5
-    assert b.navigation.frozen_after is None
-
-
 # ------------------------------------------------------------------ basics
 
 def test_no_estimate_before_first_fix_then_initialised():
@@ -101,7 +67,7 @@ def test_gate_invalid_latlon_and_switch():
     f = NavigationFilter()
     v = f.update(sample(0.0, latitude=0.0, longitude=0.0), 0.0)
     assert v.reason == Reason.INVALID and not f.initialised
-    f2 = NavigationFilter(NavFilterSettings(reject_zero_latlon=False))
+    f2 = NavigationFilter(replace(load_bridge().navigation, reject_zero_latlon=False))
     assert f2.update(sample(0.0, latitude=0.0, longitude=0.0), 0.0).accepted
 
 
@@ -138,7 +104,7 @@ def test_single_outlier_rejected_without_reinit():
 
 
 def test_persistent_50m_jump_is_reaccepted_after_n_consistent_outliers():
-    s = NavFilterSettings(reinit_after=5)
+    s = replace(load_bridge().navigation, reinit_after=5)
     f = NavigationFilter(s)
     feed(f, track(0.0, 5.0))
     jumped = track(5.05, 7.0, n0=50.0, e0=5.05)          # a navigation reset: +50 m North, stays
@@ -242,7 +208,7 @@ def test_yaw_wrap_across_pi_gives_small_innovation():
 # ------------------------------------------------------------------ frozen stream
 
 def test_frozen_stream_flagged_then_recovers():
-    s = NavFilterSettings(frozen_after=1.0)
+    s = replace(load_bridge().navigation, frozen_after=1.0)
     f = NavigationFilter(s)
     frozen = [sample(0.05 * k, 5.0, 5.0, yaw=0.3) for k in range(60)]   # same content, 3 s
     verdicts = feed(f, frozen)
@@ -258,7 +224,7 @@ def test_frozen_stream_flagged_then_recovers():
 
 
 def test_frozen_check_can_be_disabled():
-    f = NavigationFilter(NavFilterSettings(frozen_after=None))
+    f = NavigationFilter(replace(load_bridge().navigation, frozen_after=None))
     assert all(v.accepted for v in feed(f, [sample(0.05 * k) for k in range(100)]))
 
 

@@ -276,3 +276,12 @@ def test_finite_vector_accepts_yaml_text() -> None:
         RP.finite_vector("x", "[1, .nan]", 2)
     with pytest.raises(ParameterError):
         RP.finite_vector("x", "[1, 2", 2)
+
+
+def test_scenario_plant_and_unknown_keys_from_the_parameter_server() -> None:
+    s = RP.load_scenario_params(_getter({"scenario": "harsh", "plant": {"coefficients": "previous",
+                                                                        "thrust_scale": 0.9}}))
+    assert s.plant.coefficients == "previous" and s.plant.thrust_scale == 0.9 and s.link.loss == pytest.approx(0.05)
+    with pytest.raises(ParameterError) as e:
+        RP.load_scenario_params(_getter({"scenario": "paper", "link": {"delayy": 0.1}}))
+    assert e.value.name == "link.delayy"

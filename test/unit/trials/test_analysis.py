@@ -12,7 +12,8 @@ from g500_onshore import cli, interfaces
 from g500_onshore.params import CoverageSpec, parse_mission
 from g500_onshore.records import Command, NavSample
 from g500_onshore.trials.analysis import analyse_trial, coverage_completeness, coverage_rectangle, metrics
-from g500_onshore.trials.bags import BagError, BagWriter, load_topics, read_trial
+from g500_onshore.params import load_topics
+from g500_onshore.trials.bags import BagError, BagWriter, read_trial
 
 import trial_fixtures as tf
 

@@ -10,7 +10,8 @@ import pytest
 from g500_onshore import interfaces
 from g500_onshore.records import Command, JoySample, NavSample
 from g500_onshore.trials import bags
-from g500_onshore.trials.bags import BagError, BagWriter, load_topics, read_trial
+from g500_onshore.params import load_topics
+from g500_onshore.trials.bags import BagError, BagWriter, read_trial
 
 import trial_fixtures as tf
 

@@ -110,4 +110,4 @@ def test_mission_mapping_round_trips() -> None:
                   "yaw_tolerance_deg": 2.0}):
         spec = parse_mission(data)
         again = parse_mission(mission_to_mapping(spec))
-        assert replace(again, source="") == replace(spec, source="")
+        assert replace(again, origin="") == replace(spec, origin="")

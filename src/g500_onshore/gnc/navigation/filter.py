@@ -44,7 +44,7 @@ import numpy as np
 from g500_onshore.geometry import wrap_angle as _wrap
 from g500_onshore.records import NavSample
 
-from ..settings import NavFilterSettings
+from ...params import NavFilterSettings, load_bridge
 from .gates import FrozenCheck, JumpTracker, Reason, Verdict, component_d2, input_gate, sequence_gate
 from .model import ProcessNoiseModel
 
@@ -191,7 +191,7 @@ class NavigationFilter:
     """Gated EKF over :class:`~g500_onshore.records.NavSample` (module docstring)."""
 
     def __init__(self, settings: NavFilterSettings | None = None) -> None:
-        self.settings = settings if settings is not None else NavFilterSettings()
+        self.settings = settings if settings is not None else load_bridge().navigation
         f = self.settings.sigma_floor
         # Python floats throughout (a numpy scalar from the settings would make every per-sample
         # operation several times slower)

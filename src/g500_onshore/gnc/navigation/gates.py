@@ -28,7 +28,7 @@ from typing import NamedTuple
 
 from g500_onshore.records import NavSample
 
-from ..settings import NavFilterSettings
+from ...params import NavFilterSettings
 from .model import propagate
 
 __all__ = ["Reason", "Verdict", "input_gate", "sequence_gate", "FrozenCheck", "component_d2", "JumpTracker",

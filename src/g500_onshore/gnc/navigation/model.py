@@ -24,7 +24,7 @@ import numpy as np
 
 from g500_onshore.geometry import wrap_angle
 
-from ..settings import ProcessNoise
+from ...params import ProcessNoise
 
 __all__ = ["propagate", "fill_jacobian", "ProcessNoiseModel", "F_INDEX", "Q_INDEX"]
 

@@ -31,7 +31,7 @@ from g500_onshore.gnc.navigation import NavigationFilter, Reason, Verdict
 from g500_onshore.gnc.navigation.filter import BLOCK_A
 from g500_onshore.gnc.navigation.gates import component_d2
 from g500_onshore.gnc.navigation.model import fill_jacobian, propagate
-from g500_onshore.gnc.settings import NavFilterSettings
+from g500_onshore.params import NavFilterSettings
 from g500_onshore.records import NavSample
 
 __all__ = ["DenseReference", "FilterpyReference", "REFERENCES", "reference_filter", "position_d2"]

@@ -1,0 +1,147 @@
+"""Guidance and control parameters (Section 3.1-3.2, Table 3; ``config/controller.yaml``)."""
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Mapping
+
+from .core import (CONFIG_DIR, ParameterError, apply_overrides, boolean, check_keys, load_yaml, mapping,
+                   number)
+
+__all__ = [
+    "CONTROL_MODES",
+    "PidGains",
+    "PathframeSettings",
+    "ControllerParams",
+    "parse_controller",
+    "load_controller",
+]
+
+CONTROL_MODES = ("paper", "pathframe")
+
+
+@dataclass(frozen=True)
+class PidGains:
+    """One PID of Table 3. ``integral_limit`` bounds |ki * integral| (anti-windup) [N or N m]."""
+
+    kp: float
+    ki: float = 0.0
+    kd: float = 0.0
+    integral_limit: float = math.inf
+
+
+@dataclass(frozen=True)
+class PathframeSettings:
+    """The ``modes.pathframe`` section of ``config/controller.yaml`` (see ``gnc/control.py``).
+
+    ``cruise_speed`` [m/s] along-track speed on a leg; ``approach_deceleration`` [m/s^2]: the
+    along-track speed is limited to sqrt(2 a d) near the target; ``speed_kp`` [N per m/s] and
+    ``speed_ki`` [N per m] the along-track speed loop; ``cross_track_ki`` [N/(m s)] the
+    integral on the cross-track error (rejects current); ``integral_limit`` [N] bounds the
+    current-rejecting integrals; ``buoyancy_feedforward`` cancels B - W (Eq. 7-8) in heave;
+    ``depth_ki`` [N/(m s)] the depth integral; ``los_kp``, ``los_ki`` the LOS gains of this
+    mode (Eq. 15).
+    """
+
+    cruise_speed: float
+    approach_deceleration: float
+    speed_kp: float
+    speed_ki: float
+    cross_track_ki: float
+    integral_limit: float
+    buoyancy_feedforward: bool
+    depth_ki: float
+    los_kp: float
+    los_ki: float
+
+
+@dataclass(frozen=True)
+class ControllerParams:
+    """Guidance and control parameters (Section 3.1-3.2, Table 3).
+
+    ``mode``: ``"paper"`` reproduces the article's scheme (the Table 3 PIDs only);
+    ``"pathframe"`` is the product's default and uses ``pathframe`` as well (the
+    ``modes.pathframe`` section, always loaded, so that a mode switch needs no reload).
+    """
+
+    rate_hz: float
+    mode: str
+    north: PidGains
+    east: PidGains
+    down: PidGains
+    yaw: PidGains
+    los: PidGains
+    pathframe: PathframeSettings
+
+    @property
+    def los_gains(self) -> PidGains:
+        """The LOS gains of Eq. 15 in the active mode."""
+        if self.mode == "pathframe":
+            return PidGains(self.pathframe.los_kp, self.pathframe.los_ki, 0.0, self.los.integral_limit)
+        return self.los
+
+
+def _pid(name: str, value: Any) -> PidGains:
+    m = mapping(name, value)
+    check_keys(name, m, ("kp", "ki", "kd", "integral_limit"))
+    if "kp" not in m:
+        raise ParameterError(f"{name}.kp", "missing")
+    return PidGains(
+        kp=number(f"{name}.kp", m["kp"], nonneg=True),
+        ki=number(f"{name}.ki", m.get("ki", 0.0), nonneg=True),
+        kd=number(f"{name}.kd", m.get("kd", 0.0), nonneg=True),
+        integral_limit=(math.inf if m.get("integral_limit") is None
+                        else number(f"{name}.integral_limit", m["integral_limit"], positive=True)),
+    )
+
+
+def _pathframe(m: Mapping[str, Any]) -> PathframeSettings:
+    n = "controller.modes.pathframe"
+    keys = PathframeSettings.__dataclass_fields__
+    check_keys(n, m, keys)
+    for k in keys:
+        if k not in m:
+            raise ParameterError(f"{n}.{k}", "missing")
+    positive = {"cruise_speed", "approach_deceleration", "integral_limit"}
+    vals: dict[str, Any] = {}
+    for k in keys:
+        if k == "buoyancy_feedforward":
+            vals[k] = boolean(f"{n}.{k}", m[k])
+        else:
+            vals[k] = number(f"{n}.{k}", m[k], positive=k in positive, nonneg=k not in positive)
+    return PathframeSettings(**vals)
+
+
+def parse_controller(data: Mapping[str, Any], mode: str | None = None) -> ControllerParams:
+    """Check a controller mapping (the shape of ``config/controller.yaml``); ``mode``
+    overrides the file's mode."""
+    data = mapping("controller", data)
+    check_keys("controller", data, ("rate_hz", "mode", "pid", "los", "modes"))
+    m = str(mode if mode is not None else data.get("mode"))
+    if m not in CONTROL_MODES:
+        raise ParameterError("controller.mode", f"must be one of {', '.join(CONTROL_MODES)}, got {m!r}")
+    pid = mapping("controller.pid", data.get("pid"))
+    check_keys("controller.pid", pid, ("north", "east", "down", "yaw"))
+    modes = mapping("controller.modes", data.get("modes"))
+    check_keys("controller.modes", modes, CONTROL_MODES)
+    check_keys("controller.modes.paper", mapping("controller.modes.paper", modes.get("paper")), ())
+    return ControllerParams(
+        rate_hz=number("controller.rate_hz", data.get("rate_hz"), positive=True),
+        mode=m,
+        north=_pid("controller.pid.north", pid.get("north")),
+        east=_pid("controller.pid.east", pid.get("east")),
+        down=_pid("controller.pid.down", pid.get("down")),
+        yaw=_pid("controller.pid.yaw", pid.get("yaw")),
+        los=_pid("controller.los", data.get("los")),
+        pathframe=_pathframe(mapping("controller.modes.pathframe", modes.get("pathframe"))),
+    )
+
+
+def load_controller(path: str | os.PathLike[str] | None = None, mode: str | None = None,
+                    overrides: Mapping[str, Any] | None = None) -> ControllerParams:
+    """Load ``config/controller.yaml`` (or ``path``); ``mode`` overrides the file's mode;
+    ``overrides`` maps dotted names to values (``{"modes.pathframe.cruise_speed": 0.5}``)."""
+    p = Path(path) if path is not None else CONFIG_DIR / "controller.yaml"
+    return parse_controller(apply_overrides(load_yaml(p, "controller"), overrides, "controller"), mode)

@@ -1,0 +1,205 @@
+"""The vehicle: Table 1, the thrusters (Eq. 5-6) and the Table 2 coefficients (``config/vehicle.yaml``,
+``config/coefficients_*.yaml``)."""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, fields, replace
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+from .core import CONFIG_DIR, ParameterError, apply_overrides, check_keys, load_yaml, mapping, number, vector
+
+__all__ = [
+    "HydroCoefficients",
+    "ThrusterPolynomial",
+    "ThrusterParams",
+    "VehicleParams",
+    "load_coefficients",
+    "parse_vehicle",
+    "load_vehicle",
+]
+
+
+@dataclass(frozen=True)
+class HydroCoefficients:
+    """The 12 hydrodynamic coefficients of Table 2 (added mass and damping, Eq. 4, 10, 11)."""
+
+    X_u: float
+    X_udot: float
+    X_uu: float
+    Y_v: float
+    Y_vdot: float
+    Y_vv: float
+    Z_w: float
+    Z_wdot: float
+    Z_ww: float
+    N_r: float
+    N_rdot: float
+    N_rr: float
+
+    @staticmethod
+    def keys() -> tuple[str, ...]:
+        return tuple(f.name for f in fields(HydroCoefficients))
+
+    @classmethod
+    def from_mapping(cls, data: Mapping[str, Any], prefix: str = "coefficients") -> "HydroCoefficients":
+        data = mapping(prefix, data)
+        check_keys(prefix, data, cls.keys(), what="coefficient")
+        values = {}
+        for k in cls.keys():
+            if k not in data:
+                raise ParameterError(f"{prefix}.{k}", "missing")
+            # Damping and added-mass coefficients are <= 0 by convention (Fossen).
+            values[k] = number(f"{prefix}.{k}", data[k], hi=0.0)
+        return cls(**values)
+
+    def as_dict(self) -> dict[str, float]:
+        return {k: float(getattr(self, k)) for k in self.keys()}
+
+
+@dataclass(frozen=True)
+class ThrusterPolynomial:
+    """|f| -> |setpoint| polynomial s = c0 + c1|f| + ... + c5|f|^5 for one force sign."""
+
+    coefficients: tuple[float, ...]
+    max_force: float
+
+
+@dataclass(frozen=True)
+class ThrusterParams:
+    """Thrust configuration matrix T (Eq. 6, rows X, Y, Z, N) and the thruster curves."""
+
+    names: tuple[str, ...]
+    matrix: tuple[tuple[float, ...], ...]
+    positive: ThrusterPolynomial
+    negative: ThrusterPolynomial
+
+    @property
+    def count(self) -> int:
+        return len(self.names)
+
+
+@dataclass(frozen=True)
+class VehicleParams:
+    """Table 1 and the environment constants, plus the Table 2 coefficients in use."""
+
+    mass: float
+    volume: float
+    inertia_z: float
+    l_y1: float
+    l_y2: float
+    water_density: float
+    gravity: float
+    coefficients: HydroCoefficients
+    thrusters: ThrusterParams
+
+    @property
+    def weight(self) -> float:
+        """W = m g (Eq. 7) [N]."""
+        return self.mass * self.gravity
+
+    @property
+    def buoyancy(self) -> float:
+        """B = rho g nabla (Eq. 7) [N]."""
+        return self.water_density * self.gravity * self.volume
+
+    @property
+    def net_buoyancy(self) -> float:
+        """B - W [N]; positive: the vehicle floats up (about 81 N for Girona500 in sea water)."""
+        return self.buoyancy - self.weight
+
+    def with_coefficients(self, coefficients: HydroCoefficients) -> "VehicleParams":
+        return replace(self, coefficients=coefficients)
+
+
+def load_coefficients(path: str | os.PathLike[str]) -> HydroCoefficients:
+    """Load a coefficient file: ``coefficients: {X_u: ..., ...}`` (or the 12 keys at top level).
+
+    Files written by ``g500 identify`` have the same shape and load the same way.
+    """
+    data = load_yaml(path, "coefficients")
+    table = data.get("coefficients", data)
+    table = {k: v for k, v in mapping("coefficients", table).items() if k in HydroCoefficients.keys()
+             or not isinstance(v, (dict, list, str))}
+    return HydroCoefficients.from_mapping(table)
+
+
+def _matrix_entry(name: str, value: Any, arms: Mapping[str, float]) -> float:
+    if isinstance(value, str):
+        key = value.strip()
+        sign = 1.0
+        if key.startswith("-"):
+            sign, key = -1.0, key[1:].strip()
+        elif key.startswith("+"):
+            key = key[1:].strip()
+        if key in arms:
+            return sign * arms[key]
+    return number(name, value)
+
+
+_KEYS = ("mass", "volume", "inertia_z", "l_y1", "l_y2", "water_density", "gravity", "coefficients", "thrusters")
+
+
+def parse_vehicle(data: Mapping[str, Any], coefficients: HydroCoefficients) -> VehicleParams:
+    """Check a vehicle mapping (the shape of ``config/vehicle.yaml``) with its coefficient set."""
+    data = mapping("vehicle", data)
+    check_keys("vehicle", data, _KEYS)
+    mass = number("vehicle.mass", data.get("mass"), positive=True)
+    volume = number("vehicle.volume", data.get("volume"), positive=True)
+    inertia = number("vehicle.inertia_z", data.get("inertia_z"), positive=True)
+    l_y1 = number("vehicle.l_y1", data.get("l_y1"), positive=True)
+    l_y2 = number("vehicle.l_y2", data.get("l_y2"), positive=True)
+    rho = number("vehicle.water_density", data.get("water_density"), positive=True)
+    grav = number("vehicle.gravity", data.get("gravity"), positive=True)
+
+    th = mapping("vehicle.thrusters", data.get("thrusters"))
+    check_keys("vehicle.thrusters", th, ("names", "configuration_matrix", "positive", "negative"))
+    names = tuple(str(n) for n in th.get("names", ()))
+    if not names:
+        raise ParameterError("vehicle.thrusters.names", "missing")
+    rows = th.get("configuration_matrix")
+    if not isinstance(rows, Sequence) or len(rows) != 4:
+        raise ParameterError("vehicle.thrusters.configuration_matrix", "must have 4 rows (X, Y, Z, N)")
+    arms = {"l_y1": l_y1, "l_y2": l_y2}
+    matrix = []
+    for i, row in enumerate(rows):
+        if not isinstance(row, Sequence) or len(row) != len(names):
+            raise ParameterError(f"vehicle.thrusters.configuration_matrix[{i}]",
+                                 f"must have {len(names)} entries, one per thruster")
+        matrix.append(tuple(_matrix_entry(f"vehicle.thrusters.configuration_matrix[{i}][{j}]", v, arms)
+                            for j, v in enumerate(row)))
+
+    def poly(key: str) -> ThrusterPolynomial:
+        m = mapping(f"vehicle.thrusters.{key}", th.get(key))
+        check_keys(f"vehicle.thrusters.{key}", m, ("coefficients", "max_force"))
+        c = vector(f"vehicle.thrusters.{key}.coefficients", m.get("coefficients"), 6)
+        fmax = number(f"vehicle.thrusters.{key}.max_force", m.get("max_force"), positive=True)
+        return ThrusterPolynomial(c, fmax)
+
+    thrusters = ThrusterParams(names, tuple(matrix), poly("positive"), poly("negative"))
+    return VehicleParams(mass, volume, inertia, l_y1, l_y2, rho, grav, coefficients, thrusters)
+
+
+def load_vehicle(path: str | os.PathLike[str] | None = None,
+                 coefficients: str | os.PathLike[str] | HydroCoefficients | None = None,
+                 overrides: Mapping[str, Any] | None = None) -> VehicleParams:
+    """Load ``config/vehicle.yaml`` (or ``path``) and its coefficient set.
+
+    ``coefficients`` selects another Table 2 set: a file path, a name in ``config/``
+    (``coefficients_previous.yaml``), or a :class:`HydroCoefficients`. ``overrides`` maps
+    dotted names to values (e.g. ``{"water_density": 1000.0}``, see
+    :func:`~g500_onshore.params.core.apply_overrides`).
+    """
+    p = Path(path) if path is not None else CONFIG_DIR / "vehicle.yaml"
+    data = apply_overrides(load_yaml(p, "vehicle"), overrides, "vehicle")
+    if isinstance(coefficients, HydroCoefficients):
+        coeffs = coefficients
+    else:
+        cname = coefficients if coefficients is not None else data.get("coefficients")
+        if not isinstance(cname, (str, os.PathLike)) or not str(cname):
+            raise ParameterError("vehicle.coefficients", f"must name a coefficients file, got {cname!r}")
+        cpath = Path(cname)
+        if not cpath.is_absolute() and not cpath.is_file():
+            cpath = p.parent / cname
+        coeffs = load_coefficients(cpath)
+    return parse_vehicle(data, coeffs)

@@ -1,0 +1,52 @@
+"""params/control.py: the controller file, with the pathframe mode's settings typed."""
+from __future__ import annotations
+
+from dataclasses import fields
+
+import pytest
+import yaml
+
+from g500_onshore.params import CONFIG_DIR, ParameterError, PathframeSettings, PidGains, load_controller
+
+
+def test_pathframe_settings_are_the_files_all_of_them() -> None:
+    raw = yaml.safe_load((CONFIG_DIR / "controller.yaml").read_text())["modes"]["pathframe"]
+    assert set(raw) == {f.name for f in fields(PathframeSettings)}
+    for mode in ("paper", "pathframe"):
+        c = load_controller(mode=mode)
+        assert {f.name: getattr(c.pathframe, f.name) for f in fields(PathframeSettings)} == raw
+
+
+def test_los_gains_follow_the_mode() -> None:
+    pf, paper = load_controller(mode="pathframe"), load_controller(mode="paper")
+    assert pf.los_gains == PidGains(pf.pathframe.los_kp, pf.pathframe.los_ki, 0.0, pf.los.integral_limit)
+    assert paper.los_gains == paper.los
+
+
+@pytest.mark.parametrize("key,value,name", [
+    ("modes.pathframe.cruise_speed", 0.0, "controller.modes.pathframe.cruise_speed"),
+    ("modes.pathframe.speed_kp", -1.0, "controller.modes.pathframe.speed_kp"),
+    ("modes.pathframe.buoyancy_feedforward", "yes", "controller.modes.pathframe.buoyancy_feedforward"),
+    ("modes.pathframe.turbo", 1.0, "controller.modes.pathframe.turbo"),
+    ("modes.paper.cruise_speed", 1.0, "controller.modes.paper.cruise_speed"),
+    ("modes.fast", {}, "controller.modes.fast"),
+    ("pid.roll", {"kp": 1.0}, "controller.pid.roll"),
+    ("pid.north.kq", 1.0, "controller.pid.north.kq"),
+])
+def test_bad_controller_value_is_named(key, value, name) -> None:
+    with pytest.raises(ParameterError) as e:
+        load_controller(overrides={key: value})
+    assert e.value.name == name
+
+
+def test_a_missing_pathframe_key_is_named() -> None:
+    raw = yaml.safe_load((CONFIG_DIR / "controller.yaml").read_text())
+    del raw["modes"]["pathframe"]["depth_ki"]
+    with pytest.raises(ParameterError) as e:
+        load_controller(overrides={"modes": raw["modes"]})
+    assert e.value.name == "controller.modes.pathframe.depth_ki"
+
+
+def test_dotted_override() -> None:
+    c = load_controller(overrides={"modes.pathframe.cruise_speed": 0.5, "pid.yaw.kp": 1.0})
+    assert c.pathframe.cruise_speed == 0.5 and c.yaw.kp == 1.0 and c.north == load_controller().north
