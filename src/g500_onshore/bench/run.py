@@ -16,7 +16,8 @@ from typing import Any
 from .figure import Figure
 
 #: Areas in the order the table shows them: ``g500_onshore.bench.<area>.figures()``.
-AREAS = ("vehicle", "guidance", "navigation", "arbiter", "simulate", "bags", "analysis", "ident", "latency")
+AREAS = ("vehicle", "guidance", "navigation", "arbiter", "simulate", "startup", "bags", "analysis", "ident",
+         "latency")
 
 
 def _fmt(v: Any) -> str:
