@@ -203,12 +203,12 @@ class Command:
 
 
 def _enum(cls: type[Enum], value: Any, default: Enum | None) -> Any:
+    """``cls(value)`` or ``default`` (a lookup, no exception: called once per bag record)."""
     if isinstance(value, cls):
         return value
-    try:
-        return cls(value)
-    except ValueError:
-        return default
+    if isinstance(value, str):
+        return cls._value2member_map_.get(value, default)
+    return default
 
 
 #: The progress "mode" of records written before Progress existed: who drives, or else the

@@ -88,3 +88,26 @@ def test_split_stamp() -> None:
     for bad in (-1.0, math.nan, math.inf, 2.0**32):
         with pytest.raises(ValueError):
             split_stamp(bad)
+
+
+def test_bag_progress_round_trip_old_and_new(tmp_path) -> None:
+    """The bag writer writes Progress as strict JSON; the reader decodes new and old records alike."""
+    from g500_onshore.records import NavSample
+    from g500_onshore.trials.bags import BagWriter, ProgressSeries, read_trial
+
+    new = Progress(t=1.0, source=Driver.AUTONOMY, mission_state=MissionState.RUNNING, segment=0,
+                   start=(0.0, 0.0, 4.0), target=(10.0, 0.0, 4.0), active_waypoint=1, n_waypoints=2)
+    old = {"t": 2.0, "segment": 0, "mode": "aborted", "phase": "tracking", "cross_track": None}
+    p = tmp_path / "p.bag"
+    with BagWriter(p) as w:
+        for i in range(5):
+            w.nav(1.0 + 0.1 * i, NavSample(1.0 + 0.1 * i, 0.0, 0.0, 4.0, 0.0, latitude=41.7, longitude=3.0))
+        w.progress(1.0, new)
+        w.progress(2.0, old)
+    pr = read_trial(p, progress=False).progress
+    assert pr is not None and list(pr.source) == ["autonomy", "idle"]
+    assert list(pr.mission_state) == ["running", "aborted"]
+    assert np.isnan(pr.cross_track).all() and pr.active_waypoint[0] == 1
+    assert "NaN" not in (tmp_path / "p.bag").read_bytes().decode("latin-1")
+    again = ProgressSeries.from_records([1.0], [new.as_dict()])
+    assert list(again.source) == ["autonomy"]

@@ -142,7 +142,7 @@ class ControlCycle:
         return self.filter.health()
 
     def zero_command(self, now: float, reason: str = "shutdown") -> Command:
-        frame = self.settings.arbiter.frame_ids.get("safety", "girona500/base_link")
+        frame = self.settings.arbiter.frame_ids["safety"]
         return Command(now, (0.0,) * N_THRUSTERS, frame, "stop", False, reason)
 
     # ------------------------------------------------------------------ the cycle

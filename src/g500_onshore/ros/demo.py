@@ -21,7 +21,7 @@ from datetime import datetime
 from pathlib import Path
 from typing import Any
 
-from ..params import CONFIG_DIR, load_mission
+from ..params import CONFIG_DIR, load_mission, load_topics
 from ..records import Progress
 from ..trials.indicators import ARTICLE_TABLE4
 from .processes import free_port, ros_env, stop_group
@@ -122,7 +122,7 @@ def run_demo(scenario: str = "paper", out: str | None = None, time_factor: float
             time.sleep(0.2)
         if proc.poll() is None:
             rospy.init_node("g500_demo_monitor", anonymous=True, disable_signals=True)
-            rospy.Subscriber("/girona500/onshore/mission_progress", String, lambda m: mon.on_progress(m.data),
+            rospy.Subscriber(load_topics().mission_progress, String, lambda m: mon.on_progress(m.data),
                              queue_size=50)
         while proc.poll() is None:
             if time.monotonic() - t_wall > wall_timeout:
