@@ -13,7 +13,7 @@ value raises :class:`ParameterError`, whose message names the dotted parameter
 :mod:`.control`    ``controller.yaml`` (Table 3 and the pathframe mode)
 :mod:`.mission`    mission files (coverage rectangle or waypoints)
 :mod:`.scenario`   ``scenarios/*.yaml`` (current, noise, link, plant)
-:mod:`.bridge`     ``bridge.yaml`` (navigation filter, arbiter, joystick)
+:mod:`.bridge`     ``bridge.yaml`` (navigation filter, arbiter, joystick, viz)
 :mod:`.topics`     ``topics.yaml`` (ROS topic names)
 =================  ==========================================================
 
@@ -22,7 +22,7 @@ Nothing here imports ROS.
 from __future__ import annotations
 
 from .bridge import (ArbiterSettings, BridgeSettings, JoystickSettings, NavFilterSettings, ProcessNoise,
-                     SigmaFloors, load_bridge, parse_bridge)
+                     SigmaFloors, VizSettings, load_bridge, parse_bridge, parse_viz)
 from .control import CONTROL_MODES, ControllerParams, PathframeSettings, PidGains, load_controller, parse_controller
 from .core import (CONFIG_DIR, ParameterError, apply_overrides, check_keys, config_path, flatten, load_yaml,
                    mapping, number, vector)
@@ -56,6 +56,7 @@ __all__ = [
     "NavFilterSettings",
     "JoystickSettings",
     "ArbiterSettings",
+    "VizSettings",
     "BridgeSettings",
     "Topics",
     "load_yaml",
@@ -79,6 +80,7 @@ __all__ = [
     "scenario_from_mapping",
     "scenario_path",
     "resolve_plant_coefficients",
+    "parse_viz",
     "parse_bridge",
     "load_bridge",
     "load_topics",

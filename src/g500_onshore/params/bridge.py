@@ -11,13 +11,15 @@ The values live in ``config/bridge.yaml`` only: the dataclasses have no defaults
 mapping given to :func:`parse_bridge` is merged over that file (so it may name only what it
 changes). Code that needs the default settings calls :func:`load_bridge`.
 
+The ``viz`` section (the operator's view in RViz) is :class:`VizSettings`.
+
 Angles are degrees in the YAML file (``*_deg`` keys) and radians in the dataclasses.
 """
 from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -32,7 +34,9 @@ __all__ = [
     "NavFilterSettings",
     "JoystickSettings",
     "ArbiterSettings",
+    "VizSettings",
     "BridgeSettings",
+    "parse_viz",
     "parse_bridge",
     "load_bridge",
 ]
@@ -151,11 +155,31 @@ class ArbiterSettings:
 
 
 @dataclass(frozen=True)
+class VizSettings:
+    """The operator's view in RViz (``viz`` section; SPEC section 11): the frames of the
+    bridge's estimate and the decimation of the published track (``ros/viz.py``).
+
+    ``world_frame``: x = North, y = East, z = depth; ``base_frame``: the bridge's estimate
+    (never the vehicle's own ``girona500/base_link``); a track point when the estimate moved
+    ``track_spacing`` [m] or ``track_interval`` [s] passed; beyond ``track_max_points`` the
+    older half is thinned out; the track topic at most every ``track_period`` [s].
+    """
+
+    world_frame: str
+    base_frame: str
+    track_spacing: float
+    track_interval: float
+    track_max_points: int
+    track_period: float
+
+
+@dataclass(frozen=True)
 class BridgeSettings:
-    """The bridge core's settings; ``origin`` says where they were read from."""
+    """The bridge's settings; ``origin`` says where they were read from."""
 
     navigation: NavFilterSettings
     arbiter: ArbiterSettings
+    viz: VizSettings
     origin: str = ""
 
 
@@ -237,6 +261,34 @@ def _parse_joystick(m: Mapping[str, Any], timeout: float) -> JoystickSettings:
     )
 
 
+def parse_viz(data: Any) -> VizSettings:
+    """Check the ``viz`` mapping (all keys required; frames without a leading '/')."""
+    name = f"{_P}.viz"
+    m = mapping(name, data)
+    keys = [f.name for f in fields(VizSettings)]
+    check_keys(name, m, keys)
+    for k in keys:
+        required(name, m, k)
+    frames = {}
+    for k in ("world_frame", "base_frame"):
+        v = m[k]
+        if not isinstance(v, str) or not v.strip() or v.startswith("/"):
+            raise ParameterError(f"{name}.{k}", f"must be a frame name (no leading '/'), got {v!r}")
+        frames[k] = v.strip()
+    if frames["base_frame"] == "girona500/base_link":
+        raise ParameterError(f"{name}.base_frame", "must not be the vehicle's own girona500/base_link "
+                             "(the onshore estimate needs a frame of its own)")
+    nums = {}
+    for k in ("track_spacing", "track_interval", "track_period"):
+        v = m[k]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
+            raise ParameterError(f"{name}.{k}", f"must be a positive number, got {v!r}")
+        nums[k] = float(v)
+    points = integer(f"{name}.track_max_points", m["track_max_points"], lo=4, what="an integer >= 4")
+    return VizSettings(frames["world_frame"], frames["base_frame"], nums["track_spacing"], nums["track_interval"],
+                       points, nums["track_period"])
+
+
 def _parse(data: Mapping[str, Any], origin: str) -> BridgeSettings:
     # clock and access are read by gnc/clock.py and gnc/access.py (the node passes them on)
     check_keys(_P, data, ("timeouts", "navigation_filter", "clock", "access", "arbiter", "joystick", "viz"))
@@ -267,7 +319,7 @@ def _parse(data: Mapping[str, Any], origin: str) -> BridgeSettings:
         frames[k] = v.strip()
     arb = ArbiterSettings(joystick=joy, nav_timeout=nav_timeout, nav_latch_after=nav_latch,
                           safety_timeout=safety_timeout, abort_level=level, frame_ids=frames)
-    return BridgeSettings(navigation=nav, arbiter=arb, origin=origin)
+    return BridgeSettings(navigation=nav, arbiter=arb, viz=parse_viz(data.get("viz")), origin=origin)
 
 
 def parse_bridge(data: Mapping[str, Any], overrides: Mapping[str, Any] | None = None,

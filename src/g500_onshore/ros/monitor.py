@@ -36,7 +36,7 @@ def run_monitor(*, json_lines: bool = False, period: float = 1.0, count: int | N
     from std_msgs.msg import String
 
     from ..interfaces import rospy_class
-    from ..trials.bags import load_topics
+    from ..params import load_topics
     from .convert import to_sec
 
     if not rosgraph.is_master_online():

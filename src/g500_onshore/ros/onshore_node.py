@@ -261,10 +261,9 @@ class OnshoreNode:
         """The RViz topics (odometry, /tf, markers, track): ``ros/viz.py``, settings from the
         ``viz`` section of the bridge file."""
         from ..gnc.coverage import coverage_rectangle, mission_tolerances
-        from .viz import VizPublisher, VizSettings
+        from .viz import VizPublisher
 
-        bridge_data, _ = RP.file_section(get, "bridge", "bridge.yaml")
-        settings = VizSettings(bridge_data.get("viz"))
+        settings = self.settings.viz
         cov = self.mission.coverage
         radii, _ = mission_tolerances(self.mission)
         return VizPublisher(self.rospy.Publisher, self.topics, settings, self.waypoints, radii,
@@ -273,9 +272,8 @@ class OnshoreNode:
 
     def _publish_viz(self, now: float, result: Any) -> None:
         g = result.guidance
-        active = result.progress.get("active_waypoint")
         leg = (g.start, g.target) if g is not None and g.phase != "done" else None
-        self.viz.publish(now, result.estimate, active if isinstance(active, int) else None, leg)
+        self.viz.publish(now, result.estimate, result.progress.active_waypoint, leg)
 
     @staticmethod
     def _describe(snapshot: Mapping[str, Any]) -> str:

@@ -24,10 +24,11 @@ from __future__ import annotations
 import math
 from typing import Any, Sequence
 
+from ..params import VizSettings
 from .convert import to_stamp
 
 __all__ = ["odometry", "transform", "mission_markers", "track_path", "yaw_quaternion", "UNKNOWN_VARIANCE",
-           "VizSettings", "VizPublisher"]
+           "VizPublisher"]
 
 #: variance reported for what the 4-DOF filter does not estimate (roll, pitch, p, q) [rad^2]
 UNKNOWN_VARIANCE = 1.0e6
@@ -175,45 +176,6 @@ def track_path(points: Sequence[Sequence[float]], stamp: float, frame_id: str) -
 
 
 # --------------------------------------------------------------------------- the node's part
-
-class VizSettings:
-    """``viz`` section of ``config/bridge.yaml`` (frames and track decimation)."""
-
-    KEYS = ("world_frame", "base_frame", "track_spacing", "track_interval", "track_max_points", "track_period")
-
-    def __init__(self, data: Any) -> None:
-        from .. import params as P
-
-        name = "bridge.viz"
-        if not isinstance(data, dict):
-            raise P.ParameterError(name, f"must be a mapping, got {type(data).__name__}")
-        for k in data:
-            if k not in self.KEYS:
-                raise P.ParameterError(f"{name}.{k}", f"unknown key; expected one of {', '.join(self.KEYS)}")
-        for k in self.KEYS:
-            if k not in data:
-                raise P.ParameterError(f"{name}.{k}", "missing")
-        for k in ("world_frame", "base_frame"):
-            if not isinstance(data[k], str) or not data[k].strip() or data[k].startswith("/"):
-                raise P.ParameterError(f"{name}.{k}", f"must be a frame name (no leading '/'), got {data[k]!r}")
-        if data["base_frame"].strip() == "girona500/base_link":
-            raise P.ParameterError(f"{name}.base_frame", "must not be the vehicle's own girona500/base_link "
-                                   "(the onshore estimate needs a frame of its own)")
-        self.world_frame = data["world_frame"].strip()
-        self.base_frame = data["base_frame"].strip()
-        nums = {}
-        for k in ("track_spacing", "track_interval", "track_period"):
-            v = data[k]
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
-                raise P.ParameterError(f"{name}.{k}", f"must be a positive number, got {v!r}")
-            nums[k] = float(v)
-        mp = data["track_max_points"]
-        if isinstance(mp, bool) or not isinstance(mp, int) or mp < 4:
-            raise P.ParameterError(f"{name}.track_max_points", f"must be an integer >= 4, got {mp!r}")
-        self.track_spacing, self.track_interval, self.track_period = (
-            nums["track_spacing"], nums["track_interval"], nums["track_period"])
-        self.track_max_points = mp
-
 
 class VizPublisher:
     """What the bridge publishes for RViz each cycle (odometry, /tf, markers, track).

@@ -25,6 +25,8 @@ from collections import deque
 from dataclasses import asdict, dataclass
 from typing import Any, Mapping, Sequence
 
+from ..records import Progress
+
 __all__ = ["LiveMonitor", "MonitorSummary", "mission_fraction", "render"]
 
 _SAFETY_DRIVERS = ("safety", "stop")
@@ -106,10 +108,11 @@ class LiveMonitor:
 
     # ------------------------------------------------------------------ feeds
     def on_progress(self, now: float, record: Mapping[str, Any]) -> None:
-        """A mission_progress record (the bridge's JSON, old or new field names)."""
+        """A mission_progress record (the bridge's JSON, old or new field names: read as
+        :meth:`Progress.labels` reads them)."""
         rec = dict(record)
         self._progress = rec
-        driver = rec.get("driver", rec.get("source"))
+        driver = Progress.labels(rec)[0].value
         t = _finite(rec.get("t"))
         if driver == "autonomy" and self._t_auto is None and t is not None:
             self._t_auto = t
@@ -185,10 +188,10 @@ class LiveMonitor:
             eta = elapsed / frac - elapsed
         nav_age = (now - self._nav[-1][1]) if self._nav else None
         sats = [s for _, s in self._progress_times]
-        driver = p.get("driver", p.get("source"))
-        state = p.get("mission_state")
-        if state is None and p:
-            state = p.get("mode") if p.get("mode") in ("idle", "paused", "aborted", "done") else None
+        driver = state = None
+        if p:
+            source, mission_state, _ = Progress.labels(p)
+            driver, state = source.value, mission_state.value
         return MonitorSummary(
             t=now, driver=driver, mission_state=state,
             waypoint=None if k is None or n is None else min(k + 1, n), n_waypoints=n,

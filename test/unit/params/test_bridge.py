@@ -59,12 +59,14 @@ def test_settings_hold_what_config_says() -> None:
     assert b.arbiter.safety_timeout == raw["timeouts"]["safety_status"]
     assert b.arbiter.joystick.axes == tuple(j["axes"][k] for k in ("surge", "sway", "heave", "yaw"))
     assert b.arbiter.joystick.timeout == raw["timeouts"]["joystick"]
+    assert {k: getattr(b.viz, k) for k in raw["viz"]} == raw["viz"]
 
 
 def test_settings_dataclasses_have_no_defaults() -> None:
     from g500_onshore.params import bridge as B
 
-    for cls in (B.SigmaFloors, B.ProcessNoise, B.NavFilterSettings, B.JoystickSettings, B.ArbiterSettings):
+    for cls in (B.SigmaFloors, B.ProcessNoise, B.NavFilterSettings, B.JoystickSettings, B.ArbiterSettings,
+                B.VizSettings):
         with_default = [f.name for f in fields(cls) if f.init and not _no_default(f)]
         assert not with_default, (cls.__name__, with_default)
 

@@ -79,7 +79,7 @@ def _settings(**over):
     d = {"world_frame": WORLD, "base_frame": BASE, "track_spacing": 0.5, "track_interval": 10.0,
          "track_max_points": 100, "track_period": 1.0}
     d.update(over)
-    return viz.VizSettings(d)
+    return P.parse_viz(d)
 
 
 def test_publisher_resends_markers_on_change_and_throttles_track() -> None:
