@@ -20,7 +20,7 @@ import os
 from typing import Any, Callable, Mapping, Sequence
 
 from .. import params as P
-from ..params.topics import OPTIONAL_TOPICS
+from ..params.core import integer
 
 __all__ = [
     "Getter",
@@ -103,12 +103,9 @@ def get_number(get: Getter, name: str, default: float, *, positive: bool = False
 
 
 def get_int(get: Getter, name: str, default: int, *, lo: int | None = None) -> int:
+    """``~name`` as an int (not a bool), checked (ParameterError naming ``name``)."""
     value = get(f"~{name}", default)
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise P.ParameterError(name, f"must be an integer, got {value!r}")
-    if lo is not None and value < lo:
-        raise P.ParameterError(name, f"must be >= {lo}, got {value!r}")
-    return int(value)
+    return integer(name, value, lo=lo, what="an integer" if lo is None else f"an integer >= {lo}")
 
 
 def get_bool(get: Getter, name: str, default: bool) -> bool:
