@@ -18,7 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Mapping, NamedTuple, Sequence
 
-from ..params import ParameterError, _mapping
+from ..params import ParameterError, mapping
 
 __all__ = ["AccessSettings", "CallerFilter", "Admission", "parse_access", "node_name"]
 
@@ -51,7 +51,7 @@ def _names(name: str, value: Any) -> tuple[str, ...]:
 def parse_access(m: Mapping[str, Any], name: str = "bridge.access") -> AccessSettings:
     """The ``access`` section of ``config/bridge.yaml``; a bad value raises ParameterError
     naming it."""
-    m = _mapping(name, m)
+    m = mapping(name, m)
     known = {"joystick_publishers", "service_callers"}
     unknown = sorted(set(m) - known)
     if unknown:

@@ -28,7 +28,7 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Any, Mapping
 
-from ..params import ParameterError, _mapping, _number
+from ..params import ParameterError, mapping, number
 
 __all__ = ["ClockSettings", "ClockOffset", "parse_clock"]
 
@@ -55,7 +55,7 @@ class ClockSettings:
 def parse_clock(m: Mapping[str, Any], name: str = "bridge.clock") -> ClockSettings:
     """The ``clock`` section of ``config/bridge.yaml`` (every key required: the file holds the
     defaults). A bad value raises :class:`~g500_onshore.params.ParameterError` naming it."""
-    m = _mapping(name, m)
+    m = mapping(name, m)
     known = {"offset", "window", "bin", "tolerance"}
     unknown = sorted(set(m) - known)
     if unknown:
@@ -68,12 +68,12 @@ def parse_clock(m: Mapping[str, Any], name: str = "bridge.clock") -> ClockSettin
         offset: float | str = AUTO
     else:
         try:
-            offset = _number(f"{name}.offset", off)
+            offset = number(f"{name}.offset", off)
         except ParameterError:
             raise ParameterError(f"{name}.offset", f"must be auto or a number of seconds, got {off!r}") from None
-    window = _number(f"{name}.window", m["window"], positive=True)
-    bin_ = _number(f"{name}.bin", m["bin"], positive=True, hi=window)
-    return ClockSettings(offset, window, bin_, _number(f"{name}.tolerance", m["tolerance"], positive=True))
+    window = number(f"{name}.window", m["window"], positive=True)
+    bin_ = number(f"{name}.bin", m["bin"], positive=True, hi=window)
+    return ClockSettings(offset, window, bin_, number(f"{name}.tolerance", m["tolerance"], positive=True))
 
 
 class ClockOffset:
