@@ -15,52 +15,11 @@ Every ignored caller is counted and reported (:meth:`CallerFilter.status` for
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Any, Mapping, NamedTuple, Sequence
+from typing import NamedTuple, Sequence
 
-from ..params import ParameterError, mapping
+from ..params.bridge import AccessSettings, node_name, parse_access
 
 __all__ = ["AccessSettings", "CallerFilter", "Admission", "parse_access", "node_name"]
-
-
-def node_name(name: str) -> str:
-    """A node name as ROS gives it in a connection header (``/joy_node``): leading slash."""
-    name = str(name).strip()
-    return name if name.startswith("/") else "/" + name
-
-
-@dataclass(frozen=True)
-class AccessSettings:
-    """``joystick_publishers`` (empty: the first publisher seen) and ``service_callers``
-    (empty: anyone): node names."""
-
-    joystick_publishers: tuple[str, ...]
-    service_callers: tuple[str, ...]
-
-
-def _names(name: str, value: Any) -> tuple[str, ...]:
-    if value is None:
-        return ()
-    if isinstance(value, str):
-        value = [v for v in value.replace(",", " ").split()]
-    if not isinstance(value, (list, tuple)) or not all(isinstance(v, str) and v.strip() for v in value):
-        raise ParameterError(name, f"must be a list of node names, got {value!r}")
-    return tuple(node_name(v) for v in value)
-
-
-def parse_access(m: Mapping[str, Any], name: str = "bridge.access") -> AccessSettings:
-    """The ``access`` section of ``config/bridge.yaml``; a bad value raises ParameterError
-    naming it."""
-    m = mapping(name, m)
-    known = {"joystick_publishers", "service_callers"}
-    unknown = sorted(set(m) - known)
-    if unknown:
-        raise ParameterError(f"{name}.{unknown[0]}", f"unknown key; expected one of {', '.join(sorted(known))}")
-    missing = sorted(known - set(m))
-    if missing:
-        raise ParameterError(f"{name}.{missing[0]}", "missing (config/bridge.yaml holds every key)")
-    return AccessSettings(_names(f"{name}.joystick_publishers", m["joystick_publishers"]),
-                          _names(f"{name}.service_callers", m["service_callers"]))
 
 
 class Admission(NamedTuple):

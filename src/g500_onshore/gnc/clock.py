@@ -25,55 +25,10 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass
-from typing import Any, Mapping
 
-from ..params import ParameterError, mapping, number
+from ..params.bridge import ClockSettings, parse_clock
 
 __all__ = ["ClockSettings", "ClockOffset", "parse_clock"]
-
-AUTO = "auto"
-
-
-@dataclass(frozen=True)
-class ClockSettings:
-    """``offset``: "auto" (estimate and correct) or a fixed correction [s] added to every stamp
-    (0: none, strict); ``window`` [s]: the estimate looks at this much of the newest arrivals,
-    in ``bin``-second bins; ``tolerance`` [s]: a measured |offset + minimum delay| beyond this
-    is reported (and, with "auto", corrected)."""
-
-    offset: float | str
-    window: float
-    bin: float
-    tolerance: float
-
-    @property
-    def auto(self) -> bool:
-        return self.offset == AUTO
-
-
-def parse_clock(m: Mapping[str, Any], name: str = "bridge.clock") -> ClockSettings:
-    """The ``clock`` section of ``config/bridge.yaml`` (every key required: the file holds the
-    defaults). A bad value raises :class:`~g500_onshore.params.ParameterError` naming it."""
-    m = mapping(name, m)
-    known = {"offset", "window", "bin", "tolerance"}
-    unknown = sorted(set(m) - known)
-    if unknown:
-        raise ParameterError(f"{name}.{unknown[0]}", f"unknown key; expected one of {', '.join(sorted(known))}")
-    missing = sorted(known - set(m))
-    if missing:
-        raise ParameterError(f"{name}.{missing[0]}", "missing (config/bridge.yaml holds every key)")
-    off = m["offset"]
-    if isinstance(off, str) and off.strip().lower() == AUTO:
-        offset: float | str = AUTO
-    else:
-        try:
-            offset = number(f"{name}.offset", off)
-        except ParameterError:
-            raise ParameterError(f"{name}.offset", f"must be auto or a number of seconds, got {off!r}") from None
-    window = number(f"{name}.window", m["window"], positive=True)
-    bin_ = number(f"{name}.bin", m["bin"], positive=True, hi=window)
-    return ClockSettings(offset, window, bin_, number(f"{name}.tolerance", m["tolerance"], positive=True))
 
 
 class ClockOffset:

@@ -13,7 +13,7 @@ value raises :class:`ParameterError`, whose message names the dotted parameter
 :mod:`.control`    ``controller.yaml`` (Table 3 and the pathframe mode)
 :mod:`.mission`    mission files (coverage rectangle or waypoints)
 :mod:`.scenario`   ``scenarios/*.yaml`` (current, noise, link, plant)
-:mod:`.bridge`     ``bridge.yaml`` (navigation filter, arbiter, joystick, viz)
+:mod:`.bridge`     ``bridge.yaml`` (filter, arbiter, joystick, clock, access, viz)
 :mod:`.topics`     ``topics.yaml`` (ROS topic names)
 =================  ==========================================================
 
@@ -21,8 +21,9 @@ Nothing here imports ROS.
 """
 from __future__ import annotations
 
-from .bridge import (ArbiterSettings, BridgeSettings, JoystickSettings, NavFilterSettings, ProcessNoise,
-                     SigmaFloors, VizSettings, load_bridge, parse_bridge, parse_viz)
+from .bridge import (AccessSettings, ArbiterSettings, BridgeSettings, ClockSettings, JoystickSettings,
+                     NavFilterSettings, ProcessNoise, SigmaFloors, VizSettings, load_bridge, parse_access,
+                     parse_bridge, parse_clock, parse_viz)
 from .control import CONTROL_MODES, ControllerParams, PathframeSettings, PidGains, load_controller, parse_controller
 from .core import (CONFIG_DIR, ParameterError, apply_overrides, check_keys, config_path, flatten, load_yaml,
                    mapping, number, vector)
@@ -57,6 +58,8 @@ __all__ = [
     "JoystickSettings",
     "ArbiterSettings",
     "VizSettings",
+    "ClockSettings",
+    "AccessSettings",
     "BridgeSettings",
     "Topics",
     "load_yaml",
@@ -81,6 +84,8 @@ __all__ = [
     "scenario_path",
     "resolve_plant_coefficients",
     "parse_viz",
+    "parse_clock",
+    "parse_access",
     "parse_bridge",
     "load_bridge",
     "load_topics",

@@ -11,7 +11,9 @@ The values live in ``config/bridge.yaml`` only: the dataclasses have no defaults
 mapping given to :func:`parse_bridge` is merged over that file (so it may name only what it
 changes). Code that needs the default settings calls :func:`load_bridge`.
 
-The ``viz`` section (the operator's view in RViz) is :class:`VizSettings`.
+The ``viz`` section (the operator's view in RViz) is :class:`VizSettings`, ``clock`` (the
+navigation clock offset) :class:`ClockSettings` and ``access`` (who may drive)
+:class:`AccessSettings`.
 
 Angles are degrees in the YAML file (``*_deg`` keys) and radians in the dataclasses.
 """
@@ -35,8 +37,13 @@ __all__ = [
     "JoystickSettings",
     "ArbiterSettings",
     "VizSettings",
+    "ClockSettings",
+    "AccessSettings",
     "BridgeSettings",
+    "node_name",
     "parse_viz",
+    "parse_clock",
+    "parse_access",
     "parse_bridge",
     "load_bridge",
 ]
@@ -173,6 +180,36 @@ class VizSettings:
     track_period: float
 
 
+#: ``clock.offset`` value: estimate the clock offset and correct it (``gnc/clock.py``).
+CLOCK_AUTO = "auto"
+
+
+@dataclass(frozen=True)
+class ClockSettings:
+    """``clock`` section (``gnc/clock.py``). ``offset``: "auto" (estimate and correct) or a
+    fixed correction [s] added to every stamp (0: none, strict); ``window`` [s]: the estimate
+    looks at this much of the newest arrivals, in ``bin``-second bins; ``tolerance`` [s]: a
+    measured |offset + minimum delay| beyond this is reported (and, with "auto", corrected)."""
+
+    offset: float | str
+    window: float
+    bin: float
+    tolerance: float
+
+    @property
+    def auto(self) -> bool:
+        return self.offset == CLOCK_AUTO
+
+
+@dataclass(frozen=True)
+class AccessSettings:
+    """``access`` section (``gnc/access.py``): ``joystick_publishers`` (empty: the first
+    publisher seen) and ``service_callers`` (empty: anyone), node names."""
+
+    joystick_publishers: tuple[str, ...]
+    service_callers: tuple[str, ...]
+
+
 @dataclass(frozen=True)
 class BridgeSettings:
     """The bridge's settings; ``origin`` says where they were read from."""
@@ -180,6 +217,8 @@ class BridgeSettings:
     navigation: NavFilterSettings
     arbiter: ArbiterSettings
     viz: VizSettings
+    clock: ClockSettings
+    access: AccessSettings
     origin: str = ""
 
 
@@ -289,8 +328,55 @@ def parse_viz(data: Any) -> VizSettings:
                        points, nums["track_period"])
 
 
+def _all_keys(name: str, m: Mapping[str, Any], keys: tuple[str, ...]) -> None:
+    check_keys(name, m, keys)
+    for k in keys:
+        if k not in m:
+            raise ParameterError(f"{name}.{k}", "missing (config/bridge.yaml holds every key)")
+
+
+def parse_clock(m: Mapping[str, Any], name: str = f"{_P}.clock") -> ClockSettings:
+    """The ``clock`` section (every key required: the file holds the defaults)."""
+    m = mapping(name, m)
+    _all_keys(name, m, ("offset", "window", "bin", "tolerance"))
+    off = m["offset"]
+    if isinstance(off, str) and off.strip().lower() == CLOCK_AUTO:
+        offset: float | str = CLOCK_AUTO
+    else:
+        try:
+            offset = number(f"{name}.offset", off)
+        except ParameterError:
+            raise ParameterError(f"{name}.offset", f"must be auto or a number of seconds, got {off!r}") from None
+    window = number(f"{name}.window", m["window"], positive=True)
+    bin_ = number(f"{name}.bin", m["bin"], positive=True, hi=window)
+    return ClockSettings(offset, window, bin_, number(f"{name}.tolerance", m["tolerance"], positive=True))
+
+
+def node_name(name: str) -> str:
+    """A node name as ROS gives it in a connection header (``/joy_node``): leading slash."""
+    name = str(name).strip()
+    return name if name.startswith("/") else "/" + name
+
+
+def _names(name: str, value: Any) -> tuple[str, ...]:
+    if value is None:
+        return ()
+    if isinstance(value, str):
+        value = [v for v in value.replace(",", " ").split()]
+    if not isinstance(value, (list, tuple)) or not all(isinstance(v, str) and v.strip() for v in value):
+        raise ParameterError(name, f"must be a list of node names, got {value!r}")
+    return tuple(node_name(v) for v in value)
+
+
+def parse_access(m: Mapping[str, Any], name: str = f"{_P}.access") -> AccessSettings:
+    """The ``access`` section (both keys required)."""
+    m = mapping(name, m)
+    _all_keys(name, m, ("joystick_publishers", "service_callers"))
+    return AccessSettings(_names(f"{name}.joystick_publishers", m["joystick_publishers"]),
+                          _names(f"{name}.service_callers", m["service_callers"]))
+
+
 def _parse(data: Mapping[str, Any], origin: str) -> BridgeSettings:
-    # clock and access are read by gnc/clock.py and gnc/access.py (the node passes them on)
     check_keys(_P, data, ("timeouts", "navigation_filter", "clock", "access", "arbiter", "joystick", "viz"))
     t = mapping(f"{_P}.timeouts", data.get("timeouts"))
     tn = f"{_P}.timeouts"
@@ -319,7 +405,8 @@ def _parse(data: Mapping[str, Any], origin: str) -> BridgeSettings:
         frames[k] = v.strip()
     arb = ArbiterSettings(joystick=joy, nav_timeout=nav_timeout, nav_latch_after=nav_latch,
                           safety_timeout=safety_timeout, abort_level=level, frame_ids=frames)
-    return BridgeSettings(navigation=nav, arbiter=arb, viz=parse_viz(data.get("viz")), origin=origin)
+    return BridgeSettings(navigation=nav, arbiter=arb, viz=parse_viz(data.get("viz")),
+                          clock=parse_clock(data.get("clock")), access=parse_access(data.get("access")), origin=origin)
 
 
 def parse_bridge(data: Mapping[str, Any], overrides: Mapping[str, Any] | None = None,

@@ -109,3 +109,13 @@ def test_chi2_refuses_what_it_cannot_compute() -> None:
             chi2_quantile(bad, 3)
     with pytest.raises(ValueError):
         chi2_quantile(0.5, 4)
+
+
+def test_clock_and_access_sections_are_part_of_the_settings() -> None:
+    raw = yaml.safe_load((CONFIG_DIR / "bridge.yaml").read_text())
+    b = load_bridge()
+    assert b.clock.window == raw["clock"]["window"] and b.clock.tolerance == raw["clock"]["tolerance"]
+    assert b.access.joystick_publishers == tuple(raw["access"]["joystick_publishers"] or ())
+    with pytest.raises(ParameterError) as e:
+        load_bridge(overrides={"clock.windw": 3.0})
+    assert e.value.name == "bridge.clock.windw"
