@@ -93,7 +93,7 @@ def test_split_stamp() -> None:
 def test_bag_progress_round_trip_old_and_new(tmp_path) -> None:
     """The bag writer writes Progress as strict JSON; the reader decodes new and old records alike."""
     from g500_onshore.records import NavSample
-    from g500_onshore.trials.bags import BagWriter, ProgressSeries, read_trial
+    from g500_onshore.trials.bagio import BagWriter, ProgressSeries, read_trial
 
     new = Progress(t=1.0, source=Driver.AUTONOMY, mission_state=MissionState.RUNNING, segment=0,
                    start=(0.0, 0.0, 4.0), target=(10.0, 0.0, 4.0), active_waypoint=1, n_waypoints=2)

@@ -59,7 +59,7 @@ def finite_float(text: str) -> float:
 
 
 #: Options whose value is an "N,E" pair that may start with "-" (``--corner1 -12.5,30``).
-PAIR_OPTIONS = ("--corner1", "--corner2")
+PAIR_OPTIONS = ("--corner1", "--corner2", "--current")
 
 
 def join_pair_values(argv: Sequence[str]) -> list[str]:

@@ -13,7 +13,7 @@ import pytest
 
 from g500_onshore.cli import main
 from g500_onshore.records import Command, NavSample
-from g500_onshore.trials.bags import BagWriter
+from g500_onshore.trials.bagio import BagWriter
 
 # --------------------------------------------------------------------------- bags
 
