@@ -17,7 +17,7 @@ from .figure import Figure
 
 #: Areas in the order the table shows them: ``g500_onshore.bench.<area>.figures()``.
 AREAS = ("vehicle", "guidance", "navigation", "arbiter", "simulate", "startup", "bags", "analysis", "ident",
-         "latency")
+         "latency", "campaign")
 
 
 def _fmt(v: Any) -> str:
