@@ -11,8 +11,8 @@ import sys
 from dataclasses import replace
 from multiprocessing import Pool
 
-from g500_onshore.params import load_controller, load_mission
-from g500_onshore.trials.simulate import scenario_case, simulate_mission
+from g500_onshore.params import load_controller, load_mission, load_scenario
+from g500_onshore.trials.simulate import simulate_mission
 
 H = {"plant.thruster_time_constant": 0.2, "plant.thrust_scale": 0.85, "link.loss": 0.3}
 P = "plants/perturbed_{}.yaml"
@@ -55,16 +55,18 @@ VARIANTS = {
 
 def run(args):
     variant, case = args
-    sc = scenario_case("harsh", case)
+    sc = load_scenario("harsh", case)
     if variant is None:
         sc = replace(sc, mode="paper")
         c = load_controller(mode="paper")
     else:
-        c = load_controller(mode="pathframe")
-        extra = dict(c.extra)
-        for k, v in variant.items():
-            extra[k] = {**extra[k], **v} if isinstance(v, dict) else v
-        c = replace(c, extra=extra)
+        over = {}
+        for k, v in variant.items():          # {"prediction": {"enabled": False}} -> dotted keys
+            if isinstance(v, dict):
+                over.update({f"modes.pathframe.{k}.{kk}": vv for kk, vv in v.items()})
+            else:
+                over[f"modes.pathframe.{k}"] = v
+        c = load_controller(mode="pathframe", overrides=over)
     s = simulate_mission(load_mission(), sc, controller=c).summary
     return s["rmse"], s["depth_rmse"], s["mission_time"], s["completed"], s["saturation_share"]
 

@@ -1,4 +1,4 @@
-"""Tables and plots of a robustness grid's results (tools/robustness_grid.py CSV) for
+"""Tables and plots of a robustness grid's results (the results.csv of `g500 campaign`) for
 docs/robustness.md: ``.venv/bin/python tools/robustness_report.py runs/subgrid.csv docs``."""
 from __future__ import annotations
 

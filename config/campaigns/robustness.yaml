@@ -1,7 +1,7 @@
 # The robustness grid of issue 11 (SPEC section 10): the default controller on plants and
 # links it was not tuned on. 6 plants x 2 thruster lags x 2 thrust scales x 4 one-way delays
 # x 2 losses x 9 currents (none, 0.2 and 0.4 m/s towards 4 directions) x 3 seeds = 5184 runs
-# (`g500 campaign config/campaigns/robustness.yaml`; tools/robustness_grid.py until then).
+# (`g500 campaign config/campaigns/robustness.yaml --workers 2`).
 # The lanes of the default mission run at 26.6 deg / 206.6 deg from North.
 name: robustness
 mission: config/mission_harbour.yaml

@@ -12,8 +12,9 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import Any
 
-from ..params import CONFIG_DIR, load_mission, load_scenario, load_yaml
-from ..trials.simulate import campaign_cases, scenario_case, simulate_mission
+from ..params import CONFIG_DIR, load_mission, load_scenario, parse_scenario
+from ..trials.campaign.grid import expand, load_campaign
+from ..trials.simulate import simulate_mission
 from .figure import Bar, Figure
 
 CAMPAIGN = CONFIG_DIR / "campaigns" / "robustness_bench.yaml"
@@ -35,10 +36,11 @@ def figures() -> list[Figure]:
     out.append(Figure("harsh scenario, default mode: RMSE (0.035 m + 20 %)", harsh["rmse"], "m",
                       Bar("<=", 0.035 * 1.2), bool(harsh["completed"])))
     nominal = float(harsh["mission_time"])
-    camp = load_yaml(CAMPAIGN, "campaign")
+    spec = load_campaign(CAMPAIGN)
     rows = []
-    for case in campaign_cases(camp):
-        sc = scenario_case(camp.get("scenario", "harsh"), case)
+    for run in expand(spec):
+        case = dict(zip(spec.keys, run.values))
+        sc = parse_scenario(run.scenario)
         rows.append((case, simulate_mission(mission, replace(sc, max_time=max(sc.max_time, 2.5 * nominal))).summary))
     classes = (("delay <= 0.15 s, current <= 0.2 m/s", 0.10, lambda d, c: d <= 0.15 and c <= 0.2),
                ("delay <= 0.3 s, current <= 0.3 m/s", 0.15, lambda d, c: d <= 0.3 and c <= 0.3),

@@ -38,9 +38,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Mapping, Sequence
+from typing import Sequence
 
-from ..params import ControllerParams, ParameterError, PidGains, VehicleParams
+from ..params import ControllerParams, PidGains, VehicleParams
 
 _PI = math.pi
 _TWO_PI = 2.0 * math.pi
@@ -117,26 +117,6 @@ class ControlOutput:
     speed_reference: float
 
 
-def _setting(x: Mapping[str, Any], key: str, mode: str) -> float:
-    """A number of ``modes.<mode>`` in ``config/controller.yaml`` (no default in code)."""
-    name = f"controller.modes.{mode}.{key}"
-    if key not in x:
-        raise ParameterError(name, "missing (config/controller.yaml)")
-    v = x[key]
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0.0:
-        raise ParameterError(name, f"must be a finite number >= 0, got {v!r}")
-    return float(v)
-
-
-def _flag(x: Mapping[str, Any], key: str, mode: str) -> bool:
-    name = f"controller.modes.{mode}.{key}"
-    if key not in x:
-        raise ParameterError(name, "missing (config/controller.yaml)")
-    if not isinstance(x[key], bool):
-        raise ParameterError(name, f"must be true or false, got {x[key]!r}")
-    return bool(x[key])
-
-
 class _Axis:
     """A PID of the robust mode with gains from a bandwidth (pole placement on the model's
     inertia M: K_P = M w^2, K_D = 2 zeta M w, K_I = M w^3 / integral_ratio) and conditional
@@ -184,8 +164,7 @@ class Controller:
     def __init__(self, params: ControllerParams, vehicle: VehicleParams) -> None:
         self.params = params
         self.mode = params.mode
-        x = dict(params.extra)
-        self._x = x
+        x = params.pathframe      # typed, validated by the params package (config/controller.yaml)
         pf = self.mode == "pathframe"
         # the paper mode: Table 3's PIDs exactly as printed
         self.north = Pid(params.north)
@@ -200,33 +179,32 @@ class Controller:
         self._xu, self._xuu = c.X_u, c.X_uu
         if not pf:
             return
-        m = self.mode
-        self.cruise = _setting(x, "cruise_speed", m)
-        self.decel = _setting(x, "approach_deceleration", m)
-        self.z_ff = vehicle.net_buoyancy if _flag(x, "buoyancy_feedforward", m) else 0.0
-        self.damping_ff = _flag(x, "damping_feedforward", m)
-        self.dist_ff = _flag(x, "disturbance_feedforward", m)
-        self.crab = _flag(x, "crab_into_disturbance", m)
-        self.max_crab = math.radians(_setting(x, "max_crab_deg", m))
-        self.phase = _setting(x, "delay_phase", m)
-        zeta = _setting(x, "damping_ratio", m)
-        ratio = _setting(x, "integral_ratio", m)
-        ilim = _setting(x, "integral_limit", m)
+        self.cruise = x.cruise_speed
+        self.decel = x.approach_deceleration
+        self.z_ff = vehicle.net_buoyancy if x.buoyancy_feedforward else 0.0
+        self.damping_ff = x.damping_feedforward
+        self.dist_ff = x.disturbance_feedforward
+        self.crab = x.crab_into_disturbance
+        self.max_crab = math.radians(x.max_crab_deg)
+        self.phase = x.delay_phase
+        zeta = x.damping_ratio
+        ratio = x.integral_ratio
+        ilim = x.integral_limit
         mass = (vehicle.mass - c.X_udot, vehicle.mass - c.Y_vdot, vehicle.mass - c.Z_wdot,
                 vehicle.inertia_z - c.N_rdot)
         self.inertia = mass
-        self.w0 = {k: _setting(x, f"bandwidth_{k}", m) for k in ("position", "depth", "yaw", "speed")}
+        self.w0 = {k: getattr(x, f"bandwidth_{k}") for k in ("position", "depth", "yaw", "speed")}
         m_h = 0.5 * (mass[0] + mass[1])
         self.ax_cross = _Axis(mass[1], zeta, ratio, ilim)
         self.ax_north = _Axis(m_h, zeta, ratio, ilim)
         self.ax_east = _Axis(m_h, zeta, ratio, ilim)
         self.ax_down = _Axis(mass[2], zeta, ratio, ilim)
-        self.ax_yaw = _Axis(mass[3], _setting(x, "yaw_damping_ratio", m), ratio, _setting(x, "yaw_integral_limit", m))
+        self.ax_yaw = _Axis(mass[3], x.yaw_damping_ratio, ratio, x.yaw_integral_limit)
         self.ax_speed = _Axis(mass[0], 0.0, 0.0, ilim)     # a P+I speed loop: tuned in _schedule
-        self.speed_ratio = _setting(x, "speed_integral_ratio", m)
+        self.speed_ratio = x.speed_integral_ratio
         th = vehicle.thrusters
         fmax = min(th.positive.max_force, th.negative.max_force)
-        self.along_limit = 2.0 * fmax * _setting(x, "surge_headroom", m)
+        self.along_limit = 2.0 * fmax * x.surge_headroom
         self._tuned_for = math.nan
         self._schedule(0.0)
 

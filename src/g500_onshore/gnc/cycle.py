@@ -30,8 +30,8 @@ import math
 from dataclasses import dataclass, replace
 from typing import Any
 
-from ..params import ControllerParams, MissionSpec, VehicleParams
-from ..samples import Command, JoySample, NavSample, SafetySample
+from ..params import BridgeSettings, ControllerParams, MissionSpec, VehicleParams
+from ..records import Command, Driver, JoySample, MissionState, NavSample, Phase, Progress, SafetySample
 from ..vehicle.thrusters import ThrusterModel
 from .arbiter import Decision, PriorityArbiter
 from .control import Controller
@@ -39,15 +39,12 @@ from .coverage import mission_tolerances, mission_waypoints
 from .guidance import GuidanceOutput, PathGuidance, along_track, cross_track_error
 from .navigation import Estimate, NavigationFilter, Verdict
 from .prediction import LoopPredictor, predictor_settings
-from .settings import BridgeSettings
 
 __all__ = ["ControlCycle", "CycleResult", "SATURATION_MODE"]
 
 #: Allocation saturation mode used by the cycle (see ``vehicle/thrusters.py``).
 SATURATION_MODE = "priority"
 N_THRUSTERS = 5
-_DRIVING = ("autonomy", "joystick", "stop", "safety")      # sources that are their own progress "mode"
-_MODE_LABELS = {"paused": "paused", "aborted": "aborted", "completed": "done"}
 
 
 @dataclass
@@ -55,7 +52,7 @@ class CycleResult:
     """One cycle's outputs: the command to publish and what to tell the operator."""
 
     command: Command
-    progress: dict[str, Any]
+    progress: Progress
     cross_track: float
     psi_d: float
     guidance: GuidanceOutput | None
@@ -79,14 +76,7 @@ class ControlCycle:
         self.settings = settings
         self.waypoints = mission_waypoints(mission)
         radii, tolerances = mission_tolerances(mission)
-        los = controller.los
-        if controller.mode == "pathframe":
-            from ..params import PidGains
-
-            x = controller.extra
-            los = PidGains(float(x.get("los_kp", los.kp)), float(x.get("los_ki", los.ki)), 0.0,
-                           los.integral_limit)
-        self.guidance = PathGuidance(self.waypoints, los, radii, tolerances)
+        self.guidance = PathGuidance(self.waypoints, controller.los_gains, radii, tolerances)
         self.filter = NavigationFilter(settings.navigation)
         self.control = Controller(controller, vehicle)
         self.thrusters = ThrusterModel(vehicle.thrusters, saturation=SATURATION_MODE)
@@ -178,7 +168,7 @@ class ControlCycle:
         return self.filter.health()
 
     def zero_command(self, now: float, reason: str = "shutdown") -> Command:
-        frame = self.settings.arbiter.frame_ids.get("safety", "girona500/base_link")
+        frame = self.settings.arbiter.frame_ids["safety"]
         return Command(now, (0.0,) * N_THRUSTERS, frame, "stop", False, reason)
 
     # ------------------------------------------------------------------ the cycle
@@ -259,34 +249,22 @@ class ControlCycle:
                 self.predictor.record(now, wrench)
             else:
                 self.predictor.record(now, self.thrusters.wrench_tuple_unchecked(cmd.setpoints))
-        mode = decision.source
-        if mode not in _DRIVING:
-            mode = _MODE_LABELS.get(decision.mode, "idle")        # as _mode_label
+        source, state = Driver(decision.source), MissionState(decision.mode)
         if g is not None:
             xte, psi_d = g.cross_track, g.psi_d
-            progress = {
-                "t": now, "segment": g.segment, "start": list(g.start), "target": list(g.target),
-                "active_waypoint": g.active_waypoint, "n_waypoints": len(self.waypoints), "phase": g.phase,
-                "mode": mode, "reason": decision.reason, "cross_track": xte, "along_track": g.along_track,
-                "psi_d": psi_d, "saturated": cmd.saturated,
-            }
+            progress = Progress(
+                t=now, source=source, mission_state=state, phase=Phase(g.phase), segment=g.segment,
+                start=tuple(g.start), target=tuple(g.target), active_waypoint=g.active_waypoint,
+                n_waypoints=len(self.waypoints), reason=decision.reason, cross_track=xte,
+                along_track=g.along_track, psi_d=psi_d, saturated=cmd.saturated)
         else:
             xte = psi_d = math.nan
-            progress = {
-                "t": now, "segment": -1, "start": None, "target": None,
-                "active_waypoint": self.guidance.active_waypoint, "n_waypoints": len(self.waypoints),
-                "phase": self.guidance.phase, "mode": mode, "reason": decision.reason, "cross_track": xte,
-                "along_track": math.nan, "psi_d": psi_d, "saturated": cmd.saturated,
-            }
+            progress = Progress(
+                t=now, source=source, mission_state=state, phase=Phase(self.guidance.phase),
+                active_waypoint=self.guidance.active_waypoint, n_waypoints=len(self.waypoints),
+                reason=decision.reason, saturated=cmd.saturated)
         self._last = (est, decision)
         return CycleResult(cmd, progress, xte, psi_d, g, est, decision)
-
-    @staticmethod
-    def _mode_label(d: Decision) -> str:
-        """The progress "mode": who drives, or why nobody does."""
-        if d.source in _DRIVING:
-            return d.source
-        return _MODE_LABELS.get(d.mode, "idle")
 
     def diagnostics(self) -> list[tuple[str, int, str, dict[str, str]]]:
         """(name, level 0/1/2, message, values) of the filter and the arbiter after the last

@@ -29,7 +29,7 @@ from bisect import bisect_right
 from dataclasses import dataclass
 from typing import Any
 
-from ..params import ControllerParams, ParameterError, VehicleParams
+from ..params import ControllerParams, VehicleParams
 
 _ZERO = (0.0, 0.0, 0.0, 0.0)
 
@@ -52,41 +52,15 @@ class PredictorSettings:
 
 
 def predictor_settings(controller: ControllerParams) -> tuple[PredictorSettings, bool]:
-    """``modes.<mode>.prediction`` of ``config/controller.yaml`` -> settings, and whether the
-    transit is ``auto`` (taken as the fixes' measured age: a symmetric link)."""
-    name = f"controller.modes.{controller.mode}.prediction"
-    m = controller.extra.get("prediction")
-    if not isinstance(m, dict):
-        raise ParameterError(name, "missing (config/controller.yaml)")
-    known = {"enabled", "transit", "lag", "step", "observer_time_constant", "disturbance_limit", "max_horizon"}
-    for k in m:
-        if k not in known:
-            raise ParameterError(f"{name}.{k}", f"unknown key; expected one of {', '.join(sorted(known))}")
-    for k in known:
-        if k not in m:
-            raise ParameterError(f"{name}.{k}", "missing (config/controller.yaml)")
-
-    def num(k: str, v: Any, positive: bool = False) -> float:
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0.0 \
-                or (positive and v <= 0.0):
-            raise ParameterError(f"{name}.{k}", f"must be a finite number {'>' if positive else '>='} 0, got {v!r}")
-        return float(v)
-
-    auto = m["transit"] == "auto"
-    if not isinstance(m["enabled"], bool):
-        raise ParameterError(f"{name}.enabled", f"must be true or false, got {m['enabled']!r}")
-    lim = m["disturbance_limit"]
-    if not isinstance(lim, (list, tuple)) or len(lim) != 4:
-        raise ParameterError(f"{name}.disturbance_limit", "must be 4 numbers (N, E, D [N], yaw [N m])")
+    """The predictor's settings from ``modes.pathframe.prediction`` of ``config/controller.yaml``
+    (validated by the params package), and whether the transit is ``auto`` (taken as the
+    fixes' measured age: a symmetric link)."""
+    p = controller.pathframe.prediction
     return PredictorSettings(
-        enabled=m["enabled"],
-        transit=0.0 if auto else num("transit", m["transit"]),
-        lag=num("lag", m["lag"]),
-        step=num("step", m["step"], positive=True),
-        observer_time_constant=num("observer_time_constant", m["observer_time_constant"]),
-        disturbance_limit=tuple(num("disturbance_limit", v) for v in lim),  # type: ignore[arg-type]
-        max_horizon=num("max_horizon", m["max_horizon"], positive=True),
-    ), auto
+        enabled=p.enabled, transit=0.0 if p.transit is None else p.transit, lag=p.lag, step=p.step,
+        observer_time_constant=p.observer_time_constant, disturbance_limit=p.disturbance_limit,
+        max_horizon=p.max_horizon,
+    ), p.transit is None
 
 
 @dataclass(frozen=True, slots=True)

@@ -14,7 +14,7 @@ import sys
 import time
 from typing import IO, Any
 
-from ..jsonsafe import json_safe
+from ..records import json_safe
 from ..trials.monitor import LiveMonitor, render
 
 __all__ = ["run_monitor", "MasterUnreachable"]
@@ -36,7 +36,7 @@ def run_monitor(*, json_lines: bool = False, period: float = 1.0, count: int | N
     from std_msgs.msg import String
 
     from ..interfaces import rospy_class
-    from ..trials.bagio import load_topics
+    from ..params import load_topics
     from .convert import to_sec
 
     if not rosgraph.is_master_online():

@@ -18,24 +18,21 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import asdict, dataclass, field, replace
-from pathlib import Path
+from dataclasses import dataclass, field, replace
 from typing import Any, Callable
 
 import numpy as np
 
 from ..gnc.coverage import mission_waypoints
 from ..gnc.cycle import ControlCycle
-from ..gnc.settings import BridgeSettings, load_bridge
-from ..params import (BUILTIN_SCENARIOS, CONFIG_DIR, ControllerParams, LinkParams, MissionSpec, ParameterError,
-                      ScenarioParams, VehicleParams, load_controller, load_vehicle,
-                      load_yaml, parse_scenario)
+from ..params import (BridgeSettings, ControllerParams, LinkParams, MissionSpec, ParameterError, ScenarioParams,
+                      VehicleParams, load_bridge, load_controller, load_vehicle)
 from ..vehicle.link import LinkModel
 from ..vehicle.model import DEFAULT_DT
 from ..vehicle.plant import SimulatedVehicle
 from .indicators import depth_indicators, table4
 
-__all__ = ["SimulationResult", "MissionLoop", "initial_state", "simulate_mission", "scenario_case", "campaign_cases"]
+__all__ = ["SimulationResult", "MissionLoop", "initial_state", "simulate_mission"]
 
 NAV_RATE_HZ = 20.0
 
@@ -203,7 +200,7 @@ class MissionLoop:
                     rec.float64("cross_track_error", t, last.cross_track)
                     rec.float64("desired_yaw", t, last.psi_d)
                 g = last.guidance
-                tracking = g is not None and last.progress.get("mode") == "autonomy" and g.phase != "done"
+                tracking = g is not None and last.progress.source == "autonomy" and g.phase != "done"
                 new_leg = (g.start, g.target) if g is not None else None
                 if new_leg != leg:
                     leg = new_leg
@@ -279,51 +276,3 @@ def simulate_mission(
     loop.run()
     series = {k: np.asarray(v) for k, v in loop.series.items()} if keep_series else {}
     return SimulationResult(loop.summary(), series)
-
-
-def scenario_case(base: str | ScenarioParams, overrides: dict[str, Any] | None = None) -> ScenarioParams:
-    """A scenario with dotted keys overridden (``link.delay``, ``plant.coefficients``, ``seed``):
-    one case of a campaign grid (SPEC section 10), validated like a scenario file."""
-    if isinstance(base, ScenarioParams):
-        sc = base
-        data: dict[str, Any] = {
-            "name": sc.name, "mode": sc.mode, "max_time": sc.max_time, "seed": sc.seed,
-            "current": {"speed": sc.current_speed, "direction_deg": sc.current_direction_deg},
-            "navigation_noise": asdict(sc.navigation_noise),
-            "link": {**asdict(sc.link), "outages": [list(o) for o in sc.link.outages]},
-            "plant": asdict(sc.plant),
-        }
-        if sc.start is not None:
-            data["start"] = dict(zip(("north", "east", "depth", "yaw_deg"), sc.start))
-    else:
-        name = str(base)
-        p = CONFIG_DIR / "scenarios" / f"{name}.yaml" if name in BUILTIN_SCENARIOS else Path(name)
-        data = dict(load_yaml(p, "scenario"))
-        data.setdefault("name", p.stem)
-    for key, value in (overrides or {}).items():
-        parts = str(key).split(".")
-        node = data
-        for part in parts[:-1]:
-            child = node.get(part)
-            node[part] = child = dict(child) if isinstance(child, dict) else {}
-            node = child
-        node[parts[-1]] = value
-    return parse_scenario(data)
-
-
-def campaign_cases(campaign: dict[str, Any]) -> list[dict[str, Any]]:
-    """The runs of a campaign file's ``grid`` x ``seeds`` (SPEC section 10): one dict of
-    dotted scenario keys (and ``seed``) per run, in the grid's order."""
-    import itertools
-
-    grid = campaign.get("grid") or {}
-    if not isinstance(grid, dict) or not all(isinstance(v, list) and v for v in grid.values()):
-        raise ParameterError("campaign.grid", "must map dotted scenario keys to non-empty lists")
-    seeds = campaign.get("seeds", [1])
-    if isinstance(seeds, int) and not isinstance(seeds, bool):
-        seeds = list(range(1, seeds + 1))
-    if not isinstance(seeds, list) or not seeds:
-        raise ParameterError("campaign.seeds", "must be a count n or a list of seeds")
-    keys = list(grid)
-    return [{**dict(zip(keys, values)), "seed": seed}
-            for values in itertools.product(*(grid[k] for k in keys)) for seed in seeds]

@@ -25,7 +25,7 @@ from typing import Sequence
 
 from ..params import (NavigationNoise, ParameterError, PlantParams, ScenarioParams, VehicleParams,
                       load_coefficients, resolve_plant_coefficients)
-from ..samples import NavSample
+from ..records import NavSample
 from .cola2 import SETPOINT_TIMEOUT, SetpointWatchdog
 from .model import Girona500Model
 from .sensors import DEFAULT_ORIGIN, NavigationSensor
@@ -39,7 +39,7 @@ def plant_vehicle(model: VehicleParams, plant: PlantParams,
     """The plant's VehicleParams: ``model`` with ``plant.coefficients`` (or the override file,
     e.g. ``g500 simulate --coefficients FILE``)."""
     src = coefficients_override if coefficients_override else plant.coefficients
-    return model.with_coefficients(load_coefficients(resolve_plant_coefficients(src)))
+    return model.with_coefficients(resolve_plant_coefficients(src))
 
 
 class SimulatedVehicle:

@@ -9,7 +9,7 @@ import pytest
 
 from g500_onshore.cli import main
 from g500_onshore.params import HydroCoefficients, load_coefficients, load_vehicle
-from g500_onshore.samples import Command
+from g500_onshore.records import Command
 from g500_onshore.trials import ident as R
 from g500_onshore.trials.bagio import BagWriter
 
@@ -21,7 +21,7 @@ SHORT = dict(hold=12.0, coast=8.0, zigzag_hold=10.0, zigzag_cycles=1)    # as te
 
 def _write_bag(path, seconds=30.0, setpoints=(0.0,) * 5, step_at=None, step=None):
     with BagWriter(path) as bw:
-        from g500_onshore.samples import NavSample
+        from g500_onshore.records import NavSample
         for k in range(int(seconds * 20)):
             t = k * 0.05
             bw.nav(t, NavSample(stamp=t, north=0.0, east=0.0, depth=5.0, yaw=0.0, latitude=41.0, longitude=3.0))
@@ -166,7 +166,7 @@ def test_bad_runs_say_which_and_why(tmp_path, capsys):
     assert len(err) == 1 and "short: too few u samples" in err[0] and "surge" in err[0]
     nav_only = tmp_path / "navonly.bag"
     with BagWriter(nav_only) as bw:
-        from g500_onshore.samples import NavSample
+        from g500_onshore.records import NavSample
         for k in range(100):
             bw.nav(k * 0.05, NavSample(stamp=k * 0.05, north=0.0, east=0.0, depth=5.0, yaw=0.0,
                                        latitude=41.0, longitude=3.0))

@@ -16,10 +16,10 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Callable
 
 from g500_onshore.gnc.cycle import ControlCycle, CycleResult
-from g500_onshore.gnc.settings import BridgeSettings, load_bridge
+from g500_onshore.params import BridgeSettings, load_bridge
 from g500_onshore.params import (LinkParams, MissionSpec, ScenarioParams, load_controller, load_mission,
                                  load_vehicle, parse_mission)
-from g500_onshore.samples import NavSample
+from g500_onshore.records import NavSample
 from g500_onshore.trials.simulate import MissionLoop
 
 ZERO = (0.0,) * 5
@@ -46,7 +46,7 @@ class Record:
     setpoints: tuple[float, ...]
     source: str
     reason: str
-    mode: str
+    mission_state: str
     phase: str
     waypoint: int
     cross_track: float
@@ -92,8 +92,8 @@ class ClosedLoop:
     def _record(self, loop: MissionLoop, t: float, res: CycleResult) -> None:
         cmd, p = res.command, res.progress
         last = self.cycle.filter.last_stamp
-        self.records.append(Record(t, cmd.setpoints, cmd.source, cmd.reason, p["mode"], p["phase"],
-                                   p["active_waypoint"], res.cross_track,
+        self.records.append(Record(t, cmd.setpoints, cmd.source, cmd.reason, p.mission_state, p.phase,
+                                   p.active_waypoint, res.cross_track,
                                    t - last if math.isfinite(last) else math.inf, res))
 
     def _arrival(self, t: float, sent: float, _item: Any) -> None:

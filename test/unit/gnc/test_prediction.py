@@ -8,8 +8,9 @@ import pytest
 
 from g500_onshore.gnc.control import Controller, _Axis
 from g500_onshore.gnc.prediction import LoopPredictor, PredictorSettings, predictor_settings
-from g500_onshore.params import ParameterError, PlantParams, load_controller, load_mission, load_scenario, load_vehicle
-from g500_onshore.trials.simulate import MissionLoop, scenario_case, simulate_mission
+from g500_onshore.params import (CONFIG_DIR, ParameterError, PlantParams, load_controller, load_mission, load_scenario,
+                                 load_vehicle, load_yaml, parse_controller)
+from g500_onshore.trials.simulate import MissionLoop, simulate_mission
 from g500_onshore.vehicle.model import Girona500Model
 
 VEH = load_vehicle()
@@ -57,21 +58,20 @@ def test_observer_learns_a_constant_disturbance() -> None:
 def test_predictor_settings_come_from_config_and_name_bad_keys() -> None:
     c = load_controller(mode="pathframe")
     s, auto = predictor_settings(c)
-    assert auto and s.lag == c.extra["prediction"]["lag"]
-    bad = replace(c, extra={**c.extra, "prediction": {**c.extra["prediction"], "lag": -1}})
+    assert auto and s.lag == c.pathframe.prediction.lag
     with pytest.raises(ParameterError) as exc:
-        predictor_settings(bad)
+        load_controller(mode="pathframe", overrides={"modes.pathframe.prediction.lag": -1})
     assert exc.value.name == "controller.modes.pathframe.prediction.lag"
 
 
 def test_robust_mode_settings_have_no_defaults_in_code() -> None:
-    c = load_controller(mode="pathframe")
-    extra = dict(c.extra)
-    del extra["cruise_speed"]
+    data = load_yaml(CONFIG_DIR / "controller.yaml", "controller")
+    del data["modes"]["pathframe"]["cruise_speed"]
     with pytest.raises(ParameterError) as exc:
-        Controller(replace(c, extra=extra), VEH)
+        parse_controller(data, mode="pathframe")
     assert exc.value.name == "controller.modes.pathframe.cruise_speed"
-    assert Controller(c, VEH).cruise == c.extra["cruise_speed"]
+    c = load_controller(mode="pathframe")
+    assert Controller(c, VEH).cruise == c.pathframe.cruise_speed
 
 
 def test_bandwidth_falls_with_the_loop_delay() -> None:
@@ -107,7 +107,7 @@ def test_anti_windup_never_pushes_further_into_saturation() -> None:
 
 def test_robust_mode_holds_the_path_on_a_plant_it_was_not_tuned_on() -> None:
     m = load_mission()
-    sc = scenario_case("harsh", {"plant.coefficients": "previous", "plant.thruster_time_constant": 0.2,
+    sc = load_scenario("harsh", {"plant.coefficients": "previous", "plant.thruster_time_constant": 0.2,
                                  "plant.thrust_scale": 0.85, "link.delay": 0.3, "link.loss": 0.3,
                                  "current.speed": 0.2, "current.direction_deg": 90.0})
     assert sc.plant == PlantParams("previous", 0.2, 0.85)
@@ -119,7 +119,7 @@ def test_robust_mode_holds_the_path_on_a_plant_it_was_not_tuned_on() -> None:
 
 def test_the_cycle_measures_the_fix_age_and_predicts_with_it() -> None:
     m = load_mission()
-    sc = scenario_case("harsh", {"link.delay": 0.3, "link.jitter": 0.0})
+    sc = load_scenario("harsh", {"link.delay": 0.3, "link.jitter": 0.0})
     loop = MissionLoop(m, sc).run(20.0)
     assert loop.cycle.fix_age == pytest.approx(0.3, abs=0.03)
     assert loop.cycle.predictor.transit == pytest.approx(loop.cycle.fix_age)
@@ -127,9 +127,9 @@ def test_the_cycle_measures_the_fix_age_and_predicts_with_it() -> None:
 
 
 def test_scenario_case_validates_dotted_keys() -> None:
-    sc = scenario_case(load_scenario("harsh"), {"link.delay": 0.5, "seed": 3})
+    sc = load_scenario("harsh", {"link.delay": 0.5, "seed": 3})
     assert sc.link.delay == 0.5 and sc.seed == 3 and sc.current_speed == 0.2
     with pytest.raises(ParameterError) as exc:
-        scenario_case("harsh", {"plant.thrust_scale": 0.0})
+        load_scenario("harsh", {"plant.thrust_scale": 0.0})
     assert exc.value.name == "scenario.plant.thrust_scale"
     assert math.isfinite(sc.max_time)

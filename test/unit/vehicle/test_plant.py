@@ -63,7 +63,7 @@ def test_watchdog_zeroes_stale_setpoints_through_the_lag() -> None:
 
 
 def test_plant_coefficients_by_name_and_path(tmp_path) -> None:
-    assert resolve_plant_coefficients("previous") == CONFIG_DIR / "coefficients_previous.yaml"
+    assert resolve_plant_coefficients("previous") == load_coefficients(CONFIG_DIR / "coefficients_previous.yaml")
     prev = plant_vehicle(load_vehicle(), PlantParams(coefficients="previous"))
     assert prev.coefficients == load_coefficients(CONFIG_DIR / "coefficients_previous.yaml")
     f = tmp_path / "c.yaml"

@@ -42,13 +42,10 @@ from .decode import decode_navsts
 from .errors import BagError
 from .read import read_trial
 from .series import JoySeries, NavSeries, ProgressSeries, ScalarSeries, SetpointSeries, TopicInfo, TrialData
-from .topics import Topics, load_topics
 from .wire import TELEOP_FRAMES, serialize_navsts
 from .writer import BagWriter
 
 __all__ = [
-    "Topics",
-    "load_topics",
     "BagError",
     "BagWriter",
     "convert_bag",

@@ -16,7 +16,7 @@ from .formats import BagFormat, bag_format
 from .index import open_raw
 from .rawbag import Conn, RawBag
 from .series import TopicInfo, TrialData
-from .topics import Topics, load_topics
+from ...params import Topics, load_topics
 from .viarosbags import open_mcap, open_rosbag2
 
 __all__ = ["read_trial", "open_bag", "trial_from_raw"]

@@ -9,7 +9,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from ...samples import NavSample
+from ...records import NavSample, Progress
 
 __all__ = ["NAV_COLUMNS", "numbers_column", "numbers_readable", "vectors_column", "vectors_readable", "NavSeries", "SetpointSeries", "ProgressSeries", "ScalarSeries", "JoySeries",
            "TopicInfo", "TrialData"]
@@ -137,9 +137,11 @@ def vectors_column(values: Sequence[Any]) -> np.ndarray:
 
 @dataclass
 class ProgressSeries:
-    """Mission progress records as columns (``t`` = bag time, ``stamp`` = the record's "t").
+    """Mission progress records (:class:`~g500_onshore.records.Progress`) as columns
+    (``t`` = bag time, ``stamp`` = the record's "t").
 
-    Missing keys become NaN / "" / False. ``records`` keeps the decoded dicts.
+    Missing keys become NaN / "" / False; ``source`` / ``mission_state`` follow
+    :meth:`Progress.labels` (old records' ``mode`` included). ``records`` keeps the decoded dicts.
     """
 
     t: np.ndarray
@@ -150,7 +152,8 @@ class ProgressSeries:
     start: np.ndarray      # (n, 3)
     target: np.ndarray     # (n, 3)
     phase: np.ndarray      # object (str)
-    mode: np.ndarray       # object (str)
+    source: np.ndarray     # object (str): who drove (Driver)
+    mission_state: np.ndarray  # object (str): MissionState
     reason: np.ndarray     # object (str)
     cross_track: np.ndarray
     psi_d: np.ndarray
@@ -175,8 +178,11 @@ class ProgressSeries:
         def txt(key: str) -> np.ndarray:
             return np.array([str(r.get(key, "") or "") for r in records], dtype=object)
 
+        labels = [Progress.labels(r) for r in records]
         return cls(np.asarray(t, dtype=float), num("t"), num("segment"), num("active_waypoint"),
-                   num("n_waypoints"), vec("start"), vec("target"), txt("phase"), txt("mode"),
+                   num("n_waypoints"), vec("start"), vec("target"), txt("phase"),
+                   np.array([s.value for s, _, _ in labels], dtype=object),
+                   np.array([m.value for _, m, _ in labels], dtype=object),
                    txt("reason"), num("cross_track"), num("psi_d"),
                    np.array([bool(r.get("saturated", False)) for r in records], dtype=bool),
                    [dict(r) for r in records] if copy else list(records))  # type: ignore[arg-type]

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ...samples import Command, NavSample
+from ...records import Command, NavSample
 from .writer import BagWriter
 
 __all__ = ["synthetic_trial_bag"]

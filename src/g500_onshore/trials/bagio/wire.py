@@ -11,7 +11,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ...samples import NavSample, split_stamp
+from ...records import NavSample, split_stamp
 
 __all__ = ["NAVSTS", "SETPOINTS", "STRING", "FLOAT64", "JOY", "PATH", "TELEOP_FRAMES", "NAVSTS_BODY",
            "header_bytes", "serialize_navsts", "serialize_setpoints", "serialize_string",

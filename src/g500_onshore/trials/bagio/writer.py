@@ -10,9 +10,9 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from ... import interfaces
-from ...samples import Command, JoySample, NavSample, split_stamp
+from ...records import Command, JoySample, NavSample, Progress, json_safe, split_stamp
 from .formats import BagFormat, format_for_output
-from .topics import Topics
+from ...params import Topics, load_topics
 from .viarosbags import ros2_typestore
 from .wire import (FLOAT64, JOY, NAVSTS, PATH, SETPOINTS, STRING, serialize_float64,
                    serialize_navsts, serialize_setpoints, serialize_string, time_ns)
@@ -122,7 +122,7 @@ class BagWriter:
         self.format = format_for_output(self.filename)
         self._sink: _Ros1Sink | _McapSink = (_McapSink(self.filename, compression) if self.format is BagFormat.MCAP
                                              else _Ros1Sink(self.filename, compression, callerid))
-        self.topics = topics or Topics()
+        self.topics = topics or load_topics()
         self._store = interfaces.typestore()
         self._conns: dict[tuple[str, str], Any] = {}
         self._seq: dict[str, int] = {}
@@ -207,9 +207,11 @@ class BagWriter:
         text = json.dumps(mission_to_mapping(spec), separators=(",", ":"))
         self.write_raw(self.topics.mission, STRING, t, serialize_string(text), latching=1)
 
-    def progress(self, t: float, record: Mapping[str, Any]) -> None:
-        """One mission-progress JSON object (``std_msgs/String``) on mission_progress."""
-        self.string(self.topics.mission_progress, t, json.dumps(record, separators=(",", ":"), allow_nan=True))
+    def progress(self, t: float, record: Progress | Mapping[str, Any]) -> None:
+        """One mission-progress record (``std_msgs/String``, strict JSON) on mission_progress."""
+        text = (record.to_json() if isinstance(record, Progress)
+                else json.dumps(json_safe(record), separators=(",", ":"), allow_nan=False))
+        self.string(self.topics.mission_progress, t, text)
 
     def float64(self, topic: str, t: float, value: float) -> None:
         """A ``std_msgs/Float64`` (topic may be a :class:`Topics` key such as ``"desired_yaw"``)."""

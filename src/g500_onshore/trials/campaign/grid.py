@@ -16,8 +16,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
-from ...params import (BUILTIN_SCENARIOS, CONFIG_DIR, MissionSpec, ParameterError, load_mission, load_yaml,
-                       parse_scenario)
+from ...params import (BUILTIN_SCENARIOS, CONFIG_DIR, MissionSpec, ParameterError, apply_overrides, load_mission,
+                       load_yaml, parse_scenario)
 
 __all__ = ["CampaignSpec", "Run", "RESULT_METRICS", "apply_dotted", "parse_campaign", "load_campaign",
            "expand", "cell"]
@@ -76,22 +76,15 @@ def cell(value: Any) -> str:
 
 
 def apply_dotted(mapping: Mapping[str, Any], key: str, value: Any) -> dict[str, Any]:
-    """A deep copy of ``mapping`` with the dotted ``key`` (``link.delay``) set to ``value``.
-
-    TODO(params): switch to the params package's dotted-override helper when it is on main.
-    """
-    out = copy.deepcopy(dict(mapping))
-    node = out
-    parts = key.split(".")
-    for i, part in enumerate(parts[:-1]):
-        nxt = node.get(part)
-        if nxt is None:
-            nxt = node[part] = {}
-        elif not isinstance(nxt, dict):
-            raise ParameterError(f"campaign.grid.{key}", f"'{'.'.join(parts[:i + 1])}' is not a section of the scenario")
-        node = nxt
-    node[parts[-1]] = copy.deepcopy(value)
-    return out
+    """A deep copy of ``mapping`` with the dotted ``key`` (``link.delay``) set to ``value``
+    (the params package's one override mechanism, :func:`~g500_onshore.params.apply_overrides`)."""
+    try:
+        return apply_overrides(copy.deepcopy(dict(mapping)), {key: copy.deepcopy(value)}, "scenario")
+    except ParameterError as exc:
+        if exc.detail.startswith("is not a mapping"):
+            section = exc.name[len("scenario."):]
+            raise ParameterError(f"campaign.grid.{key}", f"'{section}' is not a section of the scenario") from None
+        raise ParameterError(f"campaign.grid.{key}", exc.detail) from None
 
 
 def _resolve_file(text: str, base_dir: Path) -> Path | None:

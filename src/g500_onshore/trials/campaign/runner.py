@@ -10,7 +10,7 @@ from typing import Any, Callable
 
 import yaml
 
-from ...jsonsafe import json_safe
+from ...records import json_safe
 from ...params import mission_to_mapping
 from .executors import Executor
 from .grid import CampaignSpec, Run, expand

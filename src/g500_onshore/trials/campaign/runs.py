@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any, Mapping, Sequence
 
-from ...gnc.settings import BridgeSettings, load_bridge
+from ...params import BridgeSettings, load_bridge
 from ...params import (ControllerParams, MissionSpec, VehicleParams, load_controller, load_vehicle, parse_mission,
                        parse_scenario)
 from ..simulate import simulate_mission
@@ -73,6 +73,7 @@ def fly(task: RunTask) -> tuple[int, dict[str, Any]]:
     (``error`` is ``""`` otherwise): the campaign records it and goes on."""
     try:
         scenario = parse_scenario(task.scenario)
+        # the plant (coefficients, thruster lag, thrust scale) is the scenario's own
         s = simulate_mission(task.mission, scenario, vehicle=_vehicle(), controller=_controller(scenario.mode),
                              bridge=_bridge()).summary
     except Exception as exc:  # noqa: BLE001 - a run's failure is data of the campaign

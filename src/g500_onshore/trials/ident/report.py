@@ -13,7 +13,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from ...jsonsafe import json_safe
+from ...records import json_safe
 from ...params import CONFIG_DIR, HydroCoefficients, VehicleParams, load_coefficients
 from .fit import damping_curve_error
 from .identify import IdentificationResult

@@ -228,7 +228,7 @@ def fly_run(run: IdentRun, vehicle: VehicleParams, noise: NavigationNoise, seed:
     vn, ve = (float(current_ned[0]), float(current_ned[1]))
     if start is None:
         start = (0.0, 0.0, run.start_depth, 0.0, vn, ve, 0.0, 0.0)
-    from ...samples import Command
+    from ...records import Command
     from ...vehicle.model import Girona500Model
     from ...vehicle.sensors import NavigationSensor
     from ...vehicle.thrusters import ThrusterModel

@@ -6,7 +6,7 @@ import math
 import numpy as np
 
 from g500_onshore import interfaces
-from g500_onshore.samples import NavSample
+from g500_onshore.records import NavSample
 
 NAVSTS = "cola2_msgs/msg/NavSts"
 

@@ -6,7 +6,8 @@ from pathlib import Path
 import numpy as np
 
 from g500_onshore import interfaces
-from g500_onshore.trials.bagio import decode_navsts, load_topics, read_trial
+from g500_onshore.params import load_topics
+from g500_onshore.trials.bagio import decode_navsts, read_trial
 
 import navsts_samples as ns
 

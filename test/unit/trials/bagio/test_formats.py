@@ -188,8 +188,9 @@ def test_rosbag2_undecodable_topic_only_matters_when_used(tmp_path: Path) -> Non
     navigation says which topic and why."""
     from rosbags.rosbag2 import StoragePlugin, Writer
 
-    from g500_onshore.samples import NavSample
-    from g500_onshore.trials.bagio import load_topics, serialize_navsts
+    from g500_onshore.records import NavSample
+    from g500_onshore.params import load_topics
+    from g500_onshore.trials.bagio import serialize_navsts
     from g500_onshore.trials.bagio.viarosbags import ros2_typestore
     from g500_onshore.trials.bagio.wire import FLOAT64, NAVSTS
 

@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 from g500_onshore import interfaces
-from g500_onshore.samples import Command, NavSample
-from g500_onshore.trials.bagio import BagError, BagWriter, load_topics, read_trial
+from g500_onshore.records import Command, NavSample
+from g500_onshore.params import load_topics
+from g500_onshore.trials.bagio import BagError, BagWriter, read_trial
 
 
 def test_load_topics_defaults_and_errors(tmp_path: Path) -> None:

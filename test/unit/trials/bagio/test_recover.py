@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from g500_onshore.samples import NavSample
+from g500_onshore.records import NavSample
 from g500_onshore.trials.bagio import BagError, BagWriter, read_trial
 from g500_onshore.trials.bagio.index import open_raw
 from g500_onshore.trials.bagio.recover import scan

@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from g500_onshore.samples import Command, JoySample, NavSample
+from g500_onshore.records import Command, JoySample, NavSample
 from g500_onshore.trials.bagio import BagWriter, read_trial
 
 import trial_fixtures as tf
