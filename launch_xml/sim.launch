@@ -4,8 +4,10 @@
   <arg name="scenario" default="paper" doc="paper | harsh | a scenario YAML: current, navigation noise, link, control mode"/>
   <arg name="mission" default="$(find g500_onshore)/config/mission_harbour.yaml" doc="mission YAML"/>
   <arg name="mode" default="" doc="control mode override (empty: the scenario's, else controller.yaml's)"/>
-  <arg name="time_factor" default="10.0" doc="simulated seconds per wall second"/>
+  <arg name="time_factor" default="10.0" doc="simulated seconds per wall second, at most (lockstep slows it where the graph cannot keep up)"/>
   <arg name="use_sim_time" default="true" doc="the sim vehicle publishes /clock; every node runs on it"/>
+  <arg name="clock_step" default="0.05" doc="simulated seconds between two /clock messages (lockstep adds one at every hold)"/>
+  <arg name="lockstep" default="$(arg use_sim_time)" doc="the sim vehicle holds /clock until the bridge has answered each cycle (needs use_sim_time)"/>
   <arg name="link" default="true" doc="route navigation and setpoints through the link emulator"/>
   <arg name="initial_state" default="" doc="[N, E, D, psi] at t = 0 (empty: the scenario's start, else the mission's first waypoint facing the first leg)"/>
   <arg name="seed" default="1"/>
@@ -27,6 +29,8 @@
     <param name="seed" value="$(arg seed)"/>
     <param name="time_factor" value="$(arg time_factor)"/>
     <param name="publish_clock" value="$(arg use_sim_time)"/>
+    <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="clock_step" value="$(arg clock_step)"/>
     <param name="initial_state" value="$(arg initial_state)"/>
     <param name="mission_file" value="$(arg mission)"/>
   </node>

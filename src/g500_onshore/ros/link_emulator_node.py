@@ -15,12 +15,31 @@ Parameters (private):
   (``/girona500/navigator/navigation`` -> ``/shore/girona500/navigator/navigation``) and
   setpoints shore -> vehicle (``/shore/girona500/controller/thruster_setpoints`` ->
   ``/girona500/controller/thruster_setpoints``);
-* ``poll_period`` (0.01 s of ROS time): how often arrivals are delivered.
+* ``poll_period`` (0.01 s of ROS time): how often arrivals are delivered on the wall clock
+  (under ``/use_sim_time`` they are delivered on every ``/clock`` message instead);
+* ``ledger_topic`` (``/girona500/sim/link_ledger``).
 
 Outage times are ROS times (simulated seconds under ``/use_sim_time``).
+
+Send time. A message whose type begins with a ``Header`` is handed to the link model at
+``max(now, header.stamp)``: a message cannot leave before it was stamped, and an emulator
+whose own clock lags (a process short of CPU) does not shorten the link's delay.
+
+Simulated time and lockstep. Under ``/use_sim_time`` the relays deliver on every ``/clock``
+message (each arrival at the first clock tick at or after it, as the headless simulator's
+fixed step does) and at once when a message is already due on arrival, instead of polling.
+For every ``cola2_msgs/Setpoints`` message received the node publishes on ``~ledger_topic``
+(``/girona500/sim/link_ledger``, ``std_msgs/Float64MultiArray``) ``[stamp, arrival]``: the
+time the link model will deliver it, or NaN when it lost it (random loss or outage) or no
+subscriber is connected yet. The
+simulated vehicle holds its clock on that ledger (``sim_vehicle_node``, lockstep): it knows
+that the bridge answered a cycle as soon as the setpoints leave the shore, waits for
+delivered setpoints only when they are due, and never waits for a lost one.
 """
 from __future__ import annotations
 
+import math
+import struct
 import sys
 import threading
 from typing import Any, Mapping
@@ -32,6 +51,9 @@ from . import params as RP
 __all__ = ["LinkEmulatorNode", "Relay", "DEFAULT_RELAYS", "relay_class", "main"]
 
 NODE_NAME = "link_emulator"
+#: Where the emulator reports each setpoint message's fate ([stamp, arrival or NaN]).
+LEDGER_TOPIC = "/girona500/sim/link_ledger"
+SETPOINTS_TYPE = "cola2_msgs/Setpoints"
 SHORE_PREFIX = "/shore"
 
 DEFAULT_RELAYS = (
@@ -58,6 +80,24 @@ def relay_class(header: Mapping[str, str]) -> type:
                                         "_has_header": False})
 
 
+def starts_with_header(definition: str) -> bool:
+    """Whether a message definition's first field is a ``std_msgs/Header``."""
+    for line in definition.splitlines():
+        line = line.split("#", 1)[0].strip()
+        if line:
+            return line.split()[0] in ("Header", "std_msgs/Header")
+    return False
+
+
+def header_stamp(buff: bytes) -> float | None:
+    """``header.stamp`` [s] of a serialised message that begins with a Header (uint32 seq,
+    uint32 secs, uint32 nsecs), or None when the buffer is too short."""
+    if buff is None or len(buff) < 12:
+        return None
+    secs, nsecs = struct.unpack_from("<II", buff, 4)
+    return secs + 1e-9 * nsecs
+
+
 class Relay:
     """One direction of one topic through one link model."""
 
@@ -68,7 +108,9 @@ class Relay:
         self.node, self.name, self.src, self.dst, self.link = node, name, src, dst, link
         self.pub: Any = None
         self.type = ""
+        self.stamped = False
         self._lock = threading.Lock()
+        self._deliver_lock = threading.Lock()      # pop + publish stay in arrival order
         self.sub = rospy.Subscriber(src, rospy.AnyMsg, self._on_message, queue_size=100, tcp_nodelay=True)
 
     def _on_message(self, msg: Any) -> None:
@@ -79,21 +121,32 @@ class Relay:
                 latch = header.get("latching", "0") == "1"
                 self.pub = self.rospy.Publisher(self.dst, cls, queue_size=100, latch=latch, tcp_nodelay=True)
                 self.type = cls._type
+                self.stamped = starts_with_header(cls._full_text)
                 self.rospy.loginfo(f"link_emulator: relaying {self.src} -> {self.dst} ({self.type})")
+            now = self.node.now()
+            stamp = header_stamp(getattr(msg, "_buff", None)) if self.stamped else None
+            t = max(now, stamp) if stamp is not None and math.isfinite(stamp) else now
             with self._lock:
-                self.link.send(self.node.now(), msg)
+                arrival = self.link.send(t, msg)
+            if stamp is not None and self.type == SETPOINTS_TYPE:
+                # a message sent before anyone subscribed reaches no one: lost, for the ledger
+                reaches = arrival is not None and self.pub.get_num_connections() > 0
+                self.node.report(stamp, arrival if reaches else None)
+            if arrival is not None and arrival <= self.node.clock_now():
+                self.deliver(self.node.clock_now())
         except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
             self.rospy.logwarn_throttle(5.0, f"link_emulator: {self.name}: message dropped: {exc!r}")
 
     def deliver(self, t: float) -> int:
         """Publish every message arrived by time t; returns how many."""
-        with self._lock:
-            items = self.link.receive(t)
-        for m in items:
-            try:
-                self.pub.publish(m)
-            except Exception as exc:  # noqa: BLE001 - e.g. publish during shutdown
-                self.rospy.logwarn_throttle(5.0, f"link_emulator: {self.name}: publish failed: {exc!r}")
+        with self._deliver_lock:
+            with self._lock:
+                items = self.link.receive(t)
+            for m in items:
+                try:
+                    self.pub.publish(m)
+                except Exception as exc:  # noqa: BLE001 - e.g. publish during shutdown
+                    self.rospy.logwarn_throttle(5.0, f"link_emulator: {self.name}: publish failed: {exc!r}")
         return len(items)
 
     def stats(self) -> dict[str, int]:
@@ -144,15 +197,45 @@ class LinkEmulatorNode:
             self.relays.append(Relay(self, name, r["from"], r["to"], model))
             rospy.loginfo(f"link_emulator: {name}: {r['from']} -> {r['to']}: delay {lp.delay:g} s, "
                           f"jitter {lp.jitter:g} s, loss {lp.loss:g}, outages {list(lp.outages)}")
+        from std_msgs.msg import Float64MultiArray
+
         self._last_report = None
-        self.timer = rospy.Timer(rospy.Duration(self.poll_period), self._poll)
+        self._clock_t = -math.inf
+        self.pub_ledger = rospy.Publisher(RP.get_str(get, "ledger_topic", LEDGER_TOPIC), Float64MultiArray,
+                                          queue_size=100, tcp_nodelay=True)
+        self._ledger_msg = Float64MultiArray
+        if bool(get("/use_sim_time", False)):
+            from rosgraph_msgs.msg import Clock
+
+            self.timer = None
+            self.sub_clock = rospy.Subscriber("/clock", Clock, self._on_clock, queue_size=1000, tcp_nodelay=True)
+        else:
+            self.timer = rospy.Timer(rospy.Duration(self.poll_period), self._poll)
 
     def now(self) -> float:
         return self.rospy.get_time()
 
-    def _poll(self, _event: Any) -> None:
+    def clock_now(self) -> float:
+        """The newest delivery time: the newest ``/clock`` seen (simulated time), else ROS time."""
+        return self._clock_t if self.timer is None else self.now()
+
+    def report(self, stamp: float, arrival: float | None) -> None:
+        """Ledger: the setpoints stamped ``stamp`` reach the vehicle at ``arrival`` (None: lost)."""
         try:
-            t = self.now()
+            self.pub_ledger.publish(self._ledger_msg(data=[stamp, math.nan if arrival is None else arrival]))
+        except Exception as exc:  # noqa: BLE001 - e.g. publish during shutdown
+            self.rospy.logwarn_throttle(5.0, f"link_emulator: ledger publish failed: {exc!r}")
+
+    def _on_clock(self, msg: Any) -> None:
+        t = msg.clock.secs + 1e-9 * msg.clock.nsecs
+        if t < self._clock_t - 1.0:
+            self.rospy.logwarn("link_emulator: /clock jumped back %.1f s", self._clock_t - t)
+        self._clock_t = t
+        self._poll(None, t)
+
+    def _poll(self, _event: Any, t: float | None = None) -> None:
+        try:
+            t = self.now() if t is None else t
             for r in self.relays:
                 if r.pub is not None:
                     r.deliver(t)

@@ -18,6 +18,31 @@ second), and stamps everything with its own simulated time. Every other node of 
 then runs its timers on that ``/clock`` (``/use_sim_time`` true). Without it the model follows
 the ROS time of the graph (wall time, or another clock).
 
+Lockstep (``~lockstep``, set by ``launch_xml/sim.launch``; default false). As PX4's SITL
+lockstep and Gazebo, the clock never runs ahead of the graph: after each model step the node
+holds ``/clock`` (see :class:`~g500_onshore.ros.lockstep.LockstepGate`) while
+
+* it stands on a control tick (a multiple of ``1 / controller.rate_hz`` of ``config/controller.yaml``,
+  or ``~lockstep_period``) that the bridge has not answered yet: no setpoint stamped for that
+  cycle has reached the vehicle, and the link emulator has not reported receiving one;
+* a setpoint the link emulator reported in flight is due (its arrival time, after the link's
+  delay and jitter, is not later than the clock) and has not reached the vehicle yet.
+
+The link emulator reports every setpoint it receives on ``~ledger_topic``
+(``std_msgs/Float64MultiArray`` ``[stamp, arrival]``, arrival NaN when the link model lost it):
+a lost setpoint answers its cycle and is not waited for, so loss and outages never stall the
+clock. Every wait is bounded by ``~lockstep_guard`` (2.0 wall seconds): when it expires the
+node logs why it waited and runs free (paced by ``~time_factor``) until the next answer, so a
+stopped or restarted bridge does not freeze the simulation (the very first answer is awaited
+0.25 s only: a bridge that first saw the clock past its first tick answers the next one). At
+start the clock stays at ``~start_time`` until a bridge is up (the master lists a publisher of ``topics.mission_progress``),
+at most ``~lockstep_start_timeout`` (30 wall seconds). A hold publishes ``/clock`` at the time
+held (so ``~clock_step`` may be coarser than ``dt``: fewer clock messages for every node to
+process, while setpoints still take effect at the ``dt`` step they are due). Where the
+machine cannot keep up, simulated time therefore slows down instead of running ahead;
+``~time_factor`` is the fastest it may run. Every 30 wall seconds the log says how fast
+simulated time actually ran and how often the guard expired.
+
 Parameters (private): ``scenario`` (paper/harsh/file: current and navigation noise),
 ``current``/``navigation_noise`` (override the scenario's), ``seed``, ``vehicle``,
 ``coefficients`` (Table 2 file of the plant; overrides ``plant/coefficients``), ``plant``
@@ -28,7 +53,9 @@ states; default: the scenario's ``start``, else the first waypoint of ``mission_
 the first leg, as the headless simulator), ``dt`` (0.01 s), ``nav_rate`` (20 Hz), ``setpoint_timeout`` (0.3 s),
 ``publish_clock``, ``time_factor`` (1.0), ``clock_step`` (= dt), ``start_delay`` (wall
 seconds at t = start_time before time starts moving, so that the graph can connect),
-``start_time`` (0.0), ``origin`` ([lat, lon] of the NED origin), ``topics``.
+``start_time`` (0.0), ``origin`` ([lat, lon] of the NED origin), ``topics``, ``lockstep``
+(false), ``lockstep_period`` (the bridge's control period), ``lockstep_guard`` (2.0 s wall),
+``lockstep_start_timeout`` (30 s wall), ``ledger_topic``.
 """
 from __future__ import annotations
 
@@ -43,11 +70,14 @@ from ..vehicle.cola2 import SETPOINT_TIMEOUT
 from ..vehicle.plant import SimulatedVehicle, plant_vehicle
 from ..vehicle.sensors import DEFAULT_ORIGIN
 from . import params as RP
-from .convert import ConversionError, safely, sample_to_navsts, setpoints_to_values, to_stamp
+from .convert import ConversionError, safely, sample_to_navsts, setpoints_to_values, to_sec, to_stamp
+from .link_emulator_node import LEDGER_TOPIC
+from .lockstep import LockstepGate
 
 __all__ = ["SimVehicleNode", "main"]
 
 NODE_NAME = "sim_vehicle"
+FIRST_GUARD = 0.25      # wall seconds the clock waits for the bridge's very first answer
 
 
 class SimVehicleNode:
@@ -63,7 +93,7 @@ class SimVehicleNode:
         get = rospy.get_param
         self.scenario = RP.load_scenario_params(get)
         self.vehicle = RP.load_vehicle_params(get)
-        self.topics = RP.topic_names(get, ["navigation", "thruster_setpoints", "ground_truth"])
+        self.topics = RP.topic_names(get, ["navigation", "thruster_setpoints", "ground_truth", "mission_progress"])
         self.dt = RP.get_number(get, "dt", 0.01, positive=True, hi=0.1)
         nav_rate = RP.get_number(get, "nav_rate", 20.0, positive=True)
         self.nav_every = self._ratio("nav_rate", 1.0 / nav_rate, self.dt)
@@ -101,9 +131,18 @@ class SimVehicleNode:
         self._lock = threading.Lock()
         self._step = 0
         self._t = self.start_time
+        self._clock_t = -math.inf       # the newest /clock published
         self.watchdog = self.plant.watchdog
         self.received = 0
         self.rejected = 0
+        self.lockstep = self.publish_clock and RP.get_bool(get, "lockstep", False)
+        if RP.get_bool(get, "lockstep", False) and not self.publish_clock:
+            rospy.logwarn("sim_vehicle: lockstep needs publish_clock (this node owning /clock); ignored")
+        period = RP.get_number(get, "lockstep_period", 1.0 / P.load_controller().rate_hz, positive=True)
+        self.lockstep_guard = RP.get_number(get, "lockstep_guard", 2.0, positive=True)
+        self.lockstep_start_timeout = RP.get_number(get, "lockstep_start_timeout", 30.0, nonneg=True)
+        self._cond = threading.Condition()
+        self.gate = LockstepGate(period, self.dt, self.start_time) if self.lockstep else None
 
         NavSts = rospy_class("NavSts")
         Setpoints = rospy_class("Setpoints")
@@ -116,12 +155,20 @@ class SimVehicleNode:
         pl = self.scenario.plant
         rospy.loginfo("sim_vehicle: plant coefficients %s, thruster time constant %.3g s, thrust scale %.3g",
                       self.vehicle.coefficients, pl.thruster_time_constant, pl.thrust_scale)
+        self.sub_ledger = None
+        if self.lockstep:
+            from std_msgs.msg import Float64MultiArray
+
+            self.sub_ledger = rospy.Subscriber(RP.get_str(get, "ledger_topic", LEDGER_TOPIC), Float64MultiArray,
+                                               self._on_ledger, queue_size=100, tcp_nodelay=True)
         rospy.loginfo(
             "sim_vehicle: scenario %s (current %.2f m/s towards %.0f deg, noise %s), dt %.3f s, NavSts at "
             "%.1f Hz on %s, %s", self.scenario.name, self.scenario.current_speed,
             self.scenario.current_direction_deg, self.scenario.navigation_noise, self.dt, nav_rate,
             self.topics["navigation"],
-            f"publishing /clock at x{self.time_factor:g}" if self.publish_clock else "following ROS time")
+            (f"publishing /clock at up to x{self.time_factor:g}"
+             + (f", in lockstep with the bridge's {period:g} s cycle" if self.lockstep else ""))
+            if self.publish_clock else "following ROS time")
 
     @staticmethod
     def _ratio(name: str, period: float, dt: float) -> int:
@@ -143,6 +190,14 @@ class SimVehicleNode:
     def _on_setpoints(self, msg: Any) -> None:
         try:
             arrival = self.now()
+            if self.gate is not None:
+                try:
+                    stamp = to_sec(msg.header.stamp)
+                except (AttributeError, ConversionError):
+                    stamp = math.nan
+                with self._cond:
+                    self.gate.arrived(stamp, arrival)
+                    self._cond.notify_all()
             values, reason = safely(setpoints_to_values, msg, None, limit=None)
             if reason is None:
                 with self._lock:
@@ -155,6 +210,19 @@ class SimVehicleNode:
                 self.received += 1
         except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
             self.rospy.logwarn_throttle(5.0, f"sim_vehicle: setpoints callback failed: {exc!r}")
+
+    def _on_ledger(self, msg: Any) -> None:
+        """The link emulator's report of a setpoint it received: [stamp, arrival (NaN: lost)]."""
+        try:
+            data = list(msg.data)
+            if len(data) != 2 or not math.isfinite(data[0]):
+                self.rospy.logwarn_throttle(5.0, f"sim_vehicle: ignored a malformed link ledger entry {data!r}")
+                return
+            with self._cond:
+                self.gate.in_flight(float(data[0]), float(data[1]), self.now())
+                self._cond.notify_all()
+        except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
+            self.rospy.logwarn_throttle(5.0, f"sim_vehicle: link ledger callback failed: {exc!r}")
 
     def _initial_state(self, get: RP.Getter) -> tuple[float, ...]:
         """``~initial_state`` ([N, E, D, psi] or 8 states); else the scenario's ``start``; else,
@@ -185,6 +253,7 @@ class SimVehicleNode:
     def _publish(self, t: float, x: tuple[float, ...], nav: bool, clock: bool) -> None:
         if clock and self.pub_clock is not None:
             self.pub_clock.publish(self._clock_msg(clock=to_stamp(t)))
+            self._clock_t = t
         if nav:
             self.pub_nav.publish(sample_to_navsts(self.sensor.measure(t, x)))
             self.pub_truth.publish(sample_to_navsts(self.sensor.truth(t, x)))
@@ -224,16 +293,43 @@ class SimVehicleNode:
 
     def _spin_clock_master(self) -> None:
         rospy = self.rospy
-        end = time.monotonic() + self.start_delay
-        while not rospy.is_shutdown() and time.monotonic() < end:
+        w_start = time.monotonic()
+        end = w_start + self.start_delay
+        wait_for_bridge = self.lockstep and self.lockstep_start_timeout > 0.0
+        while not rospy.is_shutdown():
+            now_w = time.monotonic()
+            if now_w >= end and (not wait_for_bridge or self._bridge_up()):
+                break
+            if wait_for_bridge and now_w - w_start > self.lockstep_start_timeout:
+                rospy.logwarn("sim_vehicle: lockstep: no bridge (publisher of %s) within %.0f s; starting "
+                              "anyway (the clock runs free until the first setpoints)",
+                              self.topics["mission_progress"], self.lockstep_start_timeout)
+                with self._cond:
+                    self.gate.engaged = False
+                break
             self._publish(self._t, self.x, nav=False, clock=True)
             time.sleep(0.05)
         self._publish(self._t, self.x, nav=True, clock=True)
         wall0, t0 = time.monotonic(), self._t
         lag_warned = 0.0
         last_lag = -math.inf
+        report_w, report_t, held_total = time.monotonic(), self._t, 0.0
         while not rospy.is_shutdown():
             t = self.step_once()
+            if self.gate is not None:
+                held = self._hold(t)
+                if held > 0.0:
+                    wall0 += held            # a hold slows simulated time; no catch-up burst
+                    held_total += held
+                now_w = time.monotonic()
+                if now_w - report_w >= 30.0:
+                    rate = (t - report_t) / (now_w - report_w)
+                    rospy.loginfo("sim_vehicle: lockstep: simulated time ran at x%.2f of the wall clock "
+                                  "(at most x%.3g; held %.0f %% of the time waiting for the graph); "
+                                  "%d guard expiries, %d setpoints lost by the link so far", rate,
+                                  self.time_factor, 100.0 * held_total / (now_w - report_w),
+                                  self.gate.expired, self.gate.lost)
+                    report_w, report_t, held_total = now_w, t, 0.0
             target = wall0 + (t - t0) / self.time_factor
             delay = target - time.monotonic()
             if delay > 0.0:
@@ -243,11 +339,55 @@ class SimVehicleNode:
                 wall0 -= delay
                 now_w = time.monotonic()
                 # one stall is a hiccup (e.g. the graph shutting down); two within 5 s is a trend
-                if now_w - last_lag < 5.0 and now_w - lag_warned > 30.0 and not rospy.is_shutdown():
+                if (self.gate is None and now_w - last_lag < 5.0 and now_w - lag_warned > 30.0
+                        and not rospy.is_shutdown()):
                     lag_warned = now_w
                     rospy.logwarn("sim_vehicle: cannot keep time_factor %.3g (CPU-bound); simulated time "
                                   "runs slower", self.time_factor)
                 last_lag = now_w
+
+    def _bridge_up(self) -> bool:
+        """Whether the master lists a publisher of the bridge's mission progress."""
+        import rosgraph
+
+        try:
+            pubs = rosgraph.Master(self.rospy.get_name()).getSystemState()[0]
+        except Exception:  # noqa: BLE001 - the master busy or gone: ask again later
+            return False
+        name = self.rospy.resolve_name(self.topics["mission_progress"])
+        return any(topic == name and nodes for topic, nodes in pubs)
+
+    def _hold(self, t: float) -> float:
+        """Lockstep: wait (wall clock, at most ``~lockstep_guard``) until the gate lets the clock
+        advance beyond t; returns the wall seconds waited."""
+        gate = self.gate
+        with self._cond:
+            if gate.blocked(t) is None:
+                return 0.0
+        if self._clock_t < t:
+            # the graph must see the time it is waited for (clock_step may be coarser than dt)
+            self._publish(t, self.x, nav=False, clock=True)
+        # until the bridge's first answer, a short guard: a bridge that first saw the clock past
+        # its first tick answers the next one (nothing flies before the first setpoints)
+        first = gate.answers == 0
+        guard = min(self.lockstep_guard, FIRST_GUARD) if first else self.lockstep_guard
+        with self._cond:
+            w0 = time.monotonic()
+            while not self.rospy.is_shutdown():
+                reason = gate.blocked(t)
+                if reason is None:
+                    break
+                left = w0 + guard - time.monotonic()
+                if left <= 0.0:
+                    gate.expire(t)
+                    if first:
+                        break
+                    self.rospy.logwarn_throttle(
+                        10.0, f"sim_vehicle: lockstep: waited {self.lockstep_guard:g} s wall for {reason}; "
+                              f"running free until the next setpoints ({gate.expired} guard expiries so far)")
+                    break
+                self._cond.wait(min(left, 0.05))
+            return time.monotonic() - w0
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -82,30 +82,32 @@ class LinkModel:
         """Whether time t falls in an outage interval [start, start + duration)."""
         return any(a <= t < b for a, b in self._outages)
 
-    def send(self, t: float, item: Any) -> None:
-        """Hand ``item`` to the link at time t [s] (it may be lost; see the module docstring)."""
+    def send(self, t: float, item: Any) -> float | None:
+        """Hand ``item`` to the link at time t [s] (it may be lost; see the module docstring).
+        Returns its arrival time, or None when the link lost it."""
         t = float(t)
         if not math.isfinite(t):
             raise ValueError(f"send time must be finite, got {t!r}")
-        self.send_unchecked(t, item)
+        return self.send_unchecked(t, item)
 
-    def send_unchecked(self, t: float, item: Any) -> None:
+    def send_unchecked(self, t: float, item: Any) -> float | None:
         """:meth:`send` for callers that pass a finite float ``t`` (the simulator's clock)."""
         self.sent += 1
         if self._outages and self.in_outage(t):
             self.dropped_outage += 1
-            return
+            return None
         lost = self._rng.random() < self._loss if self._loss > 0.0 else False
         z = self._rng.standard_normal() if self._jitter > 0.0 else 0.0
         if lost:
             self.dropped_loss += 1
-            return
+            return None
         arrival = t + max(0.0, self._delay + self._jitter * z)
         if not self.reorder:
             arrival = max(arrival, self._last_arrival)
             self._last_arrival = arrival
         heapq.heappush(self._queue, (arrival, self._seq, t, item))
         self._seq += 1
+        return arrival
 
     def receive_timed(self, t: float) -> list[tuple[float, float, Any]]:
         """``(arrival, sent, item)`` for every item arrived by time t, in arrival order."""

@@ -146,3 +146,13 @@ def test_unchecked_paths_behave_as_send_and_receive():
         got_b.append(list(b.receive_unchecked(t)))
     assert got_a == got_b and a.stats() == b.stats()
     assert sum(map(len, got_a)) > 150
+
+
+def test_send_returns_the_arrival_time_or_none_when_lost() -> None:
+    from g500_onshore.params import LinkParams
+    from g500_onshore.vehicle.link import LinkModel
+
+    link = LinkModel(LinkParams(delay=0.2, jitter=0.0, loss=0.0, outages=((1.0, 1.0),)), seed=0)
+    assert link.send(0.5, "a") == pytest.approx(0.7)
+    assert link.send(1.5, "b") is None            # in the outage
+    assert link.receive(0.7) == ["a"]

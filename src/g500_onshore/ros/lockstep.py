@@ -1,0 +1,136 @@
+"""Lockstep of the simulated vehicle with the onshore bridge (no rospy here: plain bookkeeping).
+
+As PX4's SITL lockstep and Gazebo do, the simulator that owns ``/clock`` does not let
+simulated time run ahead of the graph. :class:`LockstepGate` answers one question for
+``sim_vehicle_node`` before each model step: may the clock advance beyond ``t`` now?
+
+It may not while
+
+1. **the bridge has not answered its cycle**: the newest setpoint stamp known (a setpoint
+   that reached the vehicle, or one the link emulator reports it received) is a whole control
+   period ``period`` or more behind ``t`` (``t - newest >= period - dt / 2``), i.e. the clock
+   stands on a control tick the bridge has not computed yet;
+2. **a setpoint is due and not there**: the link emulator reported a setpoint (stamp, arrival
+   time) in flight, its arrival time is ``<= t``, and it has not reached the vehicle yet (the
+   emulator delivers on the ``/clock`` message of that time; a process starved of CPU delays
+   it in wall time only).
+
+A setpoint the link model lost (random loss, outage) is reported as lost: it answers the
+cycle and is never waited for, so loss never stalls the clock. When a wait lasts longer than
+the caller's wall-clock guard, :meth:`expire` releases it: what was overdue is forgotten and the
+gate stays open (the clock runs free, paced by the time factor) until the next answer arrives
+(a bridge that was stopped, restarted, or never started does not freeze the simulation).
+
+Times are simulated seconds (the vehicle's clock); the caller measures the wall-clock guard.
+"""
+from __future__ import annotations
+
+import math
+
+__all__ = ["LockstepGate", "stamp_key"]
+
+
+def stamp_key(stamp: float) -> int:
+    """A stamp as whole nanoseconds (what a ROS time holds): the key matching a setpoint the
+    link emulator reported with the one that arrives."""
+    return int(round(float(stamp) * 1e9))
+
+
+class LockstepGate:
+    """Bookkeeping of the bridge's answers and the setpoints in flight (see the module docstring).
+
+    ``period``: the bridge's control period [s] (``1 / controller.rate_hz``); ``dt``: the
+    simulator's step [s]; ``start``: the simulated time the clock starts at (the first cycle
+    awaited is the first tick after it).
+    """
+
+    def __init__(self, period: float, dt: float, start: float = 0.0) -> None:
+        for name, v in (("period", period), ("dt", dt)):
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0.0):
+                raise ValueError(f"lockstep {name} must be a positive number, got {v!r}")
+        if not math.isfinite(start):
+            raise ValueError(f"lockstep start must be finite, got {start!r}")
+        self.period = float(period)
+        self.dt = float(dt)
+        self.newest = float(start)          # newest answered cycle (setpoint stamp) [s]
+        self.engaged = True                 # False after a guard expired, until the next answer
+        self._in_flight: dict[int, list[float]] = {}   # stamp key -> arrival times
+        self._early: dict[int, int] = {}    # arrived before the emulator's report: key -> count
+        self.answers = 0
+        self.lost = 0
+        self.expired = 0
+
+    # ------------------------------------------------------------------ what happened
+    def answer(self, stamp: float, now: float) -> None:
+        """The bridge answered the cycle stamped ``stamp`` (stamps later than ``now``, the
+        vehicle's clock, are taken as ``now``: a foreign clock cannot open the gate ahead)."""
+        if not math.isfinite(stamp):
+            return
+        self.answers += 1
+        self.newest = max(self.newest, min(float(stamp), float(now)))
+        self.engaged = True
+
+    def in_flight(self, stamp: float, arrival: float | None, now: float) -> None:
+        """The link emulator received the setpoint stamped ``stamp``: it reaches the vehicle at
+        ``arrival`` (None or NaN: the link lost it)."""
+        self.answer(stamp, now)
+        if arrival is None or not math.isfinite(arrival):
+            self.lost += 1
+            return
+        key = stamp_key(stamp)
+        if self._early.get(key):
+            self._early[key] -= 1
+            if not self._early[key]:
+                del self._early[key]
+            return
+        self._in_flight.setdefault(key, []).append(float(arrival))
+
+    def arrived(self, stamp: float, now: float) -> None:
+        """A setpoint stamped ``stamp`` reached the vehicle (directly, or through the emulator)."""
+        if not math.isfinite(stamp):
+            return
+        self.answer(stamp, now)
+        key = stamp_key(stamp)
+        arrivals = self._in_flight.get(key)
+        if arrivals:
+            arrivals.pop(0)
+            if not arrivals:
+                del self._in_flight[key]
+        elif len(self._early) < 1000:       # the report may come after the message itself
+            self._early[key] = self._early.get(key, 0) + 1
+
+    # ------------------------------------------------------------------ the decision
+    def blocked(self, t: float) -> str | None:
+        """Why the clock may not advance beyond ``t`` yet (None: it may)."""
+        if not self.engaged:
+            return None
+        if t - self.newest >= self.period - 0.5 * self.dt:
+            return f"the bridge's cycle at t = {t:.2f} s"
+        due = self._due(t)
+        if due is not None:
+            return f"the setpoints due at t = {due:.3f} s"
+        return None
+
+    def _due(self, t: float) -> float | None:
+        first = None
+        for arrivals in self._in_flight.values():
+            for a in arrivals:
+                if a <= t and (first is None or a < first):
+                    first = a
+        return first
+
+    def expire(self, t: float) -> None:
+        """The wall-clock guard expired while blocked at ``t``: forget what was overdue and run
+        free until the next answer."""
+        self.expired += 1
+        self.engaged = False
+        for key in [k for k, arr in self._in_flight.items() if any(a <= t for a in arr)]:
+            kept = [a for a in self._in_flight[key] if a > t]
+            if kept:
+                self._in_flight[key] = kept
+            else:
+                del self._in_flight[key]
+
+    def pending(self) -> int:
+        """Setpoints reported in flight and not arrived yet."""
+        return sum(len(a) for a in self._in_flight.values())
