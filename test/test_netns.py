@@ -7,14 +7,19 @@ operator would (``launch_xml/onshore.launch`` with ``ROS_MASTER_URI`` = the vehi
 and ``ROS_IP`` = its own address). The two are joined by a veth pair (``test/netns/netns_link.py``);
 in the ``netem`` case each direction gets ``tc netem delay 75ms 25ms loss 2.5%``. Every
 message between the hosts is real TCPROS over that link. The mission is
-``test/netns/short_mission.yaml`` (one 15 m leg at 1 m depth) on the wall clock (both hosts
-share the kernel's clock, as NTP-synchronised machines would; no ``/clock`` crosses the link).
+``test/netns/short_mission.yaml`` (one 15 m leg at 1 m depth) in simulated time: the
+simulated vehicle owns ``/clock`` (which crosses the link like every other topic) in lockstep
+with the bridge, so that a busy machine slows the mission down instead of starving the bridge
+of navigation (on the wall clock this test failed on a loaded machine, issue 14). The judge
+waits while simulated time advances (not a fixed wall time), up to a simulated-time limit.
 
 Checked: the mission completes; the cross-track RMSE of the true position is within the
 SPEC 8 harsh bar + 20 % (ROS runs within 20 % of the headless bars; the headless run of this
 mission gives 0.059 m); the nodes registered with their namespace's address and the bridge's
-navigation connection is TCPROS from the vehicle's address; the navigation delay the shore
-saw shows the netem delay (or its absence on the plain link).
+navigation connection is TCPROS from the vehicle's address; the one-way navigation delay
+vehicle -> shore, on the wall clock (both namespaces share the kernel's clock: each host
+records when each navigation message arrived), shows the netem delay (or its absence on the
+plain link).
 
 Skipped, with the reason, where the machine does not permit it: not root, no iproute2,
 ``ip netns add`` or veth refused, or (``netem`` case only) no ``sch_netem`` in the kernel.
@@ -48,10 +53,12 @@ CHECK = NETNS_DIR / "mission_check.py"
 NETEM = "delay 75ms 25ms loss 2.5%"
 NETEM_DELAY_MS = 75.0
 RMSE_BAR = 0.12            # [m] SPEC 8 harsh bar 0.10 m, + 20 % for a ROS run
-MAX_MISSION_TIME = 90.0    # [s] headless: 25.3 s
+MAX_MISSION_TIME = 90.0    # [s] of simulated time; headless: 25.3 s
+MAX_SIM_TIME = 120.0       # [s] of simulated time the judge waits for "done"
+STALL_TIMEOUT = 20.0       # [s] wall without a progress record: the graph is stuck
 BRIDGE_START_TIMEOUT = 30.0
-CHECK_WALL_TIMEOUT = 75.0  # [s] the judge's own wait for "done"
-CASE_WALL_LIMIT = 88.0     # [s] per case: two cases stay within 3 minutes
+CHECK_WALL_TIMEOUT = 150.0  # [s] the judge's last-resort wall limit (simulated time slows under load)
+CASE_WALL_LIMIT = 170.0    # [s] per case
 MASTER_PORT = 11311        # a fresh namespace has its own ports
 
 
@@ -117,6 +124,13 @@ def _wait_log(procs: Procs, name: str, text: str, timeout: float, proc: subproce
     return False
 
 
+def _link_delay_ms(vehicle: dict, shore: dict) -> dict:
+    spec = importlib.util.spec_from_file_location("g500_netns_check", CHECK)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)     # (imports rospy: the ROS tests run with it)
+    return mod.link_delay_ms(vehicle, shore)
+
+
 @pytest.mark.rostest
 @pytest.mark.parametrize("netem", ["", NETEM], ids=["veth", "veth_netem"])
 def test_mission_across_namespaces(netem: str, tmp_path: Path) -> None:
@@ -145,7 +159,7 @@ def test_mission_across_namespaces(netem: str, tmp_path: Path) -> None:
         procs.start("roscore", link.argv(link.vehicle_ns, ["roscore", "-p", str(MASTER_PORT)]), env_v)
         bridge = procs.start("bridge", link.argv(link.shore_ns, [
             "roslaunch", "--wait", str(ONSHORE_LAUNCH), f"mission:={MISSION}", "autostart:=true",
-            "state_file:=", "restore_state:=false"]), env_s)
+            "state_file:=", "restore_state:=false", "use_sim_time:=true"]), env_s)
         assert _wait_log(procs, "bridge", "waypoints, ", BRIDGE_START_TIMEOUT, bridge), \
             f"the bridge did not start within {BRIDGE_START_TIMEOUT:g} s\n{procs.tails()}"
         probe_out, check_out = tmp_path / "vehicle_probe.json", tmp_path / "check.json"
@@ -153,7 +167,8 @@ def test_mission_across_namespaces(netem: str, tmp_path: Path) -> None:
                                                           "--out", str(probe_out)]), env_v)
         procs.start("vehicle", link.argv(link.vehicle_ns, ["roslaunch", "--wait", str(VEHICLE_LAUNCH)]), env_v)
         check = procs.start("check", link.argv(link.shore_ns, [
-            sys.executable, str(CHECK), "--out", str(check_out), "--wall-timeout", str(CHECK_WALL_TIMEOUT)]), env_s)
+            sys.executable, str(CHECK), "--out", str(check_out), "--wall-timeout", str(CHECK_WALL_TIMEOUT),
+            "--stall-timeout", str(STALL_TIMEOUT), "--max-sim-time", str(MAX_SIM_TIME)]), env_s)
         left = CASE_WALL_LIMIT - (time.monotonic() - t0)
         try:
             check.wait(timeout=max(5.0, left))
@@ -163,12 +178,13 @@ def test_mission_across_namespaces(netem: str, tmp_path: Path) -> None:
         assert check_out.is_file(), f"the judge wrote no result (exit {check.returncode})\n{procs.tails()}"
         r = json.loads(check_out.read_text())
         probe = json.loads(probe_out.read_text()) if probe_out.is_file() else {}
+        delay = _link_delay_ms(probe.get("nav_wall") or {}, r.get("nav_wall") or {})
         wall = time.monotonic() - t0
         print(f"NETNS_RESULT link={'netem ' + netem if netem else 'plain veth'} completed={r['completed']} "
               f"mission_time={r.get('mission_time', float('nan')):.1f}s rmse={r.get('rmse', float('nan')):.4f}m "
               f"mae={r.get('mae', float('nan')):.4f}m max_abs={r.get('max_abs', float('nan')):.4f}m "
-              f"samples={r.get('samples')} nav_age_ms={r.get('nav_age_ms')} "
-              f"setpoints_age_ms={probe.get('setpoints_age_ms')} wall={wall:.1f}s")
+              f"samples={r.get('samples')} nav_delay_ms={delay} setpoints={probe.get('setpoints')} "
+              f"stop={r.get('stop')} wall={wall:.1f}s")
         ok = r["completed"] and r.get("rmse", 1e9) <= RMSE_BAR
         if not ok:
             print(procs.tails())
@@ -180,13 +196,14 @@ def test_mission_across_namespaces(netem: str, tmp_path: Path) -> None:
         assert any(c[3] == "TCPROS" and veh in str(c[6]) for c in links), \
             f"the bridge's navigation connection is not TCPROS from {veh}: {links}"
         # the mission, judged as the ROS mission rostests judge it
-        assert r["completed"], f"mission not completed (last phase {r.get('final_phase')}, waypoint " \
-                               f"{r.get('final_waypoint')} of {r.get('n_waypoints')})"
+        assert r["completed"], f"mission not completed ({r.get('stop')}; last phase {r.get('final_phase')}, " \
+                               f"waypoint {r.get('final_waypoint')} of {r.get('n_waypoints')})"
         assert r["mission_time"] <= MAX_MISSION_TIME, f"mission time {r['mission_time']:.1f} s"
         assert r["samples"] > 100, f"only {r['samples']} cross-track samples"
         assert r["rmse"] <= RMSE_BAR, f"cross-track RMSE {r['rmse']:.4f} m > {RMSE_BAR} m"
-        # the link delay the shore saw: netem's (75 ms +- 25 ms) or a plain veth's (about nothing)
-        age = r["nav_age_ms"]["median"]
+        # the link delay vehicle -> shore: netem's (75 ms +- 25 ms) or a plain veth's (about nothing)
+        assert delay["n"] > 100, f"only {delay['n']} navigation messages seen on both hosts"
+        age = delay["median"]
         if netem:
             assert age >= 0.6 * NETEM_DELAY_MS, f"navigation delay {age:.1f} ms: netem not in effect?"
         else:

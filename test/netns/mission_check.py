@@ -2,14 +2,21 @@
 """The judge of the network-namespace test: ``--role shore`` (default) on the shore host,
 ``--role vehicle`` on the vehicle host.
 
-Vehicle role: records (receive time - header.stamp) of the bridge's setpoints as they arrive
-on the vehicle (the shore -> vehicle delay) until it is stopped (SIGINT), then writes
-``{"setpoints_age_ms": {...}, "setpoints": n}`` to ``--out``.
+The graph runs on the simulated vehicle's ``/clock`` in lockstep; the link delays are
+measured on the wall clock (one kernel clock on both hosts): both roles record the wall time
+at which each navigation message (by its stamp) arrives on their host.
+
+Vehicle role: records the wall arrival time of every navigation message on the vehicle
+(``nav_wall``: stamp in ns -> wall time) and (wall receive time - wall send time is not
+available for setpoints, so) the setpoints count, until it is stopped (SIGINT), then writes
+``{"nav_wall": {...}, "setpoints": n}`` to ``--out``.
 
 Shore role:
 
-Waits (wall clock, bounded) for the onshore bridge to report the mission done, then writes
-one JSON object to ``--out``:
+Waits for the onshore bridge to report the mission done — while simulated time advances
+(a progress record within ``--stall-timeout`` wall seconds), up to ``--max-sim-time`` of
+simulated time from the first record, and at most ``--wall-timeout`` wall seconds — then
+writes one JSON object to ``--out``:
 
 * ``completed``, ``mission_time`` (first autonomy cycle -> "done", bridge time),
   ``final_waypoint``/``n_waypoints``;
@@ -17,9 +24,9 @@ one JSON object to ``--out``:
   error (Eq. 16) of the TRUE position (the simulator's ground truth, crossing the link)
   relative to the leg the bridge was on, at the ground-truth instants while autonomy drove —
   the way test/rostest/mission_test.py judges a mission;
-* ``nav_age_ms``: median / p99 / max of (receive time on shore - header.stamp) of the
-  navigation, i.e. the one-way link delay the bridge saw (one kernel clock on both hosts),
-  plus up to one 10 ms model step of the simulator (about 6 ms median on a plain veth pair);
+* ``nav_wall``: stamp in ns -> wall arrival time on the shore of each navigation message
+  (the test pairs it with the vehicle's: the one-way link delay vehicle -> shore);
+* ``stop``: why the wait ended (done, stalled, simulated-time limit, wall limit);
 * ``onshore_uri``/``sim_vehicle_uri`` (from the master) and ``navigation_links``: the
   bridge's own ``getBusInfo`` entries for the navigation topic (transport and peer address),
   the evidence that navigation reached the bridge over TCPROS across the veth pair.
@@ -53,24 +60,33 @@ def _pct(x: list[float], q: float) -> float:
     return float(np.percentile(x, q)) if x else math.nan
 
 
+def _key(stamp) -> str:
+    return str(int(stamp.secs) * 1_000_000_000 + int(stamp.nsecs))
+
+
 def vehicle_role(out: str) -> int:
     rospy.init_node("netns_setpoints_probe")
     lock = threading.Lock()
-    ages: list[float] = []
+    nav_wall: dict[str, float] = {}
+    count = [0]
 
     def on_sp(msg) -> None:
+        with lock:
+            count[0] += 1
+
+    def on_nav(msg) -> None:
         t = time.time()
         with lock:
-            ages.append(t - to_sec(msg.header.stamp))
+            nav_wall.setdefault(_key(msg.header.stamp), t)
 
     def write() -> None:
         with lock:
-            ms = [1e3 * x for x in ages]
+            data = {"setpoints": count[0], "nav_wall": dict(nav_wall)}
         with open(out, "w", encoding="utf-8") as f:
-            json.dump({"setpoints": len(ms), "setpoints_age_ms": {
-                "median": _pct(ms, 50), "p99": _pct(ms, 99), "max": max(ms) if ms else math.nan}}, f)
+            json.dump(data, f)
 
     rospy.Subscriber(SETPOINTS, rospy_class("Setpoints"), on_sp, queue_size=200, tcp_nodelay=True)
+    rospy.Subscriber(NAV, rospy_class("NavSts"), on_nav, queue_size=200, tcp_nodelay=True)
     rospy.on_shutdown(write)
     rospy.spin()
     return 0
@@ -80,7 +96,9 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", required=True)
     ap.add_argument("--role", choices=("shore", "vehicle"), default="shore")
-    ap.add_argument("--wall-timeout", type=float, default=90.0)
+    ap.add_argument("--wall-timeout", type=float, default=150.0)
+    ap.add_argument("--stall-timeout", type=float, default=20.0)
+    ap.add_argument("--max-sim-time", type=float, default=120.0)
     a = ap.parse_args(rospy.myargv(argv if argv is not None else sys.argv)[1:])
     if a.role == "vehicle":
         return vehicle_role(a.out)
@@ -88,11 +106,13 @@ def main(argv: list[str] | None = None) -> int:
     lock = threading.Lock()
     progress: list[dict] = []
     truth: list[tuple[float, float, float]] = []
-    nav_age: list[float] = []
+    nav_wall: dict[str, float] = {}
+    last_rx = [time.monotonic()]
 
     def on_progress(msg: String) -> None:
         with lock:
             progress.append(json.loads(msg.data))
+            last_rx[0] = time.monotonic()
 
     def on_truth(msg) -> None:
         with lock:
@@ -101,28 +121,42 @@ def main(argv: list[str] | None = None) -> int:
     def on_nav(msg) -> None:
         t = time.time()
         with lock:
-            nav_age.append(t - to_sec(msg.header.stamp))
+            nav_wall.setdefault(_key(msg.header.stamp), t)
 
     rospy.Subscriber(PROGRESS, String, on_progress, queue_size=200, tcp_nodelay=True)
     rospy.Subscriber(TRUTH, rospy_class("NavSts"), on_truth, queue_size=200, tcp_nodelay=True)
     rospy.Subscriber(NAV, rospy_class("NavSts"), on_nav, queue_size=200, tcp_nodelay=True)
 
-    end = time.monotonic() + a.wall_timeout
+    start = time.monotonic()
+    end = start + a.wall_timeout
     done = False
     links: list = []
+    stop = "wall limit"
     while time.monotonic() < end and not rospy.is_shutdown():
         with lock:
             done = bool(progress) and progress[-1].get("phase") == "done"
+            sim = progress[-1]["t"] - progress[0]["t"] if progress else 0.0
+            quiet = time.monotonic() - last_rx[0]
         if not links:
             links = _navigation_links()
         if done:
+            stop = "done"
+            break
+        if sim > a.max_sim_time:
+            stop = f"simulated-time limit ({a.max_sim_time:g} s)"
+            break
+        if quiet > a.stall_timeout:
+            stop = f"stalled (no progress for {a.stall_timeout:g} s wall)"
             break
         time.sleep(0.1)
     if not links:
         links = _navigation_links()
-    res = _judge(progress, truth, nav_age, done)
+    res = _judge(progress, truth, done)
+    with lock:
+        res["nav_wall"] = dict(nav_wall)
     res["navigation_links"] = links
-    res["wall_waited"] = a.wall_timeout - max(0.0, end - time.monotonic())
+    res["stop"] = stop
+    res["wall_waited"] = time.monotonic() - start
     try:
         m = rosgraph.Master(rospy.get_name())
         res["onshore_uri"] = m.lookupNode("/onshore")
@@ -146,8 +180,7 @@ def _navigation_links() -> list:
         return []
 
 
-def _judge(progress: list[dict], truth: list[tuple[float, float, float]], nav_age: list[float],
-           done: bool) -> dict:
+def _judge(progress: list[dict], truth: list[tuple[float, float, float]], done: bool) -> dict:
     auto = [p for p in progress if p.get("source") == "autonomy"]
     res: dict = {"completed": done, "progress_records": len(progress), "autonomy_records": len(auto),
                  "truth_samples": len(truth)}
@@ -171,10 +204,13 @@ def _judge(progress: list[dict], truth: list[tuple[float, float, float]], nav_ag
         chi = math.atan2(e1 - e0, n1 - n0)
         e.append(-(n - n0) * math.sin(chi) + (east - e0) * math.cos(chi))
     res.update(table4(np.array(e)))
-    ms = [1e3 * x for x in nav_age]
-    res["nav_age_ms"] = {"median": _pct(ms, 50), "p99": _pct(ms, 99), "max": max(ms) if ms else math.nan,
-                         "n": len(ms)}
     return res
+
+
+def link_delay_ms(vehicle: dict[str, float], shore: dict[str, float]) -> dict[str, float]:
+    """One-way delay vehicle -> shore [ms] of the navigation messages both hosts saw (wall)."""
+    ms = [1e3 * (shore[k] - vehicle[k]) for k in shore.keys() & vehicle.keys()]
+    return {"median": _pct(ms, 50), "p99": _pct(ms, 99), "max": max(ms) if ms else math.nan, "n": len(ms)}
 
 
 if __name__ == "__main__":
