@@ -40,6 +40,22 @@ Rules (documented here once; the report repeats them):
   |setpoint| >= 0.999; coverage completeness = share of a 0.25 m grid over the coverage
   rectangle within R_AUV of the actual track (mission start to end).
 
+* **What happened** (``interruptions``): from the mission start on, every run of progress
+  records whose driver is not autonomy, as an interval ``{kind, start, end, duration,
+  reason}``: ``safety stop`` (source "safety"), ``supervisor abort`` (a safety stop whose
+  reason is the safety supervisor's abort), ``operator stop`` (the stop button),
+  ``joystick override``, ``autonomy off`` (idle: paused or aborted by a service). The reason
+  is the bridge's own, from the interval's first record (the reasons seen after it, when they
+  differ, are listed in ``reasons``). An interval ends at the first record with another
+  driver (or the last record of it). Each one is also a warning. Without progress records,
+  joystick overrides come from the setpoints' frame ids.
+* **Navigation gaps** (``nav_gaps``): every gap between navigation messages (bag time) longer
+  than the bridge's navigation timeout (``timeouts.navigation`` of ``config/bridge.yaml``,
+  1 s), as ``{start, end, duration}``; each one is also a warning.
+* **Waypoints reached** counts as the operator does (the bridge's "waypoint k+1 of n"): the
+  start waypoint once the mission started, then every waypoint arrived at; a completed mission
+  reached all of them.
+
 Times in the output are seconds relative to ``t0`` (the first navigation message's bag time)
 unless named ``*_abs``.
 """
@@ -255,6 +271,74 @@ def _intervals(t: np.ndarray, flag: np.ndarray, t0: float, max_gap: float = 1.0)
     return [[float(tt[a] - t0), float(tt[b] - t0)] for a, b in zip(starts, ends)]
 
 
+#: Progress driver (the bridge's command source) -> interruption kind.
+_INTERRUPTION_KINDS = {"safety": "safety stop", "stop": "operator stop", "joystick": "joystick override",
+                       "idle": "autonomy off"}
+
+
+def _kind(source: str, reason: str) -> str | None:
+    kind = _INTERRUPTION_KINDS.get(source)
+    if kind == "safety stop" and "supervisor" in reason and "abort" in reason:
+        return "supervisor abort"
+    if kind == "autonomy off" and reason in ("mission completed", ""):
+        return None
+    return kind
+
+
+def interruptions(t: np.ndarray, source: np.ndarray, reason: np.ndarray, t0: float, t_start: float,
+                  t_end: float = math.inf, max_gap: float = 1.0) -> list[dict[str, Any]]:
+    """Intervals where something other than autonomy drove, from ``t_start`` to ``t_end`` (bag
+    times; output relative to ``t0``), split at record gaps > ``max_gap`` (see the module text)."""
+    out: list[dict[str, Any]] = []
+    cur: dict[str, Any] | None = None
+    last_t = -math.inf
+    for ti, src, why in zip(t.tolist(), source.tolist(), reason.tolist()):
+        if ti < t_start or ti > t_end:
+            continue
+        why = str(why or "")
+        kind = _kind(str(getattr(src, "value", src)), why)     # a Driver or its text
+        if cur is not None and (kind != cur["kind"] or ti - last_t > max_gap):
+            cur["end"] = (ti if kind != cur["kind"] and ti - last_t <= max_gap else last_t) - t0
+            cur["duration"] = cur["end"] - cur["start"]
+            cur = None
+        if kind is not None and cur is None:
+            cur = {"kind": kind, "start": ti - t0, "end": ti - t0, "duration": 0.0, "reason": why, "reasons": []}
+            out.append(cur)
+        elif cur is not None and why and why != cur["reason"] and len(cur["reasons"]) < 5 \
+                and _strip_numbers(why) not in {_strip_numbers(r) for r in [cur["reason"], *cur["reasons"]]}:
+            cur["reasons"].append(why)
+        last_t = ti
+    if cur is not None:
+        cur["end"] = last_t - t0
+        cur["duration"] = cur["end"] - cur["start"]
+    return out
+
+
+def _strip_numbers(text: str) -> str:
+    import re
+
+    return re.sub(r"[-+]?\d+(\.\d+)?", "#", text)
+
+
+def navigation_gaps(t: np.ndarray, timeout: float, t0: float) -> list[dict[str, float]]:
+    """Gaps between consecutive navigation messages longer than ``timeout`` [s] (relative to t0)."""
+    if t.size < 2:
+        return []
+    dt = np.diff(t)
+    idx = np.flatnonzero(dt > timeout)
+    return [{"start": float(t[i] - t0), "end": float(t[i + 1] - t0), "duration": float(dt[i])} for i in idx]
+
+
+def describe_interval(iv: dict[str, Any]) -> str:
+    """One line: "safety stop 12.3-13.4 s (1.1 s): navigation stale (1.03 s > 1 s)"."""
+    text = f"{iv['kind']} {iv['start']:.1f}-{iv['end']:.1f} s ({iv['duration']:.1f} s)"
+    if iv.get("reason"):
+        text += f": {iv['reason']}"
+    if iv.get("reasons"):
+        text += "; then " + "; ".join(iv["reasons"])
+    return text
+
+
 def _one_series(data: TrialData, nav: NavSeries, label: str, plan: Any, warnings: list[str],
                 include_turning: bool) -> dict[str, Any]:
     valid = _valid_mask(nav, warnings, label)
@@ -271,8 +355,12 @@ def _one_series(data: TrialData, nav: NavSeries, label: str, plan: Any, warnings
 
 
 def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, include_turning: bool = True,
-                  depth_tolerance: float = DEPTH_REACHED_TOLERANCE, gap_threshold: float = 0.5) -> dict[str, Any]:
+                  depth_tolerance: float = DEPTH_REACHED_TOLERANCE, gap_threshold: float = 0.5,
+                  nav_timeout: float | None = None) -> dict[str, Any]:
     """Indicators and figure series of a trial (rules in the module text).
+
+    ``nav_timeout``: the bridge's navigation timeout [s] that a listed navigation gap exceeds
+    (None: ``config/bridge.yaml``'s).
 
     ``mission``: needed for coverage completeness and, when the bag has no progress records,
     for the offline leg replay; when it is None, the mission the bag recorded on its mission
@@ -357,9 +445,16 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
         t_start = t_end = math.nan
         completed = False
     events = _events(ev_t, ev_phase, ev_wp, t0)
+    arrived = [e["waypoint"] for e in events if e["waypoint"] >= 0]
+    if completed and n_wp:
+        reached = n_wp
+    elif auto_ev.size:
+        reached = 1 + max(arrived, default=0)     # the start waypoint, then each arrival
+    else:
+        reached = 0
     res.update({"completed": completed, "mission_time": t_end - t_start, "mission_start": t_start - t0,
                 "mission_end": t_end - t0, "n_waypoints": n_wp,
-                "waypoints_reached": len({e["waypoint"] for e in events}),
+                "waypoints_reached": reached,
                 "turn_time_total": float(sum(e["turn_time"] or 0.0 for e in events)),
                 "waypoint_events": events})
     if has_progress:
@@ -423,6 +518,32 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
     lat = nav.t - nav.stamp
     res["nav_latency_median"] = float(np.median(lat)) if lat.size else math.nan
     res["nav_invalid"] = int((~nv["valid"]).sum())
+
+    # what happened: interruptions of autonomy, navigation gaps beyond the bridge's timeout
+    if nav_timeout is None:
+        from ..gnc.settings import load_bridge
+
+        nav_timeout = load_bridge().arbiter.nav_timeout
+    if has_progress and auto_ev.size:
+        pr = data.progress
+        assert pr is not None
+        res["interruptions"] = interruptions(pr.t, pr.source, pr.reason, t0, t_start, t_end)
+    elif sp is not None and len(sp) and auto_ev.size:
+        res["interruptions"] = [{"kind": "joystick override", "start": a, "end": b, "duration": b - a,
+                                 "reason": "setpoints with a teleoperation frame id", "reasons": []}
+                                for a, b in _intervals(sp.t, teleop_sp, t0)]
+    else:
+        res["interruptions"] = []
+    res["nav_timeout"] = float(nav_timeout)
+    res["nav_gaps"] = navigation_gaps(nav.t, float(nav_timeout), t0)
+    counts: dict[str, int] = {}
+    for iv in res["interruptions"]:
+        counts[iv["kind"]] = counts.get(iv["kind"], 0) + 1
+        warnings.append(describe_interval(iv))
+    res["interruption_counts"] = counts
+    for g in res["nav_gaps"]:
+        warnings.append(f"navigation gap {g['start']:.1f}-{g['end']:.1f} s ({g['duration']:.2f} s > the bridge's "
+                        f"navigation timeout {nav_timeout:g} s) on {data.navigation_topic or 'the navigation topic'}")
 
     # joystick override intervals
     if has_progress:

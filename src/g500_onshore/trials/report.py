@@ -6,6 +6,11 @@ Figures (matplotlib, Agg backend, 1000 x 600 px PNG each):
   (the active leg's target waypoint; psi_d of Eq. 13);
 * ``fig_errors.png`` — Fig. 12/16: cross-track error e(t) (Eq. 16) and yaw error, with the
   waypoint arrivals marked by their number;
+
+on both, every interruption of autonomy (safety stop, supervisor abort, operator stop,
+joystick override, autonomy off) is a shaded band coloured by its kind, and every navigation
+gap longer than the bridge's timeout a hatched one; the report lists them in a table with
+their reasons ("What happened");
 * ``fig_track.png`` — Fig. 14: 3-D and 2-D track against the coverage path and rectangle;
 * ``fig_setpoints.png`` — the five thruster setpoints, joystick overrides shaded.
 
@@ -47,9 +52,29 @@ def _new(plt: Any, rows: int, **kw: Any) -> tuple[Any, Any]:
                         sharex=True, **kw)
 
 
+#: Band colour of each interruption kind (analysis.py's ``interruptions``).
+KIND_COLOURS = {"joystick override": "orange", "safety stop": "red", "supervisor abort": "purple",
+                "operator stop": "0.4", "autonomy off": "tab:blue"}
+
+
 def _shade(ax: Any, intervals: list[list[float]]) -> None:
     for i, (a, b) in enumerate(intervals):
         ax.axvspan(a, b, color="orange", alpha=0.2, label="joystick" if i == 0 else None)
+
+
+def _shade_events(ax: Any, r: dict) -> None:
+    """Bands for the interruptions (by kind) and the navigation gaps (hatched); one legend entry each."""
+    seen: set[str] = set()
+    for iv in r.get("interruptions", []):
+        kind = iv["kind"]
+        a, b = iv["start"], max(iv["end"], iv["start"] + 0.1)   # a one-record stop stays visible
+        ax.axvspan(a, b, color=KIND_COLOURS.get(kind, "0.6"), alpha=0.2,
+                   label=kind if kind not in seen else None)
+        seen.add(kind)
+    for g in r.get("nav_gaps", []):
+        ax.axvspan(g["start"], g["end"], facecolor="none", edgecolor="k", hatch="//", lw=0.0,
+                   label="navigation gap" if "gap" not in seen else None)
+        seen.add("gap")
 
 
 def _fig_ned(plt: Any, r: dict, path: Path) -> None:
@@ -67,7 +92,9 @@ def _fig_ned(plt: Any, r: dict, path: Path) -> None:
     a.set_ylabel("position [m]")
     a.legend(ncol=3, fontsize=7, loc="best")
     a.grid(alpha=0.3)
-    _shade(a, r["joystick_intervals"])
+    _shade_events(a, r)
+    _shade_events(b, r)
+    a.legend(ncol=3, fontsize=7, loc="best")
     b.plot(t, np.degrees(s["yaw"]), lw=1.2, label="yaw")
     b.plot(t, np.degrees(s["psi_d"]), lw=0.9, ls="--", label="desired yaw psi_d")
     b.set_ylabel("yaw [deg]")
@@ -106,7 +133,9 @@ def _fig_errors(plt: Any, r: dict, path: Path) -> None:
     b.set_ylabel("yaw error [deg]")
     b.set_xlabel("time [s]")
     b.grid(alpha=0.3)
-    _shade(a, r["joystick_intervals"])
+    _shade_events(a, r)
+    _shade_events(b, r)
+    a.legend(fontsize=7, loc="best")
     _mark_waypoints(b, r["waypoint_events"])
     a.set_title("Fig. 12/16 - (a) cross-track error (Eq. 16), (b) yaw error; waypoints by number", pad=14)
     fig.tight_layout()
@@ -225,6 +254,19 @@ def _html(result: dict[str, Any], figs: dict[str, Path]) -> str:
     ev = "".join(f"<tr><td>{e['waypoint']}</td><td>{_fmt(e['arrival'], 1)}</td><td>{_fmt(e['turn_time'], 1)}</td></tr>"
                  for e in m["waypoint_events"])
     warn = "".join(f"<li>{html.escape(w)}</li>" for w in m["warnings"]) or "<li>none</li>"
+    happened = [(iv["kind"], iv["start"], iv["end"], iv["duration"],
+                 "; ".join([iv.get("reason") or "", *iv.get("reasons", [])]).strip("; "))
+                for iv in m.get("interruptions", [])]
+    happened += [("navigation gap", g["start"], g["end"], g["duration"],
+                  f"no navigation for longer than the bridge's timeout ({_fmt(m.get('nav_timeout'), 1)} s)")
+                 for g in m.get("nav_gaps", [])]
+    happened.sort(key=lambda x: x[1])
+    hrows = "".join(f"<tr><td>{html.escape(k)}</td><td>{_fmt(a, 1)}</td><td>{_fmt(b, 1)}</td><td>{_fmt(d, 1)}</td>"
+                    f"<td style=\"text-align:left\">{html.escape(why)}</td></tr>" for k, a, b, d, why in happened)
+    happened_html = (f"<table><tr><th>what</th><th>from [s]</th><th>to [s]</th><th>duration [s]</th><th>reason</th></tr>"
+                     f"{hrows}</table>" if happened else
+                     "<p>Autonomy drove from the mission start to its end: no safety stop, supervisor abort, "
+                     "operator stop, joystick override or navigation gap longer than the bridge's timeout.</p>")
     imgs = "".join(
         f'<figure><img alt="{k}" src="data:image/png;base64,{base64.b64encode(p.read_bytes()).decode()}">'
         f"</figure>" for k, p in figs.items())
@@ -242,6 +284,7 @@ phase{' and the turning phase' if m['include_turning'] else ' (turning at waypoi
 population standard deviation.</p>
 <table><tr><th></th><th>RMSE</th><th>MAE</th><th>SD</th><th>max |e|</th><th>samples</th></tr>{''.join(rows)}</table>
 <h2>Mission</h2><table>{orows}</table>
+<h2>What happened</h2>{happened_html}
 <h2>Waypoints</h2><table><tr><th>waypoint</th><th>arrival [s]</th><th>turn time [s]</th></tr>{ev}</table>
 <h2>Warnings</h2><ul>{warn}</ul>
 <h2>Figures</h2>{imgs}
