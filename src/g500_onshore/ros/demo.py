@@ -33,7 +33,11 @@ LAUNCH = PACKAGE_DIR / "launch_xml" / "demo.launch"
 
 
 class _Monitor:
-    """Subscribes to the bridge's progress and prints one line per change (or per 10 s)."""
+    """Subscribes to the bridge's progress and prints one line per change of waypoint or driver,
+    else one every ``PRINT_EVERY`` (2 wall seconds); the cross-track error reads ``--`` until the
+    bridge has an estimate."""
+
+    PRINT_EVERY = 2.0   # wall seconds between two unchanged lines
 
     def __init__(self) -> None:
         self.last: Progress | None = None
@@ -70,13 +74,19 @@ class _Monitor:
         eta = (elapsed / frac - elapsed) if frac > 0.05 else math.nan
         key = (k, driver if phase != "done" else "done")
         now = time.monotonic()
-        if key != self._printed or now - self._last_print > 2.0:
+        if key != self._printed or now - self._last_print > self.PRINT_EVERY:
             self._printed, self._last_print = key, now
             eta_s = f"ETA {eta:5.0f} s" if math.isfinite(eta) else "ETA   --"
-            reason = f" ({p.reason})" if p.reason else ""
-            print(f"  waypoint {min(k + 1, n)}/{n}  {phase:8s} driver {driver:9s} "
-                  f"elapsed {elapsed:6.1f} s  {eta_s}  e = {p.cross_track:+.3f} m{reason}",
-                  flush=True)
+            print(self.line(p, k, n, phase, driver, elapsed, eta_s), flush=True)
+
+    @staticmethod
+    def line(p: Progress, k: int, n: int, phase: str, driver: str, elapsed: float, eta_s: str) -> str:
+        """The progress line (``e = --`` while the bridge has no cross-track estimate)."""
+        reason = f" ({p.reason})" if p.reason else ""
+        e = p.cross_track
+        e_s = f"{float(e):+.3f} m" if isinstance(e, (int, float)) and math.isfinite(e) else "--"
+        return (f"  waypoint {min(k + 1, n)}/{n}  {phase:8s} driver {driver:9s} "
+                f"elapsed {elapsed:6.1f} s  {eta_s}  e = {e_s}{reason}")
 
 
 def run_demo(scenario: str = "paper", out: str | None = None, time_factor: float = 10.0,
@@ -86,7 +96,7 @@ def run_demo(scenario: str = "paper", out: str | None = None, time_factor: float
     from std_msgs.msg import String
 
     from ..gnc.coverage import mission_waypoints
-    from ..trials.analysis import analyse_trial, metrics
+    from ..trials.analysis import analyse_trial, describe_interval, metrics
     from ..trials.bagio import read_trial
     from ..trials.report import write_report
 
@@ -158,6 +168,12 @@ def run_demo(scenario: str = "paper", out: str | None = None, time_factor: float
     for k in ("rmse", "mae", "sd"):
         print(f"  {k.upper():6s}{m.get(k, math.nan):12.4f}{ARTICLE_TABLE4[k]:16.4f}")
     print(f"  max |e| {m.get('max_abs', math.nan):.4f} m; navigation-based RMSE {m.get('nav_rmse', math.nan):.4f} m")
+    happened = [describe_interval(iv) for iv in m.get("interruptions", [])]
+    happened += [f"navigation gap {g['start']:.1f}-{g['end']:.1f} s ({g['duration']:.2f} s)" for g in m.get("nav_gaps", [])]
+    print("what happened: " + ("autonomy drove throughout (no stop, override or navigation gap)" if not happened
+                               else f"{len(happened)} interruption(s)"))
+    for line in happened:
+        print(f"  {line}")
     print(f"report: {report.resolve()}")
     return 0 if m.get("completed") else 1
 

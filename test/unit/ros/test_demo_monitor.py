@@ -1,7 +1,7 @@
 """ros/demo.py's progress monitor reads Progress records, old and new, and ignores junk."""
 from __future__ import annotations
 
-from g500_onshore.records import Driver, Progress
+from g500_onshore.records import Driver, Phase, Progress
 from g500_onshore.ros.demo import _Monitor
 
 
@@ -19,3 +19,39 @@ def test_monitor_follows_new_and_old_records(capsys) -> None:
     assert m.last.mission_state == "completed" and m._fraction(m.last, 2, 3) == 1.0
     out = capsys.readouterr().out
     assert "driver autonomy" in out and "waypoint 3/3" in out
+
+
+# issue 14 item 6: no ``nan`` before the first estimate; one line per change, else every 2 s
+
+import math  # noqa: E402
+
+import pytest  # noqa: E402
+
+
+def _rec(**kw) -> str:
+    base = dict(t=1.0, source=Driver.AUTONOMY, active_waypoint=1, n_waypoints=4, phase=Phase.TRACKING)
+    base.update(kw)
+    return Progress(**base).to_json()
+
+
+def test_no_estimate_prints_dashes(capsys: pytest.CaptureFixture) -> None:
+    _Monitor().on_progress(_rec(t=0.1, active_waypoint=0, source=Driver.SAFETY, reason="safety: no navigation",
+                                cross_track=math.nan))
+    out = capsys.readouterr().out
+    assert "e = --" in out and "nan" not in out.lower()
+    assert "(safety: no navigation)" in out
+
+
+def test_estimate_prints_signed_metres(capsys: pytest.CaptureFixture) -> None:
+    _Monitor().on_progress(_rec(cross_track=-0.0123))
+    assert "e = -0.012 m" in capsys.readouterr().out
+
+
+def test_unchanged_progress_is_throttled(capsys: pytest.CaptureFixture) -> None:
+    m = _Monitor()
+    m.on_progress(_rec(cross_track=0.1))
+    m.on_progress(_rec(t=1.1, cross_track=0.1))                            # unchanged, within 2 s
+    m.on_progress(_rec(t=1.2, cross_track=0.1, source=Driver.JOYSTICK))    # the driver changed
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert len(lines) == 2 and "joystick" in lines[1]
+    assert _Monitor.PRINT_EVERY == 2.0
