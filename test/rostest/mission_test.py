@@ -2,7 +2,12 @@
 """rostest (f): a whole mission through ROS (sim vehicle [+ link emulator] + bridge), judged as
 the headless simulator judges it: Table 4 indicators of the cross-track error (Eq. 16) of the
 TRUE position (ground truth) relative to the active leg, at the navigation instants while
-autonomy tracks a leg; depth RMS from the first time the mission depth is reached."""
+autonomy tracks a leg; depth RMS from the first time the mission depth is reached.
+
+Lockstep (issue 14): the simulated clock never runs ahead of the bridge, so a busy machine
+must not make the bridge stop for reasons the scenario did not cause: no safety stop after
+the mission started, and no navigation rejected as stale or future-stamped (the bridge's
+``/diagnostics`` counters)."""
 from __future__ import annotations
 
 import math
@@ -72,6 +77,14 @@ class Mission(unittest.TestCase):
         print(f"MISSION_RESULT mission_time={mission_time:.1f} rmse={ind['rmse']:.4f} mae={ind['mae']:.4f} "
               f"sd={ind['sd']:.4f} max_abs={ind['max_abs']:.4f} samples={ind['samples']} "
               f"depth_rmse={dep['depth_rmse']}", flush=True)
+        stops = [p for _, p in progress if t_start <= p["t"] < t_done and p.get("source") in ("safety", "stop")]
+        self.assertFalse(stops, f"{len(stops)} safety cycles during the mission, first: "
+                                f"{stops[0].get('reason') if stops else ''}")
+        rejected = {kv.key: kv.value for _, m in g.rec.messages("diag") for st in m.status
+                    if st.name == "g500_onshore: bridge node" for kv in st.values
+                    if kv.key.startswith("navigation_rejected_") and ("stale" in kv.key or "future" in kv.key)}
+        self.assertFalse({k: v for k, v in rejected.items() if str(v) not in ("0", "0.0")},
+                         "navigation rejected as stale/future-stamped")
         self.assertGreater(ind["samples"], 100)
         self.assertLessEqual(mission_time, max_time, f"mission time {mission_time:.1f} s")
         self.assertLessEqual(ind["rmse"], rmse_bar, f"cross-track RMSE {ind['rmse']:.4f} m")

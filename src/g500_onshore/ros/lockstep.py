@@ -17,9 +17,10 @@ It may not while
 
 A setpoint the link model lost (random loss, outage) is reported as lost: it answers the
 cycle and is never waited for, so loss never stalls the clock. When a wait lasts longer than
-the caller's wall-clock guard, :meth:`expire` releases it: what was overdue is forgotten and the
-gate stays open (the clock runs free, paced by the time factor) until the next answer arrives
-(a bridge that was stopped, restarted, or never started does not freeze the simulation).
+the caller's wall-clock guard, :meth:`expire` releases it: the cycle counts as answered and what
+was overdue is forgotten, so the clock advances to the next control tick and waits there again
+(a bridge that was stopped, restarted, or never started does not freeze the simulation, and
+simulated time barely moves without it: one control period per guard).
 
 Times are simulated seconds (the vehicle's clock); the caller measures the wall-clock guard.
 """
@@ -53,7 +54,6 @@ class LockstepGate:
         self.period = float(period)
         self.dt = float(dt)
         self.newest = float(start)          # newest answered cycle (setpoint stamp) [s]
-        self.engaged = True                 # False after a guard expired, until the next answer
         self._in_flight: dict[int, list[float]] = {}   # stamp key -> arrival times
         self._early: dict[int, int] = {}    # arrived before the emulator's report: key -> count
         self.answers = 0
@@ -68,7 +68,6 @@ class LockstepGate:
             return
         self.answers += 1
         self.newest = max(self.newest, min(float(stamp), float(now)))
-        self.engaged = True
 
     def in_flight(self, stamp: float, arrival: float | None, now: float) -> None:
         """The link emulator received the setpoint stamped ``stamp``: it reaches the vehicle at
@@ -102,8 +101,6 @@ class LockstepGate:
     # ------------------------------------------------------------------ the decision
     def blocked(self, t: float) -> str | None:
         """Why the clock may not advance beyond ``t`` yet (None: it may)."""
-        if not self.engaged:
-            return None
         if t - self.newest >= self.period - 0.5 * self.dt:
             return f"the bridge's cycle at t = {t:.2f} s"
         due = self._due(t)
@@ -120,10 +117,10 @@ class LockstepGate:
         return first
 
     def expire(self, t: float) -> None:
-        """The wall-clock guard expired while blocked at ``t``: forget what was overdue and run
-        free until the next answer."""
+        """The wall-clock guard expired while blocked at ``t``: the cycle at ``t`` counts as
+        answered and what was overdue is forgotten (the next hold is one period later)."""
         self.expired += 1
-        self.engaged = False
+        self.newest = max(self.newest, float(t))
         for key in [k for k, arr in self._in_flight.items() if any(a <= t for a in arr)]:
             kept = [a for a in self._in_flight[key] if a > t]
             if kept:

@@ -32,10 +32,11 @@ The link emulator reports every setpoint it receives on ``~ledger_topic``
 (``std_msgs/Float64MultiArray`` ``[stamp, arrival]``, arrival NaN when the link model lost it):
 a lost setpoint answers its cycle and is not waited for, so loss and outages never stall the
 clock. Every wait is bounded by ``~lockstep_guard`` (2.0 wall seconds): when it expires the
-node logs why it waited and runs free (paced by ``~time_factor``) until the next answer, so a
-stopped or restarted bridge does not freeze the simulation (the very first answer is awaited
-0.25 s only: a bridge that first saw the clock past its first tick answers the next one). At
-start the clock stays at ``~start_time`` until a bridge is up (the master lists a publisher of ``topics.mission_progress``),
+node logs why it waited and advances to the next control tick, where it waits again, so a
+stopped or restarted bridge does not freeze the simulation while simulated time barely moves
+without it (until the very first answer the guard is 0.25 s: a bridge that first saw the clock
+past its first tick answers the next one). At start the clock stays at ``~start_time`` until
+a bridge is up (the master lists a publisher of ``topics.mission_progress``),
 at most ``~lockstep_start_timeout`` (30 wall seconds). A hold publishes ``/clock`` at the time
 held (so ``~clock_step`` may be coarser than ``dt``: fewer clock messages for every node to
 process, while setpoints still take effect at the ``dt`` step they are due). Where the
@@ -302,10 +303,8 @@ class SimVehicleNode:
                 break
             if wait_for_bridge and now_w - w_start > self.lockstep_start_timeout:
                 rospy.logwarn("sim_vehicle: lockstep: no bridge (publisher of %s) within %.0f s; starting "
-                              "anyway (the clock runs free until the first setpoints)",
-                              self.topics["mission_progress"], self.lockstep_start_timeout)
-                with self._cond:
-                    self.gate.engaged = False
+                              "anyway (one control period per %.2g s until its first setpoints)",
+                              self.topics["mission_progress"], self.lockstep_start_timeout, FIRST_GUARD)
                 break
             self._publish(self._t, self.x, nav=False, clock=True)
             time.sleep(0.05)
@@ -384,7 +383,7 @@ class SimVehicleNode:
                         break
                     self.rospy.logwarn_throttle(
                         10.0, f"sim_vehicle: lockstep: waited {self.lockstep_guard:g} s wall for {reason}; "
-                              f"running free until the next setpoints ({gate.expired} guard expiries so far)")
+                              f"going on to the next cycle ({gate.expired} guard expiries so far)")
                     break
                 self._cond.wait(min(left, 0.05))
             return time.monotonic() - w0

@@ -63,14 +63,15 @@ def test_duplicate_stamps_are_counted_one_by_one() -> None:
     assert g.pending() == 2 and g.blocked(0.15) is not None
 
 
-def test_guard_expiry_runs_free_until_the_next_answer() -> None:
+def test_guard_expiry_advances_one_period_and_holds_again() -> None:
     g = LockstepGate(P, DT)
-    g.in_flight(0.1, 0.2, now=0.1)
-    g.expire(0.1)                               # the bridge never answered at 0.1... e.g. stopped
-    assert g.expired == 1 and not g.engaged
-    assert g.blocked(5.0) is None               # runs free
-    g.answer(5.0, now=5.0)                      # the bridge is back: lockstep again
-    assert g.engaged and g.blocked(5.1) is not None
+    assert g.blocked(0.1) is not None
+    g.expire(0.1)                               # the bridge never answered at 0.1, e.g. stopped
+    assert g.expired == 1
+    assert g.blocked(0.1) is None and g.blocked(0.19) is None
+    assert g.blocked(0.2) is not None           # still no bridge: the next tick waits again
+    g.answer(0.21, now=0.21)                    # a late answer off the grid realigns on the next
+    assert g.blocked(0.3) is None and g.blocked(0.31) is not None
 
 
 def test_expiry_forgets_only_what_was_overdue() -> None:
