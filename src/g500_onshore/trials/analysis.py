@@ -49,9 +49,10 @@ Rules (documented here once; the report repeats them):
   differ, are listed in ``reasons``). An interval ends at the first record with another
   driver (or the last record of it). Each one is also a warning. Without progress records,
   joystick overrides come from the setpoints' frame ids.
-* **Navigation gaps** (``nav_gaps``): every gap between navigation messages (bag time) longer
-  than the bridge's navigation timeout (``timeouts.navigation`` of ``config/bridge.yaml``,
-  1 s), as ``{start, end, duration}``; each one is also a warning.
+* **Navigation gaps** (``nav_gaps``): every gap between navigation messages longer than the
+  bridge's navigation timeout (``timeouts.navigation`` of ``config/bridge.yaml``, 1 s), in bag
+  time and in header stamps alike (a recorder that fell behind bunches bag times only), as
+  ``{start, end, duration}`` in bag time; each one is also a warning.
 * **Waypoints reached** counts as the operator does (the bridge's "waypoint k+1 of n"): the
   start waypoint once the mission started, then every waypoint arrived at; a completed mission
   reached all of them.
@@ -320,12 +321,18 @@ def _strip_numbers(text: str) -> str:
     return re.sub(r"[-+]?\d+(\.\d+)?", "#", text)
 
 
-def navigation_gaps(t: np.ndarray, timeout: float, t0: float) -> list[dict[str, float]]:
-    """Gaps between consecutive navigation messages longer than ``timeout`` [s] (relative to t0)."""
+def navigation_gaps(t: np.ndarray, timeout: float, t0: float, stamp: np.ndarray | None = None) -> list[dict[str, float]]:
+    """Gaps between consecutive navigation messages longer than ``timeout`` [s] in bag time
+    (relative to t0) and, when ``stamp`` is given, in their stamps too: a recorder that fell
+    behind bunches bag times without navigation having stopped."""
     if t.size < 2:
         return []
     dt = np.diff(t)
-    idx = np.flatnonzero(dt > timeout)
+    over = dt > timeout
+    if stamp is not None and stamp.shape == t.shape:
+        ds = np.diff(stamp)
+        over &= ~np.isfinite(ds) | (ds > timeout)
+    idx = np.flatnonzero(over)
     return [{"start": float(t[i] - t0), "end": float(t[i + 1] - t0), "duration": float(dt[i])} for i in idx]
 
 
@@ -535,7 +542,7 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
     else:
         res["interruptions"] = []
     res["nav_timeout"] = float(nav_timeout)
-    res["nav_gaps"] = navigation_gaps(nav.t, float(nav_timeout), t0)
+    res["nav_gaps"] = navigation_gaps(nav.t, float(nav_timeout), t0, nav.stamp)
     counts: dict[str, int] = {}
     for iv in res["interruptions"]:
         counts[iv["kind"]] = counts.get(iv["kind"], 0) + 1

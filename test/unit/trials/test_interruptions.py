@@ -134,3 +134,5 @@ def test_interval_rules_on_arrays() -> None:
     assert ivs[0]["reasons"] == ["b 2"]
     assert interruptions(t, src, why, t0=0.0, t_start=5.5)[0]["kind"] == "autonomy off"
     assert navigation_gaps(np.array([0.0, 0.5, 2.0, 2.1]), 1.0, 0.0) == [{"start": 0.5, "end": 2.0, "duration": 1.5}]
+    # a recorder stall: bag times jump, the stamps do not (navigation never stopped)
+    assert navigation_gaps(np.array([0.0, 0.5, 2.0, 2.1]), 1.0, 0.0, stamp=np.array([0.0, 0.05, 0.1, 0.15])) == []
