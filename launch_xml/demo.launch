@@ -9,12 +9,14 @@
   <arg name="link" default="true"/>
   <arg name="seed" default="1"/>
   <arg name="max_mission_time" default="900"/>
+  <arg name="clock_step" default="0.05" doc="/clock every 50 ms of simulated time (lockstep adds one at every hold)"/>
 
   <include file="$(find g500_onshore)/launch_xml/sim.launch">
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="mission" value="$(arg mission)"/>
     <arg name="mode" value="$(arg mode)"/>
     <arg name="time_factor" value="$(arg time_factor)"/>
+    <arg name="clock_step" value="$(arg clock_step)"/>
     <arg name="link" value="$(arg link)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="exit_when_done" value="true"/>

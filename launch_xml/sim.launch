@@ -6,7 +6,7 @@
   <arg name="mode" default="" doc="control mode override (empty: the scenario's, else controller.yaml's)"/>
   <arg name="time_factor" default="10.0" doc="simulated seconds per wall second, at most (lockstep slows it where the graph cannot keep up)"/>
   <arg name="use_sim_time" default="true" doc="the sim vehicle publishes /clock; every node runs on it"/>
-  <arg name="clock_step" default="0.05" doc="simulated seconds between two /clock messages (lockstep adds one at every hold)"/>
+  <arg name="clock_step" default="0.01" doc="simulated seconds between two /clock messages (lockstep adds one at every hold; 0.05: five times fewer /clock messages for every node, whose clocks then step by 50 ms)"/>
   <arg name="lockstep" default="$(arg use_sim_time)" doc="the sim vehicle holds /clock until the bridge has answered each cycle (needs use_sim_time)"/>
   <arg name="link" default="true" doc="route navigation and setpoints through the link emulator"/>
   <arg name="initial_state" default="" doc="[N, E, D, psi] at t = 0 (empty: the scenario's start, else the mission's first waypoint facing the first leg)"/>

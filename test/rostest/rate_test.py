@@ -107,14 +107,16 @@ class Rate(unittest.TestCase):
         t_hit = self._wait_source(t, lambda p: p.get("source") != "autonomy" and p.get("reason"),
                                   "autonomy off after a supervisor abort")
         self.assertLessEqual(t_hit - t, 2 * CYCLE + SLACK)
-        reason = [p["reason"] for _, p in g.progress(t_hit)][0]
+        # records by their own (bridge) time: the receive time is this node's clock, which may
+        # lag the bridge's by a clock step
+        reason = [p["reason"] for _, p in g.progress(t) if p["t"] >= t_hit][0]
         rospy.loginfo(f"rate_test: supervisor abort -> {reason!r}")
         # the supervisor clears: autonomy stays off until resume
         msg.header.stamp = to_stamp(rospy.get_time())
         msg.recovery_action.error_level = msg.recovery_action.NONE
         pub.publish(msg)
         g.rec.wait_sim(2.0)
-        self.assertFalse([p for _, p in g.progress(t_hit) if p.get("source") == "autonomy"])
+        self.assertFalse([p for _, p in g.progress(t) if p["t"] >= t_hit and p.get("source") == "autonomy"])
         ok, message = call_trigger("/onshore/resume")
         self.assertTrue(ok, message)
         self._wait_source(rospy.get_time(), lambda p: p.get("source") == "autonomy", "autonomy after resume")
