@@ -36,12 +36,13 @@ node logs why it waited and advances to the next control tick, where it waits ag
 stopped or restarted bridge does not freeze the simulation while simulated time barely moves
 without it (until the very first answer the guard is 0.25 s: a bridge that first saw the clock
 past its first tick answers the next one). At start the clock stays at ``~start_time`` until
-a bridge is up (the master lists a publisher of ``topics.mission_progress``),
-at most ``~lockstep_start_timeout`` (30 wall seconds). A hold publishes ``/clock`` at the time
-held (so ``~clock_step`` may be coarser than ``dt``: fewer clock messages for every node to
-process, while setpoints still take effect at the ``dt`` step they are due). Where the
-machine cannot keep up, simulated time therefore slows down instead of running ahead;
-``~time_factor`` is the fastest it may run. Every 30 wall seconds the log says how fast
+a bridge is up (the master lists a publisher of ``topics.mission_progress``), at most
+``~lockstep_start_timeout`` (30 wall seconds). A hold publishes ``/clock`` at the time held,
+and again every 0.1 wall seconds while it lasts: ``~clock_step`` may then be coarser than
+``dt`` (fewer clock messages for every node to process, while setpoints still take effect at
+the ``dt`` step they are due), and the repeats wake a ``rospy.sleep`` that missed a
+notification. Where the machine cannot keep up, simulated time therefore slows down instead
+of running ahead; ``~time_factor`` is the fastest it may run. Every 30 wall seconds the log says how fast
 simulated time actually ran and how often the guard expired.
 
 Parameters (private): ``scenario`` (paper/harsh/file: current and navigation noise),
@@ -79,6 +80,7 @@ __all__ = ["SimVehicleNode", "main"]
 
 NODE_NAME = "sim_vehicle"
 FIRST_GUARD = 0.25      # wall seconds the clock waits for the bridge's very first answer
+NUDGE_EVERY = 0.1       # wall seconds between two /clock messages of the same time while holding
 
 
 class SimVehicleNode:
@@ -371,12 +373,19 @@ class SimVehicleNode:
         first = gate.answers == 0
         guard = min(self.lockstep_guard, FIRST_GUARD) if first else self.lockstep_guard
         with self._cond:
-            w0 = time.monotonic()
+            w0 = nudged = time.monotonic()
             while not self.rospy.is_shutdown():
                 reason = gate.blocked(t)
                 if reason is None:
                     break
-                left = w0 + guard - time.monotonic()
+                now_w = time.monotonic()
+                if now_w - nudged >= NUDGE_EVERY:
+                    # the same time again: wakes a rospy.sleep that missed the last /clock's
+                    # notification (rospy checks the time, then waits: a race that would
+                    # otherwise cost it its 0.5 s wait timeout while the clock stands still)
+                    nudged = now_w
+                    self._publish(t, self.x, nav=False, clock=True)
+                left = w0 + guard - now_w
                 if left <= 0.0:
                     gate.expire(t)
                     if first:
