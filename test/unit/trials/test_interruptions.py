@@ -12,7 +12,7 @@ import pytest
 
 from g500_onshore.samples import NavSample
 from g500_onshore.trials.analysis import analyse_trial, interruptions, navigation_gaps
-from g500_onshore.trials.bags import BagWriter, read_trial
+from g500_onshore.trials.bagio import BagWriter, read_trial
 from g500_onshore.trials.report import write_report
 
 import trial_fixtures as tf
