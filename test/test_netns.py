@@ -15,7 +15,7 @@ waits while simulated time advances (not a fixed wall time), up to a simulated-t
 
 Checked: the mission completes; the cross-track RMSE of the true position is within the
 SPEC 8 harsh bar + 20 % (ROS runs within 20 % of the headless bars; the headless run of this
-mission gives 0.059 m); the nodes registered with their namespace's address and the bridge's
+mission gives 0.011 m); the nodes registered with their namespace's address and the bridge's
 navigation connection is TCPROS from the vehicle's address; the one-way navigation delay
 vehicle -> shore, on the wall clock (both namespaces share the kernel's clock: each host
 records when each navigation message arrived), shows the netem delay (or its absence on the
