@@ -528,7 +528,7 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
 
     # what happened: interruptions of autonomy, navigation gaps beyond the bridge's timeout
     if nav_timeout is None:
-        from ..gnc.settings import load_bridge
+        from ..params.bridge import load_bridge
 
         nav_timeout = load_bridge().arbiter.nav_timeout
     if has_progress and auto_ev.size:

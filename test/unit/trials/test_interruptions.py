@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from g500_onshore.samples import NavSample
+from g500_onshore.records import NavSample
 from g500_onshore.trials.analysis import analyse_trial, interruptions, navigation_gaps
 from g500_onshore.trials.bagio import BagWriter, read_trial
 from g500_onshore.trials.report import write_report
