@@ -24,6 +24,7 @@ from typing import Any
 from ..params import CONFIG_DIR, load_mission, load_topics
 from ..records import Progress
 from ..trials.indicators import ARTICLE_TABLE4
+from ..trials.monitor import mission_fraction
 from .processes import free_port, ros_env, stop_group
 
 __all__ = ["run_demo"]
@@ -45,19 +46,6 @@ class _Monitor:
         self._printed: tuple = (None, None)
         self._last_print = -math.inf
 
-    @staticmethod
-    def _fraction(p: Progress, k: int, n: int) -> float:
-        """Share of the mission flown: legs behind plus the along-track part of this one."""
-        if p.phase == "done":
-            return 1.0
-        if n < 2 or k < 1:
-            return 0.0
-        part = 0.0
-        if p.start and p.target and math.isfinite(p.along_track):
-            leg = math.dist(p.start[:2], p.target[:2])
-            part = min(1.0, max(0.0, p.along_track / leg)) if leg > 0 else 1.0
-        return min(1.0, (k - 1 + part) / (n - 1))
-
     def on_progress(self, text: str) -> None:
         try:
             p = Progress.from_json(text)
@@ -70,7 +58,7 @@ class _Monitor:
         k, n = p.active_waypoint, p.n_waypoints
         driver, phase = str(p.source), str(p.phase)
         elapsed = t - self.t0 if self.t0 is not None else 0.0
-        frac = self._fraction(p, k, n)
+        frac = mission_fraction(p)
         eta = (elapsed / frac - elapsed) if frac > 0.05 else math.nan
         key = (k, driver if phase != "done" else "done")
         now = time.monotonic()
@@ -116,6 +104,9 @@ def run_demo(scenario: str = "paper", out: str | None = None, time_factor: float
            f"mission:={mission_file}"]
     print(f"g500 demo: scenario {scenario}, {len(wps)} waypoints ({total:.1f} m), "
           f"{time_factor:g}x simulated time; run folder {run_dir}", flush=True)
+    print(f"g500 demo: its ROS master is http://127.0.0.1:{port}; the operator's view: "
+          f"make rviz ROS_MASTER_URI=http://127.0.0.1:{port}  (or g500 monitor with that ROS_MASTER_URI)",
+          flush=True)
     proc = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     mon = _Monitor()
     for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME"):   # this process's monitor node joins it

@@ -32,18 +32,24 @@ __all__ = ["LiveMonitor", "MonitorSummary", "mission_fraction", "render"]
 _SAFETY_DRIVERS = ("safety", "stop")
 
 
-def mission_fraction(progress: Mapping[str, Any]) -> float:
+def mission_fraction(progress: Any) -> float:
     """Share of the mission flown, 0..1: legs behind plus the along-track part of the active
-    one (from a progress record: active_waypoint, n_waypoints, start, target, along_track)."""
-    if progress.get("phase") == "done":
+    one, from a progress record (a :class:`~g500_onshore.records.Progress` or its JSON mapping:
+    active_waypoint, n_waypoints, start, target, along_track, phase)."""
+    if isinstance(progress, Mapping):
+        get = progress.get
+    else:
+        def get(key: str, default: Any = None) -> Any:
+            return getattr(progress, key, default)
+    if get("phase") == "done":
         return 1.0
     try:
-        k, n = int(progress.get("active_waypoint") or 0), int(progress.get("n_waypoints") or 0)
+        k, n = int(get("active_waypoint") or 0), int(get("n_waypoints") or 0)
     except (TypeError, ValueError):
         return 0.0
     if n < 2 or k < 1:
         return 0.0
-    start, target, along = progress.get("start"), progress.get("target"), progress.get("along_track")
+    start, target, along = get("start"), get("target"), get("along_track")
     part = 0.0
     if start and target and isinstance(along, (int, float)) and math.isfinite(along):
         leg = math.dist(start[:2], target[:2])

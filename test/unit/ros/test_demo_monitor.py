@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from g500_onshore.records import Driver, Phase, Progress
 from g500_onshore.ros.demo import _Monitor
+from g500_onshore.trials.monitor import mission_fraction
 
 
 def test_monitor_follows_new_and_old_records(capsys) -> None:
@@ -14,9 +15,9 @@ def test_monitor_follows_new_and_old_records(capsys) -> None:
     assert m.t0 is None
     m.on_progress(Progress(t=4.0, source=Driver.AUTONOMY, active_waypoint=1, n_waypoints=3,
                            start=(0.0, 0.0, 4.0), target=(10.0, 0.0, 4.0), along_track=5.0).to_json())
-    assert m.t0 == 4.0 and m._fraction(m.last, 1, 3) == 0.25
+    assert m.t0 == 4.0 and mission_fraction(m.last) == 0.25
     m.on_progress('{"t": 9.0, "mode": "done", "phase": "done", "active_waypoint": 2, "n_waypoints": 3}')
-    assert m.last.mission_state == "completed" and m._fraction(m.last, 2, 3) == 1.0
+    assert m.last.mission_state == "completed" and mission_fraction(m.last) == 1.0
     out = capsys.readouterr().out
     assert "driver autonomy" in out and "waypoint 3/3" in out
 
