@@ -1,5 +1,7 @@
 """Start-up of ``g500 simulate`` (issue 15): the whole process minus its own loop time,
-against ``python -c "import numpy"`` in the same environment, measured in the same run.
+against ``python -c "import numpy"`` in the same environment, measured in the same run; and
+the onshore bridge's start-up: from starting the node executable (against a private
+``roscore``) to its first setpoints received by a subscriber (bar: ready <= 2 s).
 
 ``figures()`` starts ``g500 simulate --scenario paper --json`` and the numpy import
 :data:`RUNS` times each, interleaved (so that machine load hits both alike), and reports the
@@ -18,10 +20,12 @@ from typing import Sequence
 
 from .figure import Bar, Figure, percentile
 
-__all__ = ["RUNS", "BAR_RATIO", "simulate_command", "startup_times", "figures"]
+__all__ = ["RUNS", "BAR_RATIO", "BRIDGE_READY_BAR", "simulate_command", "startup_times", "bridge_ready_times",
+           "figures"]
 
 RUNS = 5
 BAR_RATIO = 3.0
+BRIDGE_READY_BAR = 2.0   # [s] issue 15
 
 
 def simulate_command() -> list[str]:
@@ -57,7 +61,59 @@ def startup_times(runs: int = RUNS) -> tuple[list[float], list[float]]:
     return sim, peer
 
 
+def bridge_ready_times(runs: int = 3, timeout: float = 30.0) -> list[float]:
+    """Wall seconds from starting ``scripts/onshore_node`` to the first of its setpoints that
+    a subscriber in this process receives (the bridge streams setpoints from its first cycle,
+    zeros while it has no navigation), ``runs`` times against one private ``roscore``."""
+    import os
+    import tempfile
+
+    from ..ros.processes import PACKAGE_ROOT, free_port, ros_env, stop_group
+
+    tmp = Path(tempfile.mkdtemp(prefix="g500-bench-ready-"))
+    port = free_port()
+    env = ros_env(tmp, f"http://127.0.0.1:{port}", "127.0.0.1")
+    core = subprocess.Popen(["roscore", "-p", str(port)], env=env, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.STDOUT, start_new_session=True)
+    out: list[float] = []
+    try:
+        import rosgraph
+        import rospy
+
+        from ..interfaces import rospy_class
+        from ..params import load_topics
+
+        for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME"):
+            os.environ[k] = env[k]
+        deadline = time.monotonic() + timeout
+        while not rosgraph.is_master_online():
+            if time.monotonic() > deadline:
+                raise RuntimeError("roscore did not come up")
+            time.sleep(0.1)
+        got: list[float] = []
+        rospy.init_node("g500_bench_ready", anonymous=True, disable_signals=True)
+        sub = rospy.Subscriber(load_topics().thruster_setpoints, rospy_class("Setpoints"),
+                               lambda _m: got.append(time.monotonic()), queue_size=10)
+        for _ in range(runs):
+            got.clear()
+            t0 = time.monotonic()
+            node = subprocess.Popen([sys.executable, str(PACKAGE_ROOT / "scripts" / "onshore_node"), "_state_file:="],
+                                    env=env, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT,
+                                    start_new_session=True)
+            while not got and time.monotonic() - t0 < timeout:
+                time.sleep(0.005)
+            out.append(got[0] - t0 if got else float("inf"))
+            stop_group(node, grace=5.0)
+        sub.unregister()
+        rospy.signal_shutdown("bench done")
+    finally:
+        stop_group(core, grace=5.0)
+        shutil.rmtree(tmp, ignore_errors=True)
+    return out
+
+
 def figures() -> list[Figure]:
+    ready = bridge_ready_times()
     sim, peer = startup_times()
     s, p = percentile(sim, 50), percentile(peer, 50)
     note = f"median of {len(sim)} runs each, interleaved"
@@ -65,4 +121,7 @@ def figures() -> list[Figure]:
         Figure("g500 simulate start-up (process - loop wall time)", s, "s", note=note),
         Figure('python -c "import numpy" (same environment)', p, "s", note=note),
         Figure("g500 simulate start-up / numpy import", s / p, "x", Bar("<=", BAR_RATIO), note=note),
+        Figure("onshore bridge: node start -> first setpoints received", percentile(ready, 50), "s",
+               Bar("<=", BRIDGE_READY_BAR), note=f"median of {len(ready)} starts against a private roscore; "
+                                                 f"worst {max(ready):.2f} s"),
     ]
