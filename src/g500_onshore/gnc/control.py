@@ -25,7 +25,9 @@ and splits the position error along and across the active leg:
 Gains are not Table 3's: each loop's bandwidth w is set by pole placement on the configured
 inertia M (K_P = M w^2, K_D = 2 zeta M w, K_I = M w^3 / ratio) and lowered against the loop
 delay T, w = w0 / (1 + w0 T / phase). Integrators use conditional anti-windup: while the
-allocation saturated they only move back out of the saturation. Every value comes from
+part of the wrench they act on was cut by the allocation they only move back out of the
+saturation (surge/sway: ``saturated``; heave/yaw, which the priority allocation keeps whole
+unless they alone exceed the thrusters: ``saturated_zn``). Every value comes from
 ``config/controller.yaml``; none is defaulted here.
 
 While turning at a waypoint (cascade switching, Section 3.1) both modes hold position on the
@@ -172,6 +174,9 @@ class Controller:
         self.down = Pid(params.down)
         self.yaw = Pid(params.yaw)
         self.saturated = False   # set by the caller after allocation
+        # ... and whether the heave/yaw part itself was cut (the priority allocation keeps it
+        # whole otherwise): the robust mode's heave and yaw integrators follow this one
+        self.saturated_zn = False
         self.loop_delay = 0.0
         self.disturbance: Sequence[float] = (0.0, 0.0, 0.0, 0.0)
         self._last_t: float | None = None
@@ -238,6 +243,7 @@ class Controller:
                 a.reset()
         self._last_t = None
         self.saturated = False
+        self.saturated_zn = False
 
     def _dt(self, t: float) -> float:
         dt = 0.0 if self._last_t is None else t - self._last_t
@@ -283,9 +289,10 @@ class Controller:
                 ) -> tuple[tuple[float, float, float, float], tuple[float, float, float], float, float]:
         """The product's default (module docstring), on the state predicted over the loop delay."""
         self._schedule(self.loop_delay)
-        sat = self.saturated
+        sat = self.saturated            # surge/sway cut: the horizontal integrators hold
+        sat_zn = self.saturated_zn      # heave/yaw cut: only then do their integrators hold
         dn, de, dd, dr = self.disturbance if self.dist_ff else (0.0, 0.0, 0.0, 0.0)
-        f_d = self.ax_down.update(target[2] - depth, v_down, dt, sat) + self.z_ff - dd
+        f_d = self.ax_down.update(target[2] - depth, v_down, dt, sat_zn) + self.z_ff - dd
         speed_ref = 0.0
         chi = psi_d
         if holding:
@@ -322,6 +329,6 @@ class Controller:
                 beta = min(max(beta, -self.max_crab), self.max_crab)
                 psi_d = psi_d + beta
         yaw_err = (psi_d - yaw + _PI) % _TWO_PI - _PI      # wrap_angle
-        m_yaw = self.ax_yaw.update(yaw_err, yaw_rate, dt, sat) - dr
+        m_yaw = self.ax_yaw.update(yaw_err, yaw_rate, dt, sat_zn) - dr
         c, s = math.cos(yaw), math.sin(yaw)         # ned_to_body
         return (c * f_n + s * f_e, -s * f_n + c * f_e, f_d, m_yaw), (f_n, f_e, f_d), yaw_err, speed_ref

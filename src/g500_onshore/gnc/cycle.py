@@ -223,6 +223,10 @@ class ControlCycle:
                                                     g.start, g.target, g.psi_d, g.phase != "tracking")[0]
                 auto, saturated = self.thrusters.allocate_setpoints(wrench)
                 self.control.saturated = saturated
+                # the priority allocation keeps heave and yaw whole unless they alone saturate
+                self.control.saturated_zn = saturated and (
+                    SATURATION_MODE != "priority"
+                    or self.thrusters.allocate_setpoints((0.0, 0.0, wrench[2], wrench[3]))[1])
             else:
                 mission_state = "completed"
         elif self.guidance.started and self.guidance.phase == "done":

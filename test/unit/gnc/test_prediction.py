@@ -105,6 +105,47 @@ def test_anti_windup_never_pushes_further_into_saturation() -> None:
     assert a.integral < i0
 
 
+def test_heave_and_yaw_integrators_hold_only_when_their_own_part_is_cut() -> None:
+    # the priority allocation keeps heave and yaw whole: a saturated sway thruster must not
+    # freeze the yaw integral at a stale value (it then cancelled the crab into a cross
+    # current on perturbed plant 1, docs/robustness.md)
+    ctl = Controller(load_controller(mode="pathframe"), VEH)
+    leg = ((0.0, 0.0, 4.0), (0.0, 50.0, 4.0))
+
+    def cycle(t: float) -> None:
+        ctl.update_values(t, 0.0, 0.0, 3.5, 0.0, 0.0, 0.0, 0.0, 0.0, *leg, 0.5, False)
+
+    cycle(0.0)
+    ctl.saturated, ctl.saturated_zn = True, False
+    y0, z0 = ctl.ax_yaw.integral, ctl.ax_down.integral
+    cycle(0.1)
+    cycle(0.2)
+    assert ctl.ax_yaw.integral > y0 and ctl.ax_down.integral > z0
+    ctl.saturated_zn = True                       # heave/yaw cut too: push no further
+    y1, z1 = ctl.ax_yaw.integral, ctl.ax_down.integral
+    cycle(0.3)
+    assert ctl.ax_yaw.integral == y1 and ctl.ax_down.integral == z1
+
+
+def test_the_cycle_flags_heave_yaw_saturation_only_when_they_alone_exceed_the_thrusters() -> None:
+    from g500_onshore.gnc.cycle import ControlCycle
+    from g500_onshore.gnc.settings import load_bridge
+    from g500_onshore.samples import NavSample
+
+    c = ControlCycle(vehicle=VEH, controller=load_controller(mode="pathframe"), mission=load_mission(),
+                     settings=load_bridge())
+    for k in range(21):
+        t = 0.05 * k
+        c.on_navigation(NavSample(stamp=t, north=1e-3 * math.sin(7.0 * t), east=0.0, depth=4.0, yaw=0.0, u=0.0,
+                                  latitude=41.77, longitude=3.03, origin_latitude=41.77, origin_longitude=3.03), t)
+    flags = []
+    for t, wrench in ((1.0, (400.0, 300.0, -81.0, 5.0)), (1.1, (0.0, 0.0, -81.0, 500.0)), (1.2, (10.0, 5.0, -81.0, 1.0))):
+        c.control.update_values = lambda *a, w=wrench: (w, (0.0, 0.0, 0.0), 0.0, 0.0)  # type: ignore[method-assign]
+        c.step(t)
+        flags.append((c.control.saturated, c.control.saturated_zn))
+    assert flags == [(True, False), (True, True), (False, False)]
+
+
 def test_robust_mode_holds_the_path_on_a_plant_it_was_not_tuned_on() -> None:
     m = load_mission()
     sc = load_scenario("harsh", {"plant.coefficients": "previous", "plant.thruster_time_constant": 0.2,
