@@ -129,8 +129,8 @@ def test_heave_and_yaw_integrators_hold_only_when_their_own_part_is_cut() -> Non
 
 def test_the_cycle_flags_heave_yaw_saturation_only_when_they_alone_exceed_the_thrusters() -> None:
     from g500_onshore.gnc.cycle import ControlCycle
-    from g500_onshore.gnc.settings import load_bridge
-    from g500_onshore.samples import NavSample
+    from g500_onshore.params import load_bridge
+    from g500_onshore.records import NavSample
 
     c = ControlCycle(vehicle=VEH, controller=load_controller(mode="pathframe"), mission=load_mission(),
                      settings=load_bridge())
