@@ -18,8 +18,24 @@ BARS = (("delay <= 0.15 s and current <= 0.2 m/s", 0.10, lambda d, c: d <= 0.15 
         ("delay 0.5 s or current 0.4 m/s", 0.30, lambda d, c: d >= 0.5 or c >= 0.4))
 
 
+def _flat(row: dict) -> dict:
+    """A grid key whose values are mappings (``current: {speed, direction_deg}``) is one JSON
+    cell in results.csv: spread it into dotted columns (``current.speed``)."""
+    import json
+
+    out = dict(row)
+    for k, v in row.items():
+        if isinstance(v, str) and v.startswith("{"):
+            try:
+                d = json.loads(v)
+            except ValueError:
+                continue
+            out.update({f"{k}.{kk}": vv for kk, vv in d.items()})
+    return out
+
+
 def main(path: str, out: str, nominal: float) -> int:
-    rows = [r for r in csv.DictReader(open(path))]
+    rows = [_flat(r) for r in csv.DictReader(open(path))]
     bad = [r for r in rows if r["error"]]
     rows = [r for r in rows if not r["error"]]
     f = lambda r, k: float(r[k])  # noqa: E731
@@ -29,12 +45,12 @@ def main(path: str, out: str, nominal: float) -> int:
     for label, bar, sel in BARS:
         cls = [r for r in rows if sel(f(r, "link.delay"), f(r, "current.speed"))]
         rm = sorted(f(r, "rmse") for r in cls)
-        late = sum(1 for r in cls if r["completed"] != "True" or f(r, "mission_time") > 2 * nominal)
+        late = sum(1 for r in cls if r["completed"].lower() != "true" or f(r, "mission_time") > 2 * nominal)
         print(f"| {label} | {len(cls)} | <= {bar} m | {rm[-1]:.3f} | {rm[len(rm) // 2]:.3f} | "
               f"{sum(v > bar for v in rm)} | {'yes' if late == 0 else f'no ({late})'} |")
     print(f"\nworst depth RMS {max(f(r, 'depth_rmse') for r in rows):.3f} m; longest mission "
           f"{max(f(r, 'mission_time') for r in rows):.0f} s; all completed: "
-          f"{all(r['completed'] == 'True' for r in rows)}; saturation share median "
+          f"{all(r['completed'].lower() == 'true' for r in rows)}; saturation share median "
           f"{np.median([f(r, 'saturation_share') for r in rows]):.3f}, max "
           f"{max(f(r, 'saturation_share') for r in rows):.2f}\n")
     delays = sorted({f(r, "link.delay") for r in rows})
