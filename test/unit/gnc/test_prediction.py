@@ -167,7 +167,7 @@ def test_the_cycle_measures_the_fix_age_and_predicts_with_it() -> None:
     assert loop.cycle.control.loop_delay > 0.6
 
 
-def test_scenario_case_validates_dotted_keys() -> None:
+def test_load_scenario_validates_dotted_keys() -> None:
     sc = load_scenario("harsh", {"link.delay": 0.5, "seed": 3})
     assert sc.link.delay == 0.5 and sc.seed == 3 and sc.current_speed == 0.2
     with pytest.raises(ParameterError) as exc:

@@ -157,11 +157,6 @@ def test_pool_workers_are_started_once_and_run_many_jobs() -> None:
     assert 1 <= len(set(got.values())) <= 2 and os.getpid() not in got.values()
 
 
-_HAS_PLANT = "plant" in {f.name for f in __import__("dataclasses").fields(
-    __import__("g500_onshore.params", fromlist=["ScenarioParams"]).ScenarioParams)}
-
-
-@pytest.mark.skipif(not _HAS_PLANT, reason="the scenario's plant: section (issue 11) is not on this branch yet")
 def test_plant_coefficients_as_a_grid_key(tmp_path: Path) -> None:
     f = write_campaign(tmp_path / "c.yaml", grid={"plant.coefficients": ["current", "previous"]}, seeds=1)
     rows = {r["plant.coefficients"]: r for r in _fly(load_campaign(f), tmp_path / "out", 2).ordered()}
