@@ -18,7 +18,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass, field
-from enum import Enum
+from enum import Enum, StrEnum
 from typing import Any, Mapping, Sequence
 
 __all__ = [
@@ -137,7 +137,7 @@ class SafetySample:
 
 # --------------------------------------------------------------------------- vocabularies
 
-class Driver(str, Enum):
+class Driver(StrEnum):
     """Who drives the thrusters in a cycle (the arbiter's decision, priority order).
 
     ``joystick``: the operator teleoperates; ``stop``: the operator's stop button (zero thrust
@@ -152,11 +152,8 @@ class Driver(str, Enum):
     AUTONOMY = "autonomy"
     IDLE = "idle"
 
-    def __str__(self) -> str:
-        return self.value
 
-
-class MissionState(str, Enum):
+class MissionState(StrEnum):
     """The mission's state machine (start, pause, resume, abort services; completion)."""
 
     IDLE = "idle"
@@ -165,20 +162,14 @@ class MissionState(str, Enum):
     ABORTED = "aborted"
     COMPLETED = "completed"
 
-    def __str__(self) -> str:
-        return self.value
 
-
-class Phase(str, Enum):
+class Phase(StrEnum):
     """Guidance phase: ``tracking`` a leg, ``turning`` at its target (cascade switching,
     Section 3.1), ``done`` after the last waypoint."""
 
     TRACKING = "tracking"
     TURNING = "turning"
     DONE = "done"
-
-    def __str__(self) -> str:
-        return self.value
 
 
 # --------------------------------------------------------------------------- outputs
