@@ -41,15 +41,14 @@ $(STAMP): requirements.txt setup.py tools/debian-packages.txt tools/install-debi
 	touch $@
 
 # The unit part runs on 2 processes (pytest-xdist, tests dealt out one by one: a module-scoped
-# fixture may be built once per process). The ROS part runs on 2 processes file by file: the
-# rostests (one file) one at a time on one process, while the other process takes the netns
-# missions, the catkin build, RViz and the ROS tools (each starts its own master on a free port
-# or its own namespaces; the simulated graphs run in lockstep, so sharing the CPU slows them
-# down but does not change their figures). ROS tests live in test/, never in test/unit/
+# fixture may be built once per process). The ROS part runs one test at a time: each rostest,
+# netns, RViz and catkin test starts its own master and several nodes (run beside the netns
+# missions, the RViz test once lost its graph: kept serial until that is understood).
+# ROS tests live in test/, never in test/unit/
 # (test/unit/conftest.py checks). `make test` runs both parts and fails if either fails.
 UNIT_TESTS := -m "not rostest" -n 2
 # (the ROS part does not collect test/unit/ nor the doctests: ~6 s of CPU less)
-ROS_TESTS  := -m rostest -n 2 --dist loadfile test --ignore=test/unit
+ROS_TESTS  := -m rostest -p no:xdist test --ignore=test/unit
 
 test: setup
 	@$(PY) -m pytest $(UNIT_TESTS); unit=$$?; $(PY) -m pytest $(ROS_TESTS); ros=$$?; \
