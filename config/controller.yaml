@@ -30,7 +30,7 @@ modes:
     delay_phase: 1.0          # w = w0 / (1 + w0 T / delay_phase), T the loop delay [rad]
     integral_limit: 120.0     # |K_I * integral| bound of the position/depth/speed integrals [N]
     yaw_integral_limit: 10.0  # [N m]
-    surge_headroom: 0.8       # along-track force bound: 2 surge thrusters x min max force x this
+    along_share: 0.9          # the along-track force takes at most this share of the thrust left after heave, yaw and the cross-track force
     buoyancy_feedforward: true   # cancel B - W (Eq. 7-8) in heave
     damping_feedforward: true    # the model's D(U_d) U_d along the track (Eq. 9-11)
     disturbance_feedforward: true  # cancel the predictor's online disturbance estimate

@@ -1,9 +1,10 @@
 """Ablation of the default (robust) control mode, docs/control_design.md.
 
 ``nice -n 10 .venv/bin/python tools/control_ablation.py`` flies each variant of the mode on a
-fixed set of cases: the harsh scenario as shipped (seeds 1-3) and ten hard cases of the
-robustness grid (plants that are not the model, thruster lag 0.2 s, thrust scale 0.85, 30 %
-loss, one-way delay 0.15-0.5 s, current 0.2-0.4 m/s), on two worker processes.
+fixed set of cases: the harsh scenario as shipped (seeds 1-3) and the hard cases of the
+robustness grid listed in CASES (plants that are not the model, thrust scale 0.85, 30 % loss,
+mostly thruster lag 0.2 s, one-way delay 0-0.5 s, current 0.2-0.4 m/s), on two worker
+processes.
 """
 from __future__ import annotations
 
@@ -40,6 +41,10 @@ CASES = [
     ("perturbed 3, 0.3 s, 0.4 m/s", {**H, "plant.coefficients": P.format(3), "link.delay": 0.3,
                                      "current.speed": 0.4, "current.direction_deg": 180.0}),
     ("own model, 0.5 s, 0.4 m/s", {**H, "link.delay": 0.5, "current.speed": 0.4, "current.direction_deg": 90.0}),
+    # the grid's slowest mission: heavy surge drag (X_uu x1.7), weak thrust, a head current on half the lanes
+    ("perturbed 4, no lag, 0 s, 0.4 m/s head", {**H, "plant.thruster_time_constant": 0.0, "seed": 2,
+                                                "plant.coefficients": P.format(4), "link.delay": 0.0,
+                                                "current.speed": 0.4, "current.direction_deg": 180.0}),
 ]
 VARIANTS = {
     "default (robust)": {},
@@ -49,6 +54,7 @@ VARIANTS = {
     "no crab into the current": {"crab_into_disturbance": False},
     "no delay scheduling of the bandwidth": {"delay_phase": 0.0},
     "Table 3 bandwidths (position/depth 0.45 rad/s)": {"bandwidth_position": 0.45, "bandwidth_depth": 0.45},
+    "surge headroom 0.8 (before the grid's slowest mission)": {"surge_headroom": 0.8},
     "paper mode (the article's scheme)": None,
 }
 

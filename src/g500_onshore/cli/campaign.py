@@ -1,4 +1,4 @@
-"""``g500 campaign FILE.yaml [--workers N] [--scheduler ADDRESS] [--out DIR] [--json]``.
+"""``g500 campaign FILE.yaml [--workers N] [--scheduler ADDRESS [--connect-timeout S]] [--out DIR] [--json]``.
 
 A grid of headless missions (SPEC section 10) on a local process pool (``--workers``, default
 the number of CPUs) or on a running Dask cluster (``--scheduler tcp://HOST:PORT``). Exit
@@ -28,6 +28,16 @@ def _workers(text: str) -> int:
     return n
 
 
+def _seconds(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    if not (v > 0.0 and v < float("inf")):
+        raise argparse.ArgumentTypeError(f"expected a finite number of seconds > 0, got {text!r}")
+    return v
+
+
 def register(subparsers: Any) -> argparse.ArgumentParser:
     p = subparsers.add_parser("campaign", help="a grid of headless missions on a process pool or a Dask cluster",
                               description="Monte Carlo sweep of headless missions over a grid of scenario "
@@ -36,6 +46,8 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     where = p.add_mutually_exclusive_group()
     where.add_argument("--workers", type=_workers, metavar="N", help="local worker processes (default: the CPUs)")
     where.add_argument("--scheduler", metavar="ADDRESS", help="a running Dask scheduler, e.g. tcp://host:8786")
+    p.add_argument("--connect-timeout", type=_seconds, default=10.0, metavar="S",
+                   help="with --scheduler: how long to try reaching it (default 10 s)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/campaign-<name>-<timestamp>); "
                                                 "an existing one is resumed")
     p.add_argument("--json", action="store_true", help="print one JSON summary with every run's results")
@@ -51,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else Path("runs") / f"campaign-{spec.name}-{time.strftime('%Y%m%d-%H%M%S')}"
     if args.scheduler:
         try:
-            executor: Any = DaskCluster(args.scheduler)
+            executor: Any = DaskCluster(args.scheduler, timeout=args.connect_timeout)
         except (ConnectionError, ValueError) as exc:
             raise CommandError(str(exc)) from None
     else:

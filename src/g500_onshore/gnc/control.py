@@ -15,8 +15,10 @@ and splits the position error along and across the active leg:
 
 * along-track: a P+I speed loop to U_d = min(U_cruise, sqrt(2 a d)), feed-forward of the
   model's damping D(U_d) U_d (Eq. 9-11) and of the online disturbance estimate, bounded to
-  what the surge thrusters give (so that the allocation's direction-keeping scaling never
-  takes authority from the cross-track force);
+  ``along_share`` of what the thrusters have left once heave, yaw and the cross-track force
+  are served (:meth:`ThrusterModel.headroom` on Eq. 6): the path comes before the speed, so
+  the allocation's scaling never takes authority from the cross-track force, and against a
+  head current with no cross demand the whole surge thrust is there;
 * cross-track: a PID on e (Eq. 16) and the disturbance estimate; a steady cross force
   (current) turns the heading into it (crab), so the surge thrusters carry part of it;
 * heave: a PID + the buoyancy feed-forward B - W (Eq. 7-8) + the disturbance estimate;
@@ -43,6 +45,7 @@ from dataclasses import dataclass
 from typing import Sequence
 
 from ..params import ControllerParams, PidGains, VehicleParams
+from ..vehicle.thrusters import shared_thruster_model
 
 _PI = math.pi
 _TWO_PI = 2.0 * math.pi
@@ -209,7 +212,10 @@ class Controller:
         self.speed_ratio = x.speed_integral_ratio
         th = vehicle.thrusters
         fmax = min(th.positive.max_force, th.negative.max_force)
-        self.along_limit = 2.0 * fmax * x.surge_headroom
+        self.along_limit = 2.0 * fmax       # what two surge thrusters give at most
+        self.along_share = x.along_share
+        self._thrusters = shared_thruster_model(th)
+        self._along_capped = False          # the along force was cut to the headroom last cycle
         self._tuned_for = math.nan
         self._schedule(0.0)
 
@@ -244,6 +250,7 @@ class Controller:
         self._last_t = None
         self.saturated = False
         self.saturated_zn = False
+        self._along_capped = False
 
     def _dt(self, t: float) -> float:
         dt = 0.0 if self._last_t is None else t - self._last_t
@@ -315,7 +322,7 @@ class Controller:
             ff = -(self._xu * u_d + self._xuu * abs(u_d) * u_d) if self.damping_ff else 0.0
             d_t, d_c = dn * c + de * s, -dn * s + de * c
             lim = self.along_limit
-            f_t = ff - d_t + self.ax_speed.update(u_d - v_t, 0.0, dt, sat)
+            f_t = ff - d_t + self.ax_speed.update(u_d - v_t, 0.0, dt, sat or self._along_capped)
             f_t = lim if f_t > lim else -lim if f_t < -lim else f_t
             f_c = self.ax_cross.update(-e, v_n, dt, sat) - d_c
             f_n, f_e = c * f_t - s * f_c, s * f_t + c * f_c
@@ -330,5 +337,16 @@ class Controller:
                 psi_d = psi_d + beta
         yaw_err = (psi_d - yaw + _PI) % _TWO_PI - _PI      # wrap_angle
         m_yaw = self.ax_yaw.update(yaw_err, yaw_rate, dt, sat_zn) - dr
+        if not holding:
+            # the path before the speed: the along force takes only a share of what the
+            # thrusters have left after heave, yaw and the cross-track force (body frame)
+            cd, sd = math.cos(chi - yaw), math.sin(chi - yaw)
+            sign = 1.0 if f_t >= 0.0 else -1.0
+            room = self.along_share * self._thrusters.headroom(
+                (-f_c * sd, f_c * cd, f_d, m_yaw), (sign * cd, sign * sd, 0.0, 0.0))
+            self._along_capped = abs(f_t) > room
+            if self._along_capped:
+                f_t = sign * room
+                f_n, f_e = c * f_t - s * f_c, s * f_t + c * f_c
         c, s = math.cos(yaw), math.sin(yaw)         # ned_to_body
         return (c * f_n + s * f_e, -s * f_n + c * f_e, f_d, m_yaw), (f_n, f_e, f_d), yaw_err, speed_ref

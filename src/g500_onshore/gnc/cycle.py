@@ -32,7 +32,7 @@ from typing import Any
 
 from ..params import BridgeSettings, ControllerParams, MissionSpec, VehicleParams
 from ..records import Command, Driver, JoySample, MissionState, NavSample, Phase, Progress, SafetySample
-from ..vehicle.thrusters import ThrusterModel
+from ..vehicle.thrusters import shared_thruster_model
 from .arbiter import Decision, PriorityArbiter
 from .control import Controller
 from .coverage import mission_tolerances, mission_waypoints
@@ -79,7 +79,7 @@ class ControlCycle:
         self.guidance = PathGuidance(self.waypoints, controller.los_gains, radii, tolerances)
         self.filter = NavigationFilter(settings.navigation)
         self.control = Controller(controller, vehicle)
-        self.thrusters = ThrusterModel(vehicle.thrusters, saturation=SATURATION_MODE)
+        self.thrusters = shared_thruster_model(vehicle.thrusters, SATURATION_MODE)
         # delay-aware wiring (robust mode): fix ages, the wrenches sent, the prediction
         self.predictor: LoopPredictor | None = None
         self._auto_transit = False

@@ -57,7 +57,8 @@ class PathframeSettings:
     and ``approach_deceleration`` [m/s^2]; the LOS gains of this mode (Eq. 15); the loops'
     bandwidths [rad/s] with no delay, damping ratios and integral ratios (gains by pole
     placement on the model's inertia); ``delay_phase`` [rad] of the bandwidth schedule; the
-    integrals' bounds [N, N m]; the surge headroom; the feed-forward switches; the crab into a
+    integrals' bounds [N, N m]; the along-track share of the thrust left after heave, yaw and
+    the cross-track force; the feed-forward switches; the crab into a
     steady cross force (``max_crab_deg``); and the loop-delay ``prediction``."""
 
     cruise_speed: float
@@ -75,7 +76,7 @@ class PathframeSettings:
     delay_phase: float
     integral_limit: float
     yaw_integral_limit: float
-    surge_headroom: float
+    along_share: float
     buoyancy_feedforward: bool
     damping_feedforward: bool
     disturbance_feedforward: bool
@@ -163,6 +164,8 @@ def _pathframe(m: Mapping[str, Any]) -> PathframeSettings:
             vals[k] = _prediction(mapping(f"{n}.prediction", m[k]), f"{n}.prediction")
         else:
             vals[k] = number(f"{n}.{k}", m[k], positive=k in positive, nonneg=k not in positive)
+    if not 0.0 < vals["along_share"] <= 1.0:
+        raise ParameterError(f"{n}.along_share", f"must be in (0, 1], got {vals['along_share']!r}")
     return PathframeSettings(**vals)
 
 

@@ -112,11 +112,31 @@ class VehicleParams:
         return replace(self, coefficients=coefficients)
 
 
+#: load_coefficients' memo: (resolved path, mtime, size) -> the set (a campaign worker flies
+#: thousands of missions on a handful of plant files; parsing the YAML was 2 % of a mission)
+_COEFFICIENTS_READ: dict[tuple[str, int, int], HydroCoefficients] = {}
+
+
 def load_coefficients(path: str | os.PathLike[str]) -> HydroCoefficients:
     """Load a coefficient file: ``coefficients: {X_u: ..., ...}`` (or the 12 keys at top level).
 
-    Files written by ``g500 identify`` have the same shape and load the same way.
+    Files written by ``g500 identify`` have the same shape and load the same way. A file read
+    before and unchanged since (same modification time and size) is not parsed again.
     """
+    try:
+        st = os.stat(path)
+        key = (os.path.realpath(path), st.st_mtime_ns, st.st_size)
+    except OSError:
+        key = None                      # load_yaml says what is wrong with the path
+    if key is not None and key in _COEFFICIENTS_READ:
+        return _COEFFICIENTS_READ[key]
+    coefficients = _read_coefficients(path)
+    if key is not None:
+        _COEFFICIENTS_READ[key] = coefficients
+    return coefficients
+
+
+def _read_coefficients(path: str | os.PathLike[str]) -> HydroCoefficients:
     data = load_yaml(path, "coefficients")
     table = data.get("coefficients", data)
     table = {k: v for k, v in mapping("coefficients", table).items() if k in HydroCoefficients.keys()

@@ -29,7 +29,7 @@ from ..records import NavSample
 from .cola2 import SETPOINT_TIMEOUT, SetpointWatchdog
 from .model import Girona500Model
 from .sensors import DEFAULT_ORIGIN, NavigationSensor
-from .thrusters import ThrusterModel
+from .thrusters import shared_thruster_model
 
 __all__ = ["SimulatedVehicle", "plant_vehicle"]
 
@@ -64,7 +64,7 @@ class SimulatedVehicle:
         self.params = plant
         self.vehicle = vehicle
         self.model = Girona500Model(vehicle, current_ned)
-        self.thrusters = ThrusterModel(vehicle.thrusters)
+        self.thrusters = shared_thruster_model(vehicle.thrusters)
         self.n_thrusters = vehicle.thrusters.count
         self.watchdog = SetpointWatchdog(setpoint_timeout, self.n_thrusters)
         self.sensor = NavigationSensor(noise, seed=seed, origin_latitude=origin[0], origin_longitude=origin[1],

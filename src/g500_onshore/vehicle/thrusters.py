@@ -38,6 +38,7 @@ from __future__ import annotations
 import math
 from bisect import bisect_left
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Sequence
 
 import numpy as np
@@ -45,7 +46,7 @@ from numpy.typing import ArrayLike
 
 from ..params import ParameterError, ThrusterParams, ThrusterPolynomial
 
-__all__ = ["ThrusterModel", "Allocation", "SATURATION_MODES"]
+__all__ = ["ThrusterModel", "Allocation", "SATURATION_MODES", "shared_thruster_model"]
 
 #: Saturation handling modes of :meth:`ThrusterModel.allocate` (see the module docstring).
 SATURATION_MODES = ("scale", "priority")
@@ -136,6 +137,8 @@ class ThrusterModel:
         n = len(self.names)
         self.upper = np.full(n, self.max_positive)
         self.lower = np.full(n, -self.max_negative)
+        self.upper.setflags(write=False)
+        self.lower.setflags(write=False)
         self._pos_c = self._check_poly("positive", params.positive)
         self._neg_c = self._check_poly("negative", params.negative)
         self._pos_s, self._pos_f = self._table(self._pos_c, self.max_positive)
@@ -344,6 +347,27 @@ class ThrusterModel:
         _, sp, saturated, _, _ = self._allocate([float(X), float(Y), float(Z), float(N)], self.saturation)
         return tuple(sp), saturated
 
+    def headroom(self, base: Sequence[float], direction: Sequence[float]) -> float:
+        """The largest t >= 0 such that pinv(T) (``base`` + t ``direction``) keeps every
+        thruster within its range (Eq. 6): how much of a wrench ``direction`` [X, Y, Z, N]
+        the thrusters can add to ``base`` before the allocation saturates (0 when ``base``
+        already exceeds a range that ``direction`` pushes further). Plain floats (~3 us)."""
+        X, Y, Z, N = base
+        dx, dy, dz, dn = direction
+        hi, lo = self.max_positive, -self.max_negative
+        t = math.inf
+        for p0, p1, p2, p3 in self._P_rows:
+            g = p0 * dx + p1 * dy + p2 * dz + p3 * dn
+            if g > 1e-12:
+                lim = (hi - (p0 * X + p1 * Y + p2 * Z + p3 * N)) / g
+            elif g < -1e-12:
+                lim = (lo - (p0 * X + p1 * Y + p2 * Z + p3 * N)) / g
+            else:
+                continue
+            if lim < t:
+                t = lim
+        return t if t > 0.0 else 0.0
+
     def _allocate(self, wl: list[float], mode: str) -> tuple[list[float], list[float], bool, float, float]:
         """pinv(T) tau and saturation on plain floats: (forces, setpoints, saturated, scale, pscale)."""
         X, Y, Z, N = wl
@@ -415,3 +439,11 @@ class ThrusterModel:
         s = min((hi / fi if fi > 0 else lo / fi) for fi, lo, hi in
                 zip(f.tolist(), self.lower.tolist(), self.upper.tolist()) if fi != 0.0)
         return d * s
+
+
+@lru_cache(maxsize=16)
+def shared_thruster_model(params: ThrusterParams, saturation: str = "scale") -> ThrusterModel:
+    """One :class:`ThrusterModel` per (``params``, ``saturation``) in this process: the model
+    holds no state after it is built (its arrays are read-only), so every cycle and plant of a
+    campaign worker may share it instead of fitting the curves again for each mission."""
+    return ThrusterModel(params, saturation=saturation)

@@ -36,6 +36,8 @@ def test_los_gains_follow_the_mode() -> None:
     ("modes.pathframe.prediction.disturbance_limit", [1.0, 2.0], "controller.modes.pathframe.prediction.disturbance_limit"),
     ("modes.pathframe.buoyancy_feedforward", "yes", "controller.modes.pathframe.buoyancy_feedforward"),
     ("modes.pathframe.turbo", 1.0, "controller.modes.pathframe.turbo"),
+    ("modes.pathframe.along_share", 0.0, "controller.modes.pathframe.along_share"),
+    ("modes.pathframe.along_share", 1.2, "controller.modes.pathframe.along_share"),
     ("modes.paper.cruise_speed", 1.0, "controller.modes.paper.cruise_speed"),
     ("modes.fast", {}, "controller.modes.fast"),
     ("pid.roll", {"kp": 1.0}, "controller.pid.roll"),

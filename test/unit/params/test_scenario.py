@@ -78,3 +78,21 @@ def test_bad_override_is_named(key, value, name) -> None:
 def test_current_and_link_take_only_their_keys() -> None:
     assert _name(lambda: parse_scenario({"current": {"speed": 0.1, "heading": 3}})) == "scenario.current.heading"
     assert _name(lambda: parse_scenario({"link": {"latency": 0.1}})) == "scenario.link.latency"
+
+
+def test_a_coefficients_file_is_read_again_only_when_it_changed(tmp_path) -> None:
+    import os
+
+    text = (CONFIG_DIR / "coefficients_current.yaml").read_text()
+    f = tmp_path / "plant.yaml"
+    f.write_text(text)
+    first = load_coefficients(f)
+    assert load_coefficients(f) is first            # unchanged: the set already read
+    f.write_text(text.replace("-6.192", "-7.5"))    # the same file edited (Y_v)
+    st = os.stat(f)
+    os.utime(f, ns=(st.st_atime_ns, st.st_mtime_ns + 1_000_000))
+    again = load_coefficients(f)
+    assert again.Y_v == -7.5 and first.Y_v == -6.192
+    f.write_text("coefficients: {X_u: nan}\n")       # and a broken edit is still an error
+    with pytest.raises(ParameterError):
+        load_coefficients(f)

@@ -193,3 +193,27 @@ def test_fast_paths_equal_the_scalar_definitions(tm):
             al = model.allocate(np.array(w))
             sp2, sat = model.allocate_setpoints(w)
             assert sp2 == tuple(model._f2s(x) for x in al.forces.tolist()) and sat == al.saturated
+
+
+def test_headroom_is_where_the_allocation_starts_to_saturate(tm):
+    rng = np.random.default_rng(5)
+    for _ in range(400):
+        base = rng.uniform([-150, -60, -80, -20], [150, 60, 80, 20])
+        d = rng.normal(size=4)
+        d /= np.linalg.norm(d)
+        if tm.allocate(base).saturated:
+            continue                    # the room is counted from a wrench that fits
+        t = tm.headroom(base.tolist(), d.tolist())
+        assert t > 0.0
+        assert not tm.allocate(base + t * (1 - 1e-6) * d).saturated
+        assert tm.allocate(base + t * (1 + 1e-6) * d).saturated
+
+
+def test_headroom_of_pure_surge_is_both_surge_thrusters(tm):
+    # no other demand: X alone is shared by the two surge thrusters (Eq. 6)
+    both = sorted((tm.headroom((0, 0, 0, 0), (1, 0, 0, 0)), tm.headroom((0, 0, 0, 0), (-1, 0, 0, 0))))
+    assert both == pytest.approx(sorted((2 * tm.max_positive, 2 * tm.max_negative)))
+    # a yaw moment takes its share of the same thrusters first
+    assert tm.headroom((0, 0, 0, 20.0), (1, 0, 0, 0)) < tm.headroom((0, 0, 0, 0), (1, 0, 0, 0))
+    # a direction no thruster feels leaves unlimited room
+    assert tm.headroom((0, 0, 0, 0), (0, 0, 0, 0)) == math.inf

@@ -30,7 +30,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.signal import lfilter
 
 from ...params import VehicleParams
 
@@ -136,6 +135,8 @@ def lagged_force(command: np.ndarray, h: float, time_constant: float,
     beta = tc / h * (1.0 - a)
     da = a * h / (tc * tc)
     dbeta = (1.0 - a) / h - tc / h * da
+    from scipy.signal import lfilter    # here: importing scipy.signal costs ~1 s, paid only by a fit
+
     # f_{k+1} = a f_k + (1 - a) c_k with f_0 = f0: a first-order IIR filter of c
     zi = np.array([a * f0])
     f_next, _ = lfilter([1.0 - a], [1.0, -a], c, zi=zi)

@@ -86,6 +86,18 @@ def test_dask_cluster_gives_the_local_figures_run_by_run(cluster: str, tmp_path:
 
 def test_unreachable_scheduler_is_one_error_line(tmp_path: Path, capsys) -> None:
     f = write_campaign(tmp_path / "c.yaml")
-    rc = main(["campaign", str(f), "--scheduler", f"tcp://127.0.0.1:{_free_port()}", "--out", str(tmp_path / "o")])
+    rc = main(["campaign", str(f), "--scheduler", f"tcp://127.0.0.1:{_free_port()}", "--connect-timeout", "1",
+               "--out", str(tmp_path / "o")])
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 2 and err[-1].startswith("g500 campaign: error: cannot reach the Dask scheduler")
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "nan", "inf", "soon"])
+def test_bad_connect_timeout_is_one_usage_error(tmp_path: Path, value: str, capsys) -> None:
+    f = write_campaign(tmp_path / "c.yaml")
+    with pytest.raises(SystemExit) as e:
+        main(["campaign", str(f), "--scheduler", "tcp://127.0.0.1:1", "--connect-timeout", value,
+              "--out", str(tmp_path / "o")])
+    assert e.value.code == 2
+    assert "--connect-timeout" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
