@@ -31,6 +31,7 @@ from ..records import Command, JoySample, NavSample, SafetySample, json_safe, sp
 __all__ = [
     "ConversionError",
     "safely",
+    "rejection",
     "to_sec",
     "to_stamp",
     "navsts_to_sample",
@@ -71,6 +72,23 @@ def safely(fn: Callable[..., T], *args: Any, **kwargs: Any) -> tuple[T | None, s
         return None, str(exc)
     except Exception as exc:  # noqa: BLE001 - a callback must not raise, whatever the message
         return None, f"{type(exc).__name__}: {exc}"
+
+
+def rejection(res: Any) -> str | None:
+    """The reason in a core answer that means "ignored", else None.
+
+    Accepts a verdict-like object (falsy, with ``reason``), ``(ok, reason)``, a reason string,
+    or None/True (accepted).
+    """
+    if res is None or res is True:
+        return None
+    if isinstance(res, tuple) and len(res) == 2 and isinstance(res[0], bool):
+        return None if res[0] else str(res[1])
+    if isinstance(res, str):
+        return res or None
+    if hasattr(res, "accepted"):
+        return None if res.accepted else str(getattr(res, "reason", res))
+    return None
 
 
 # --------------------------------------------------------------------------- time

@@ -209,6 +209,26 @@ class VizPublisher:
         self._track_sent_at = -math.inf
         self._track_len_sent = -1
 
+    @classmethod
+    def for_mission(cls, publisher: Any, topics: dict, settings: VizSettings, mission: Any,
+                    waypoints: Sequence[Sequence[float]]) -> "VizPublisher":
+        """The bridge's view of a :class:`~g500_onshore.params.MissionSpec`: its ``waypoints``,
+        their spheres of acceptance and the coverage rectangle (when it has one)."""
+        from ..gnc.coverage import coverage_rectangle, mission_tolerances
+
+        cov = mission.coverage
+        radii, _ = mission_tolerances(mission)
+        return cls(publisher, topics, settings, waypoints, radii,
+                   rectangle=coverage_rectangle(cov) if cov is not None else None,
+                   rectangle_depth=cov.depth if cov is not None else 0.0)
+
+    def publish_cycle(self, now: float, result: Any) -> None:
+        """One :class:`~g500_onshore.gnc.cycle.CycleResult`: its estimate, active waypoint and
+        leg (none once the mission is done)."""
+        g = result.guidance
+        leg = (g.start, g.target) if g is not None and g.phase != "done" else None
+        self.publish(now, result.estimate, result.progress.active_waypoint, leg)
+
     def publish(self, now: float, estimate: Any, active: int | None,
                 leg: tuple[Sequence[float], Sequence[float]] | None) -> None:
         """One cycle: ``estimate`` (None: nothing to show yet), the active target index and leg."""

@@ -285,3 +285,13 @@ def test_scenario_plant_and_unknown_keys_from_the_parameter_server() -> None:
     with pytest.raises(ParameterError) as e:
         RP.load_scenario_params(_getter({"scenario": "paper", "link": {"delayy": 0.1}}))
     assert e.value.name == "link.delayy"
+
+
+def test_rejection_reads_core_answers() -> None:
+    from g500_onshore.gnc.navigation import Verdict
+
+    assert C.rejection(None) is None and C.rejection(True) is None
+    assert C.rejection((False, "too few axes")) == "too few axes"
+    assert C.rejection((True, "fine")) is None
+    assert C.rejection(Verdict(False, "non-finite")) == "non-finite"   # a NamedTuple: truthy, yet rejected
+    assert C.rejection(Verdict(True, "accepted")) is None

@@ -116,3 +116,29 @@ def test_bad_settings_name_the_key(key: str, value, text: str) -> None:
     with pytest.raises(P.ParameterError) as ei:
         _settings(**{key: value})
     assert f"bridge.viz.{key}" in str(ei.value) and text in str(ei.value)
+
+
+def test_the_bridge_view_of_a_mission_and_of_a_cycle() -> None:
+    from types import SimpleNamespace
+
+    from g500_onshore.gnc.coverage import mission_tolerances, mission_waypoints
+
+    pubs: dict[str, _Pub] = {}
+
+    def factory(topic, cls, queue_size=1, latch=False):
+        pubs[topic] = _Pub(topic, cls, queue_size, latch)
+        return pubs[topic]
+
+    mission = P.load_mission()
+    wps = mission_waypoints(mission)
+    topics = {"odometry": "/o", "tf": "/tf", "markers": "/m", "track": "/t"}
+    vp = viz.VizPublisher.for_mission(factory, topics, _settings(), mission, wps)
+    assert vp.radii == [float(r) for r in mission_tolerances(mission)[0]] and len(vp.waypoints) == len(wps)
+    assert vp.rectangle is not None and vp.rectangle_depth == mission.coverage.depth
+    guidance = SimpleNamespace(start=wps[0], target=wps[1], phase="tracking")
+    result = SimpleNamespace(guidance=guidance, estimate=_est(), progress=SimpleNamespace(active_waypoint=1))
+    vp.publish_cycle(10.0, result)
+    assert vp._scene_key == (1, (tuple(wps[0]), tuple(wps[1]))) and len(pubs["/o"].sent) == 1
+    vp.publish_cycle(10.1, SimpleNamespace(guidance=SimpleNamespace(start=wps[0], target=wps[1], phase="done"),
+                                           estimate=None, progress=SimpleNamespace(active_waypoint=1)))
+    assert vp._scene_key == (1, None) and len(pubs["/m"].sent) == 2 and len(pubs["/o"].sent) == 1

@@ -1,0 +1,125 @@
+"""The mission-state file: the control cycle's progress persisted as JSON (SPEC section 6, issue 5).
+
+The onshore bridge saves :meth:`~g500_onshore.gnc.cycle.ControlCycle.snapshot` here, so that a
+restarted bridge comes back with autonomy off, says which waypoint it was on, and continues
+from there when the resume service is called. The file is
+``{"version", "mission", "saved_at", "snapshot"}``; ``mission`` is :func:`mission_key` of the
+mission flown, so a saved state belongs to that mission (waypoints and control mode) only.
+
+No clock is read here: the caller passes the time a snapshot is saved at.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+import tempfile
+from typing import Any, Mapping
+
+__all__ = ["StateFile", "mission_key", "saved_phase", "describe_snapshot", "STATE_VERSION", "SAVE_PERIOD"]
+
+STATE_VERSION = 1
+SAVE_PERIOD = 5.0       # s: an unchanged progress is saved again after this long
+
+
+def mission_key(waypoints: Any, mode: str) -> str:
+    """A short fingerprint of the mission (waypoints, mode): a saved state belongs to it only."""
+    text = json.dumps([[round(float(c), 6) for c in w] for w in waypoints] + [mode])
+    return hashlib.sha1(text.encode()).hexdigest()[:16]
+
+
+class StateFile:
+    """The bridge's persisted mission progress: ``{"version", "mission", "saved_at", "snapshot"}``.
+
+    Written atomically (temporary file + rename) so that a crash mid-write leaves the previous
+    state. An unreadable, corrupt or foreign (other mission) file is ignored with a reason.
+    An empty ``path`` disables persistence (loading finds nothing, saving does nothing).
+    """
+
+    def __init__(self, path: str, key: str) -> None:
+        self.path = path
+        self.key = key
+        self._last_key: Any = None
+        self._last_save = -math.inf
+
+    def load(self) -> tuple[dict | None, str]:
+        """(snapshot or None, what happened)."""
+        if not self.path:
+            return None, "persistence disabled"
+        try:
+            with open(self.path, encoding="utf-8") as f:
+                data = json.load(f)
+        except FileNotFoundError:
+            return None, f"no saved state at {self.path}"
+        except (OSError, ValueError) as exc:
+            return None, f"saved state {self.path} unreadable ({exc}); ignored"
+        if not isinstance(data, dict) or data.get("version") != STATE_VERSION or not isinstance(
+                data.get("snapshot"), dict):
+            return None, f"saved state {self.path} has an unknown format; ignored"
+        if data.get("mission") != self.key:
+            return None, f"saved state {self.path} belongs to another mission; ignored"
+        return data["snapshot"], f"restored from {self.path}"
+
+    def load_unfinished(self) -> tuple[dict | None, str]:
+        """:meth:`load`, except that a completed mission is not restored (it starts afresh)."""
+        saved, how = self.load()
+        if saved is not None and saved_phase(saved) == "done":
+            return None, f"saved state {self.path}: that mission was completed; starting afresh"
+        return saved, how
+
+    def save(self, snapshot: Mapping[str, Any], t: float) -> None:
+        if not self.path:
+            return
+        folder = os.path.dirname(os.path.abspath(self.path))
+        os.makedirs(folder, exist_ok=True)
+        data = {"version": STATE_VERSION, "mission": self.key, "saved_at": float(t), "snapshot": snapshot}
+        fd, tmp = tempfile.mkstemp(prefix=".bridge_state.", dir=folder)
+        try:
+            with os.fdopen(fd, "w", encoding="utf-8") as f:
+                json.dump(data, f, default=_json_default, allow_nan=True)
+            os.replace(tmp, self.path)
+        except BaseException:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+            raise
+
+    def save_if_due(self, snapshot: Mapping[str, Any], progress: Any, now: float, force: bool = False) -> bool:
+        """Save when ``force``d, when the progress changed (active waypoint, phase, source, mission
+        state of a :class:`~g500_onshore.records.Progress`, or None), every :data:`SAVE_PERIOD`
+        seconds otherwise, and when the clock went back. True when it saved; a failed save
+        raises and is tried again next time."""
+        key = (None if progress is None else
+               (progress.active_waypoint, progress.phase, progress.source, progress.mission_state))
+        if not (force or key != self._last_key or now - self._last_save >= SAVE_PERIOD or now < self._last_save):
+            return False
+        self.save(snapshot, now)
+        self._last_key, self._last_save = key, now
+        return True
+
+
+def saved_phase(snapshot: Mapping[str, Any]) -> Any:
+    """The guidance phase of a saved snapshot ("done": the mission was completed)."""
+    g = snapshot.get("guidance")
+    return g.get("phase") if isinstance(g, Mapping) else snapshot.get("phase")
+
+
+def describe_snapshot(snapshot: Mapping[str, Any]) -> str:
+    """Where a saved mission was, for the operator: "was on waypoint 2 of 5 (tracking)"."""
+    g = snapshot.get("guidance") if isinstance(snapshot.get("guidance"), Mapping) else snapshot
+    k, n, phase = g.get("active_waypoint"), g.get("n_waypoints"), g.get("phase")
+    if k is None:
+        return "mission progress restored"
+    return f"was on waypoint {k}" + (f" of {n}" if n is not None else "") + (f" ({phase})" if phase else "")
+
+
+def _json_default(x: Any) -> Any:
+    if hasattr(x, "tolist"):
+        return x.tolist()
+    if hasattr(x, "item"):
+        return x.item()
+    if isinstance(x, (set, frozenset, tuple)):
+        return list(x)
+    return str(x)
