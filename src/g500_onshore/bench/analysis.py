@@ -1,4 +1,4 @@
-"""Benchmark figures of the trial-bag analysis (``trials/analysis.py``): end-to-end speed.
+"""Benchmark figures of the trial-bag analysis (``trials/analysis/``): end-to-end speed.
 
 ``read_trial`` + ``analyse_trial`` on a generated one-hour bag as the bridge records it
 (navigation 20 Hz, setpoints and progress 10 Hz). Bar: >= 150 000 messages/s.

@@ -6,7 +6,7 @@
 2. follows ``mission_progress`` and shows waypoint k/n, elapsed mission time and an ETA;
 3. the bridge ends the launch when the mission is done (or after ``max_mission_time``);
    rosbag closes the bag cleanly on the launch's shutdown;
-4. analyses the bag (``trials/analysis.py``) and writes the report into the run folder
+4. analyses the bag (``trials/analysis/``) and writes the report into the run folder
    ``runs/<timestamp>/``, then prints the Table 4 indicators beside the article's.
 """
 from __future__ import annotations
@@ -84,7 +84,8 @@ def run_demo(scenario: str = "paper", out: str | None = None, time_factor: float
     from std_msgs.msg import String
 
     from ..gnc.coverage import mission_waypoints
-    from ..trials.analysis import analyse_trial, describe_interval, metrics
+    from ..trials.analysis import analyse_trial, metrics
+    from ..trials.analysis.events import describe_interval
     from ..trials.bagio import read_trial
     from ..trials.report import write_report
 

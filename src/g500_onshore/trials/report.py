@@ -52,7 +52,7 @@ def _new(plt: Any, rows: int, **kw: Any) -> tuple[Any, Any]:
                         sharex=True, **kw)
 
 
-#: Band colour of each interruption kind (analysis.py's ``interruptions``).
+#: Band colour of each interruption kind (``analysis.events.interruptions``).
 KIND_COLOURS = {"joystick override": "orange", "safety stop": "red", "supervisor abort": "purple",
                 "operator stop": "0.4", "autonomy off": "tab:blue"}
 

@@ -1,4 +1,4 @@
-"""trials/analysis.py: Table 4 indicators in closed form, ground truth, offline replay, CLI."""
+"""trials/analysis/ (trial.py, legs.py, coverage.py): Table 4 indicators in closed form, ground truth, offline replay, CLI."""
 from __future__ import annotations
 
 import json
@@ -11,7 +11,8 @@ import pytest
 from g500_onshore import cli, interfaces
 from g500_onshore.params import CoverageSpec, parse_mission
 from g500_onshore.records import Command, NavSample
-from g500_onshore.trials.analysis import analyse_trial, coverage_completeness, coverage_rectangle, metrics
+from g500_onshore.trials.analysis import analyse_trial, metrics
+from g500_onshore.trials.analysis.coverage import coverage_completeness, coverage_rectangle
 from g500_onshore.params import load_topics
 from g500_onshore.trials.bagio import BagError, BagWriter, read_trial
 

@@ -1,4 +1,4 @@
-"""trials/analysis.py + report.py: the report tells what happened (issue 14 item 5).
+"""trials/analysis/ (events.py) + report.py: the report tells what happened (issue 14 item 5).
 
 A bag with known events: safety stops (navigation stale, with varying numbers), a supervisor
 abort, a joystick override and a navigation gap longer than the bridge's timeout; the mission
@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 from g500_onshore.records import NavSample
-from g500_onshore.trials.analysis import analyse_trial, interruptions, navigation_gaps
+from g500_onshore.trials.analysis import analyse_trial
+from g500_onshore.trials.analysis.events import interruptions, navigation_gaps
 from g500_onshore.trials.bagio import BagWriter, read_trial
 from g500_onshore.trials.report import write_report
 
@@ -136,3 +137,26 @@ def test_interval_rules_on_arrays() -> None:
     assert navigation_gaps(np.array([0.0, 0.5, 2.0, 2.1]), 1.0, 0.0) == [{"start": 0.5, "end": 2.0, "duration": 1.5}]
     # a recorder stall: bag times jump, the stamps do not (navigation never stopped)
     assert navigation_gaps(np.array([0.0, 0.5, 2.0, 2.1]), 1.0, 0.0, stamp=np.array([0.0, 0.05, 0.1, 0.15])) == []
+
+
+def test_waypoint_events_arrivals_and_turn_times() -> None:
+    from g500_onshore.trials.analysis.events import waypoint_events
+
+    t = np.arange(8.0)
+    phase = np.array(["tracking", "tracking", "turning", "turning", "tracking", "", "turning", "done"], dtype=object)
+    active = np.array([1, 1, 1, 1, 2, 2, 2, 2])
+    ev = waypoint_events(t, phase, active, t0=1.0)
+    # arrival at 1 (t = 2), turned for 2 s; arrival at 2 (t = 6), the "" record keeps the phase
+    assert ev == [{"waypoint": 1, "arrival": 1.0, "turn_time": 2.0}, {"waypoint": 2, "arrival": 5.0, "turn_time": None}]
+
+
+def test_intervals_split_at_gaps_and_describe_interval() -> None:
+    from g500_onshore.trials.analysis.events import describe_interval, intervals
+
+    t = np.array([0.0, 1.0, 2.0, 2.5, 5.0, 5.5, 6.0])
+    flag = np.array([False, True, True, True, True, False, True])
+    assert intervals(t, flag, t0=0.0) == [[1.0, 2.5], [5.0, 5.0], [6.0, 6.0]]   # a 2.5 s gap splits a run
+    assert intervals(t, np.zeros(7, bool), 0.0) == []
+    iv = {"kind": "safety stop", "start": 12.34, "end": 13.44, "duration": 1.1, "reason": "navigation stale",
+          "reasons": ["lost link"]}
+    assert describe_interval(iv) == "safety stop 12.3-13.4 s (1.1 s): navigation stale; then lost link"
