@@ -3,21 +3,10 @@
 In a catkin workspace, catkin_pkg reads package.xml; elsewhere (``pip install -e .`` into the
 project's virtual environment) plain setuptools installs the package and the ``g500`` command.
 """
-from setuptools import setup
+from setuptools import find_packages, setup
 
 kwargs = dict(
-    packages=[
-        "g500_onshore",
-        "g500_onshore.interfaces",
-        "g500_onshore.params",
-        "g500_onshore.vehicle",
-        "g500_onshore.gnc",
-        "g500_onshore.trials",
-        "g500_onshore.trials.campaign",
-        "g500_onshore.ros",
-        "g500_onshore.cli",
-        "g500_onshore.bench",
-    ],
+    packages=find_packages(where="src"),     # every package under src/ (sub-packages too)
     package_dir={"": "src"},
     package_data={"g500_onshore.interfaces": ["msg/*.msg"]},
 )
