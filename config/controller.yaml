@@ -31,6 +31,7 @@ modes:
     integral_limit: 120.0     # |K_I * integral| bound of the position/depth/speed integrals [N]
     yaw_integral_limit: 10.0  # [N m]
     along_share: 0.9          # the along-track force takes at most this share of the thrust left after heave, yaw and the cross-track force
+    along_floor: 0.3          # ... but never less than this share of the two surge thrusters' force (when heave, yaw and cross alone saturate)
     buoyancy_feedforward: true   # cancel B - W (Eq. 7-8) in heave
     damping_feedforward: true    # the model's D(U_d) U_d along the track (Eq. 9-11)
     disturbance_feedforward: true  # cancel the predictor's online disturbance estimate

@@ -54,7 +54,7 @@ VARIANTS = {
     "no crab into the current": {"crab_into_disturbance": False},
     "no delay scheduling of the bandwidth": {"delay_phase": 0.0},
     "Table 3 bandwidths (position/depth 0.45 rad/s)": {"bandwidth_position": 0.45, "bandwidth_depth": 0.45},
-    "surge headroom 0.8 (before the grid's slowest mission)": {"surge_headroom": 0.8},
+    "along share 1.0 (the along force may take all the thrust left)": {"along_share": 1.0},
     "paper mode (the article's scheme)": None,
 }
 

@@ -214,6 +214,7 @@ class Controller:
         fmax = min(th.positive.max_force, th.negative.max_force)
         self.along_limit = 2.0 * fmax       # what two surge thrusters give at most
         self.along_share = x.along_share
+        self.along_floor = x.along_floor * self.along_limit   # never cut below this [N]
         self._thrusters = shared_thruster_model(th)
         self._along_capped = False          # the along force was cut to the headroom last cycle
         self._tuned_for = math.nan
@@ -344,6 +345,8 @@ class Controller:
             sign = 1.0 if f_t >= 0.0 else -1.0
             room = self.along_share * self._thrusters.headroom(
                 (-f_c * sd, f_c * cd, f_d, m_yaw), (sign * cd, sign * sd, 0.0, 0.0))
+            if room < self.along_floor:
+                room = self.along_floor     # heave/yaw/cross alone saturate: keep moving along
             self._along_capped = abs(f_t) > room
             if self._along_capped:
                 f_t = sign * room

@@ -77,6 +77,7 @@ class PathframeSettings:
     integral_limit: float
     yaw_integral_limit: float
     along_share: float
+    along_floor: float
     buoyancy_feedforward: bool
     damping_feedforward: bool
     disturbance_feedforward: bool
@@ -166,6 +167,8 @@ def _pathframe(m: Mapping[str, Any]) -> PathframeSettings:
             vals[k] = number(f"{n}.{k}", m[k], positive=k in positive, nonneg=k not in positive)
     if not 0.0 < vals["along_share"] <= 1.0:
         raise ParameterError(f"{n}.along_share", f"must be in (0, 1], got {vals['along_share']!r}")
+    if not 0.0 <= vals["along_floor"] <= 1.0:
+        raise ParameterError(f"{n}.along_floor", f"must be in [0, 1], got {vals['along_floor']!r}")
     return PathframeSettings(**vals)
 
 

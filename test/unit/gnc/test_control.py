@@ -64,3 +64,21 @@ def test_within_the_room_the_along_force_is_not_touched(tm) -> None:
     _, again = _wrench(0.0, 0.0, along_share=0.9, speed=0.55)
     assert again[0] == pytest.approx(small[0])      # the speed loop's own demand fits in 90 %
     assert math.isfinite(again[0])
+
+
+def test_when_yaw_alone_saturates_the_along_force_keeps_its_floor(tm) -> None:
+    # a large yaw error: the yaw moment alone is more than the surge thrusters give, so no
+    # room is left; the along force still keeps along_floor of the surge thrust (the vehicle
+    # keeps moving along the leg while the allocation cuts surge and sway)
+    over = {"modes.pathframe.along_floor": 0.3}
+    c = Controller(load_controller(mode="pathframe", overrides=over), load_vehicle())
+    c.disturbance = (-150.0, 0.0, 0.0, 0.0)
+    w, _, _, _ = c.update_values(0.0, 10.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, START, TARGET, math.radians(170.0),
+                                 False)
+    assert tm.headroom((0.0, w[1], w[2], w[3]), (1.0, 0.0, 0.0, 0.0)) == 0.0
+    assert w[0] == pytest.approx(0.3 * c.along_limit)
+    c0 = Controller(load_controller(mode="pathframe", overrides={"modes.pathframe.along_floor": 0.0}), load_vehicle())
+    c0.disturbance = c.disturbance
+    w0, _, _, _ = c0.update_values(0.0, 10.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, START, TARGET, math.radians(170.0),
+                                   False)
+    assert w0[0] == 0.0

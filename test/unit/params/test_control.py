@@ -38,6 +38,8 @@ def test_los_gains_follow_the_mode() -> None:
     ("modes.pathframe.turbo", 1.0, "controller.modes.pathframe.turbo"),
     ("modes.pathframe.along_share", 0.0, "controller.modes.pathframe.along_share"),
     ("modes.pathframe.along_share", 1.2, "controller.modes.pathframe.along_share"),
+    ("modes.pathframe.along_floor", -0.1, "controller.modes.pathframe.along_floor"),
+    ("modes.pathframe.along_floor", 1.5, "controller.modes.pathframe.along_floor"),
     ("modes.paper.cruise_speed", 1.0, "controller.modes.paper.cruise_speed"),
     ("modes.fast", {}, "controller.modes.fast"),
     ("pid.roll", {"kp": 1.0}, "controller.pid.roll"),

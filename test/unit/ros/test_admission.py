@@ -10,19 +10,7 @@ from g500_onshore.params import ParameterError
 from g500_onshore.records import NavSample
 from g500_onshore.ros.admission import InputAdmission, caller_of
 
-_NO_DEFAULT = object()
-
-
-def _getter(values: dict):
-    """A stand-in for rospy.get_param over a dict of private parameters."""
-    def get(name, default=_NO_DEFAULT):
-        key = name.lstrip("~")
-        if key in values:
-            return values[key]
-        if default is _NO_DEFAULT:
-            raise KeyError(name)
-        return default
-    return get
+from ros_stubs import getter as _getter  # noqa: E402
 
 
 def _msg(caller: str | None) -> SimpleNamespace:

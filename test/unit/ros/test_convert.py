@@ -198,19 +198,7 @@ def test_waypoints_to_path() -> None:
 
 # ----------------------------------------------------------------------------- ros/params.py
 
-_NO_DEFAULT = object()
-
-
-def _getter(values: dict):
-    """A stand-in for rospy.get_param over a dict of private parameters."""
-    def get(name, default=_NO_DEFAULT):
-        key = name.lstrip("~")
-        if key in values:
-            return values[key]
-        if default is _NO_DEFAULT:
-            raise KeyError(name)
-        return default
-    return get
+from ros_stubs import getter as _getter  # noqa: E402
 
 
 def test_ros_name_and_message() -> None:

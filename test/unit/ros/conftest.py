@@ -1,0 +1,7 @@
+"""Make the shared stand-ins (``ros_stubs.py``) importable from the tests here."""
+import sys
+from pathlib import Path
+
+_HERE = str(Path(__file__).resolve().parent)
+if _HERE not in sys.path:
+    sys.path.insert(0, _HERE)
