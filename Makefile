@@ -40,15 +40,15 @@ $(STAMP): requirements.txt setup.py tools/debian-packages.txt tools/install-debi
 	/usr/bin/python3 -c "import cola2_msgs.msg" 2>/dev/null || $(PY) -m g500_onshore.interfaces.package $(COLA2_MSGS)
 	touch $@
 
-# The unit part runs on 2 processes (pytest-xdist, tests dealt out one by one: a module-scoped
-# fixture may be built once per process). The ROS part runs one test at a time: each rostest,
-# netns, RViz and catkin test starts its own master and several nodes (run beside the netns
-# missions, the RViz test once lost its graph: kept serial until that is understood).
+# Both parts run on 2 processes (pytest-xdist). The unit part deals tests out one by one (a
+# module-scoped fixture may be built once per process). The ROS part deals them out too: each
+# rostest, ROS-tool and catkin test starts its own master on its own port; the RViz test and the
+# netns missions share one process (xdist_group "desktop_and_netns") so that they never overlap.
 # ROS tests live in test/, never in test/unit/
 # (test/unit/conftest.py checks). `make test` runs both parts and fails if either fails.
 UNIT_TESTS := -m "not rostest" -n 2
 # (the ROS part does not collect test/unit/ nor the doctests: ~6 s of CPU less)
-ROS_TESTS  := -m rostest -p no:xdist test --ignore=test/unit
+ROS_TESTS  := -m rostest -n 2 --dist loadgroup test --ignore=test/unit
 
 test: setup
 	@$(PY) -m pytest $(UNIT_TESTS); unit=$$?; $(PY) -m pytest $(ROS_TESTS); ros=$$?; \

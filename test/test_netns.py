@@ -132,6 +132,7 @@ def _link_delay_ms(vehicle: dict, shore: dict) -> dict:
 
 
 @pytest.mark.rostest
+@pytest.mark.xdist_group("desktop_and_netns")     # never beside the RViz test (see test_rviz.py)
 @pytest.mark.parametrize("netem", ["", NETEM], ids=["veth", "veth_netem"])
 def test_mission_across_namespaces(netem: str, tmp_path: Path) -> None:
     for tool in ("roscore", "roslaunch"):

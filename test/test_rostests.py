@@ -1,8 +1,8 @@
 """Runs each ``test/rostest/*.test`` with Debian's ``rostest`` (a real ROS graph with its own
 master, in simulated time) and checks the JUnit results rostest writes.
 
-One rostest at a time (each starts a master and several Python nodes; the machine has two
-cores). Each has a wall-clock timeout; on failure the rostest output is printed. The results
+Dealt out to the ROS part's two pytest-xdist processes (each rostest starts its own master on a
+port of its own, in its own ROS_HOME). Each has a wall-clock timeout; on failure the rostest output is printed. The results
 are read from ``$ROS_HOME/test_results/g500_onshore/*.xml`` of a fresh ROS_HOME per test, so
 that a stale result of an earlier run cannot pass for this one.
 """

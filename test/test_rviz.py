@@ -13,7 +13,16 @@ import pytest
 from g500_onshore.ros.processes import PACKAGE_ROOT, free_port, ros_env, stop_group
 from g500_onshore.ros.rviz import start_xvfb
 
-pytestmark = pytest.mark.rostest
+# The ROS part runs on two processes (`make test`): RViz renders in software (llvmpipe) and the
+# netns missions start two hosts' graphs; the two share one process so that they never overlap.
+pytestmark = [pytest.mark.rostest, pytest.mark.xdist_group("desktop_and_netns")]
+
+
+def _tail(path: Path, chars: int = 2000) -> str:
+    try:
+        return path.read_text(errors="replace")[-chars:]
+    except OSError:
+        return "(none)"
 
 
 def test_rviz_stays_up_without_errors(tmp_path: Path) -> None:
@@ -49,7 +58,13 @@ def test_rviz_stays_up_without_errors(tmp_path: Path) -> None:
             assert time.monotonic() < deadline, "RViz did not subscribe within 60 s"
             time.sleep(0.5)
         time.sleep(10.0)          # let it render the live mission for a while
-        assert rviz.poll() is None, f"RViz died (exit {rviz.returncode})"
+        if rviz.poll() is not None:
+            sim_log.flush()
+            pytest.fail(f"RViz died (roslaunch exit {rviz.returncode}; Xvfb "
+                        f"{'running' if xvfb.poll() is None else f'exited {xvfb.returncode}'}; simulated graph "
+                        f"{'running' if sim.poll() is None else f'exited {sim.returncode}'})\n"
+                        f"--- rviz.launch output:\n{rviz.stdout.read()[-3000:]}\n"
+                        f"--- xvfb.log:\n{_tail(tmp_path / 'xvfb.log')}\n--- sim.log:\n{_tail(tmp_path / 'sim.log')}")
     finally:
         if rviz is not None:
             stop_group(rviz, grace=10.0)
