@@ -15,7 +15,9 @@ COLA2_MSGS := $(CURDIR)/build/cola2_msgs
 export PATH := $(VENV)/bin:/usr/bin:$(PATH)
 export ROS_PACKAGE_PATH := $(CURDIR)
 export ROS_HOME ?= $(CURDIR)/build/ros_home
-export PYTHONDONTWRITEBYTECODE := 1
+# bytecode is cached (__pycache__/, ignored by git) even where the environment says not to:
+# without it every process of the tests compiled the package again (~20 s of the unit part)
+unexport PYTHONDONTWRITEBYTECODE
 export MPLBACKEND := Agg
 
 .PHONY: help setup test test-unit test-ros demo onshore rviz bench clean
@@ -34,6 +36,7 @@ $(STAMP): requirements.txt setup.py tools/debian-packages.txt tools/install-debi
 	[ -x $(PY) ] || /usr/bin/python3 -m venv --system-site-packages $(VENV)
 	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt
 	$(PY) -m pip install -q --disable-pip-version-check --no-build-isolation --no-deps -e .
+	$(PY) -m compileall -q -j 0 src test scripts   # the bytecode every test process would compile
 	@mkdir -p $(ROS_HOME)
 	@# the operator's rostopic/rosmsg/rqt_plot on the COLA2 topics: a cola2_msgs package built
 	@# from the shipped definitions, only where no real cola2_msgs is installed

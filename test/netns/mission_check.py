@@ -137,7 +137,7 @@ def main(argv: list[str] | None = None) -> int:
             done = bool(progress) and progress[-1].get("phase") == "done"
             sim = progress[-1]["t"] - progress[0]["t"] if progress else 0.0
             quiet = time.monotonic() - last_rx[0]
-        if not links:
+        if not _settled(links):
             links = _navigation_links()
         if done:
             stop = "done"
@@ -149,7 +149,7 @@ def main(argv: list[str] | None = None) -> int:
             stop = f"stalled (no progress for {a.stall_timeout:g} s wall)"
             break
         time.sleep(0.1)
-    if not links:
+    if not _settled(links):
         links = _navigation_links()
     res = _judge(progress, truth, done)
     with lock:
@@ -167,6 +167,13 @@ def main(argv: list[str] | None = None) -> int:
         json.dump(res, f, default=str)
     rospy.signal_shutdown("done")
     return 0
+
+
+def _settled(links: list) -> bool:
+    """Whether a navigation connection has its socket: an entry made at subscription time
+    reads ``TCPROS connection on port None to [None:None on socket None]`` until the TCPROS
+    handshake with the publisher is done (sampled then, it names no peer)."""
+    return any(len(c) > 6 and c[3] == "TCPROS" and "None:None" not in str(c[6]) for c in links)
 
 
 def _navigation_links() -> list:

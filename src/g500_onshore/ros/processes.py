@@ -39,7 +39,6 @@ def ros_env(ros_home: Path, master_uri: str | None = None, ip: str | None = None
     env["ROS_PACKAGE_PATH"] = str(PACKAGE_ROOT)
     env["ROS_HOME"] = str(ros_home)
     env["ROS_LOG_DIR"] = str(Path(ros_home) / "log")
-    env["PYTHONDONTWRITEBYTECODE"] = "1"
     env["PYTHONUNBUFFERED"] = "1"
     env["MPLBACKEND"] = "Agg"
     if master_uri is None:

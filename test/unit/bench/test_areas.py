@@ -12,14 +12,17 @@ from g500_onshore.bench import guidance, latency
 from g500_onshore.bench import simulate as bsim
 from g500_onshore.bench.figure import Figure
 
-MOVED = ("vehicle", "guidance", "simulate", "analysis", "latency", "bags")
+from g500_onshore.bench.run import AREAS
 
 
-@pytest.mark.parametrize("area", MOVED)
-def test_moved_areas_do_not_use_the_legacy_adapter(area: str) -> None:
+@pytest.mark.parametrize("area", AREAS)
+def test_every_area_builds_its_own_figures(area: str) -> None:
     path = Path(bench.__file__).parent / f"{area}.py"
-    mods = {n.module for n in ast.walk(ast.parse(path.read_text())) if isinstance(n, ast.ImportFrom)}
-    assert "_legacy" not in mods and "figures" in path.read_text()
+    tree = ast.parse(path.read_text())
+    assert any(isinstance(n, ast.FunctionDef) and n.name == "figures" for n in tree.body)
+    # nothing of the domain's old benchmarks() -> list[dict] convention is left to adapt
+    mods = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
+    assert "_legacy" not in mods and not (path.parent / "_legacy.py").exists()
 
 
 @pytest.mark.parametrize("module", ["g500_onshore.vehicle", "g500_onshore.vehicle.model",
