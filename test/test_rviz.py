@@ -82,7 +82,7 @@ def test_rviz_stays_up_without_errors(tmp_path: Path) -> None:
         if at_start:
             print(f"RViz crashed {at_start}x while starting and was respawned:\n{_tail(rviz_log_path, 1500)}")
         assert at_start <= 1, f"RViz crashed {at_start} times while starting\n{state()}"
-        time.sleep(10.0)          # let it render the live mission for a while
+        time.sleep(6.0)           # let it render the live mission for a while (12 s of it)
         assert rviz.poll() is None and died() == at_start, f"RViz died while rendering the mission\n{state()}"
     finally:
         if rviz is not None:

@@ -34,15 +34,19 @@ CASES = [
 class BadParams(unittest.TestCase):
     def test_bad_parameters_stop_the_nodes(self) -> None:
         rospy.init_node("bad_params_test")
-        for script, name, params, text in CASES:
+        for _, name, params, _ in CASES:
+            for k, v in params.items():
+                rospy.set_param(f"/{name}/{k}", v)
+        # every node started at once (each is its own process with its own private parameters)
+        procs = [subprocess.Popen([sys.executable, str(SCRIPTS / script), f"__name:={name}"],
+                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                 for script, name, _, _ in CASES]
+        for (script, name, _, text), p in zip(CASES, procs):
             with self.subTest(node=name):
-                for k, v in params.items():
-                    rospy.set_param(f"/{name}/{k}", v)
-                p = subprocess.run([sys.executable, str(SCRIPTS / script), f"__name:={name}"],
-                                   capture_output=True, text=True, timeout=60)
-                self.assertEqual(p.returncode, 2, f"{name}: exit {p.returncode}\n{p.stderr[-2000:]}")
-                self.assertIn(text, p.stderr, p.stderr[-2000:])
-                self.assertNotIn("Traceback", p.stderr, p.stderr[-2000:])
+                _, err = p.communicate(timeout=60)
+                self.assertEqual(p.returncode, 2, f"{name}: exit {p.returncode}\n{err[-2000:]}")
+                self.assertIn(text, err, err[-2000:])
+                self.assertNotIn("Traceback", err, err[-2000:])
 
 
 if __name__ == "__main__":
