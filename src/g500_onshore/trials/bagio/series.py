@@ -5,13 +5,14 @@ Times are float seconds: ``t`` the bag (record) time, ``stamp`` the message's he
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from itertools import chain
 from typing import Any, Mapping, Sequence
 
 import numpy as np
 
 from ...records import NavSample, Progress
 
-__all__ = ["NAV_COLUMNS", "numbers_column", "numbers_readable", "vectors_column", "vectors_readable", "NavSeries", "SetpointSeries", "ProgressSeries", "ScalarSeries", "JoySeries",
+__all__ = ["NAV_COLUMNS", "numbers_column", "numbers_readable", "vectors_column", "vectors_readable", "label_values", "NavSeries", "SetpointSeries", "ProgressSeries", "ScalarSeries", "JoySeries",
            "TopicInfo", "TrialData"]
 
 NAV_COLUMNS = ("t", "stamp", "north", "east", "depth", "yaw", "u", "v", "w", "r", "altitude",
@@ -130,9 +131,31 @@ def vectors_column(values: Sequence[Any]) -> np.ndarray:
         except (TypeError, ValueError):
             arr = None
         if arr is not None and arr.shape == (len(values), 3) and \
-                all(set(map(type, v)) <= _NUMERIC for v in values):
+                set(map(type, chain.from_iterable(values))) <= _NUMERIC:   # no bool, str, list inside
             return arr
     return vectors_readable(values)
+
+
+def label_values(records: Sequence[Mapping[str, Any]]) -> tuple[list[str], list[str]]:
+    """The ``source`` and ``mission_state`` values of each record, as
+    :meth:`Progress.labels` gives them, computed once per distinct combination of the four keys
+    it reads (a one-hour bag has 36 000 records and a handful of combinations)."""
+    memo: dict[tuple, tuple[str, str]] = {}
+    source, state = [], []
+    for r in records:
+        key: tuple | None = (r.get("source"), r.get("mission_state"), r.get("phase"), r.get("mode"))
+        try:
+            got = memo.get(key)  # type: ignore[arg-type]
+        except TypeError:        # an unhashable value in a malformed record
+            got, key = None, None
+        if got is None:
+            s, m, _ = Progress.labels(r)
+            got = (s.value, m.value)
+            if key is not None:
+                memo[key] = got
+        source.append(got[0])
+        state.append(got[1])
+    return source, state
 
 
 @dataclass
@@ -178,11 +201,10 @@ class ProgressSeries:
         def txt(key: str) -> np.ndarray:
             return np.array([str(r.get(key, "") or "") for r in records], dtype=object)
 
-        labels = [Progress.labels(r) for r in records]
+        source, state = label_values(records)
         return cls(np.asarray(t, dtype=float), num("t"), num("segment"), num("active_waypoint"),
                    num("n_waypoints"), vec("start"), vec("target"), txt("phase"),
-                   np.array([s.value for s, _, _ in labels], dtype=object),
-                   np.array([m.value for _, m, _ in labels], dtype=object),
+                   np.array(source, dtype=object), np.array(state, dtype=object),
                    txt("reason"), num("cross_track"), num("psi_d"),
                    np.array([bool(r.get("saturated", False)) for r in records], dtype=bool),
                    [dict(r) for r in records] if copy else list(records))  # type: ignore[arg-type]

@@ -99,3 +99,21 @@ def test_gather_equals_elementwise_indexing() -> None:
     idx = rng.integers(0, 5000 - 144, 300).astype(np.int64)
     assert np.array_equal(gather(buf, idx, 144), buf[idx[:, None] + np.arange(144)])
     assert gather(buf, idx[:0], 144).shape == (0, 144)
+
+
+def test_progress_decoding_takes_old_nan_tokens_and_skips_malformed_records() -> None:
+    from g500_onshore.trials.bagio.decode import decode_progress
+
+    t = np.arange(5, dtype=float)
+    strict = ['{"t":0.0,"source":"autonomy","cross_track":null}', '{"t":1.0,"source":"autonomy","cross_track":0.5}']
+    w: list[str] = []
+    s = decode_progress(strict, t[:2], w)                     # all records in one call
+    assert not w and s.source.tolist() == ["autonomy", "autonomy"]
+    assert np.isnan(s.cross_track[0]) and s.cross_track[1] == 0.5
+    old = ['{"t":0.0,"mode":"autonomy","cross_track":NaN}', '{"t":1.0,"mode":"joystick","cross_track":1.5}']
+    s = decode_progress(old, t[:2], w)                        # NaN tokens of old records
+    assert not w and s.source.tolist() == ["autonomy", "joystick"] and np.isnan(s.cross_track[0])
+    mixed = [strict[0], "{broken", None, "[1, 2]", strict[1]]
+    s = decode_progress(mixed, t, w)                          # one record at a time
+    assert s.t.tolist() == [0.0, 4.0]
+    assert w == ["mission_progress: 3 of 5 messages are not JSON objects and were skipped"]
