@@ -26,7 +26,9 @@ from ..trials.campaign import LocalPool, expand, parse_campaign, run_campaign
 from ..trials.campaign.runs import RunTask, fly, warm_up
 from .figure import Bar, Figure
 
-RUNS = 16
+#: 40 runs: with 16, the tail (one worker idle while the other flies the last mission, about
+#: half a mission per worker) was ~3 % of the figure, more than what a run's distribution costs
+RUNS = 40
 ROUNDS = 2
 
 
