@@ -18,7 +18,9 @@ and splits the position error along and across the active leg:
   ``along_share`` of what the thrusters have left once heave, yaw and the cross-track force
   are served (:meth:`ThrusterModel.headroom` on Eq. 6): the path comes before the speed, so
   the allocation's scaling never takes authority from the cross-track force, and against a
-  head current with no cross demand the whole surge thrust is there;
+  head current with no cross demand the whole surge thrust is there (never less than
+  ``along_floor`` of the surge thrust: when heave, yaw and cross alone saturate, the vehicle
+  keeps moving along the leg);
 * cross-track: a PID on e (Eq. 16) and the disturbance estimate; a steady cross force
   (current) turns the heading into it (crab), so the surge thrusters carry part of it;
 * heave: a PID + the buoyancy feed-forward B - W (Eq. 7-8) + the disturbance estimate;
