@@ -4,10 +4,10 @@ from __future__ import annotations
 
 #: node-id fragments of the longest ROS tests, longest first (durations of a quiet run, s)
 LONGEST_FIRST = (
+    "mission_harsh",       # 25
     "robust_plant",        # 24
     "test_netns.py",       # 22 (one group with the RViz test: they run one after the other)
     "test_rviz.py",        # 17
-    "mission_harsh",       # 16
     "[rate]",              # 16
     "mission_paper",       # 15
     "[restart]",           # 15
