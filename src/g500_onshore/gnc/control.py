@@ -340,7 +340,9 @@ class Controller:
                 psi_d = psi_d + beta
         yaw_err = (psi_d - yaw + _PI) % _TWO_PI - _PI      # wrap_angle
         m_yaw = self.ax_yaw.update(yaw_err, yaw_rate, dt, sat_zn) - dr
-        if not holding:
+        if not holding and abs(f_t) <= self.along_floor:
+            self._along_capped = False      # within the floor: never cut (no headroom needed)
+        elif not holding:
             # the path before the speed: the along force takes only a share of what the
             # thrusters have left after heave, yaw and the cross-track force (body frame)
             cd, sd = math.cos(chi - yaw), math.sin(chi - yaw)
