@@ -25,7 +25,7 @@ import numpy as np
 
 from .errors import BagError
 from .rawbag import (MAGIC, OP_BAGHEADER, OP_CHUNK, OP_CHUNK_INFO, OP_CONNECTION, OP_IDXDATA, OP_MSGDATA, U32,
-                     Conn, Corrupt, RawBag, decompress, hop, hu32, parse_conn, read_header, u32_at)
+                     Conn, Corrupt, RawBag, decompress, hop, hu32, parse_conn, read_header, read_record, u32_at)
 from .recover import scan
 
 __all__ = ["open_raw", "parse_indexed"]
@@ -150,17 +150,13 @@ def _locate(raw: bytes, buf: np.ndarray, rec: np.ndarray, cend: int) -> tuple[np
 def _walk_to_msgdata(raw: bytes, pos: int, cend: int, cid: int) -> tuple[int, int]:
     """Skip connection records from ``pos`` to the message-data record of ``cid``."""
     for _ in range(64):
-        h, p = read_header(raw, pos, cend)
-        op = hop(h, pos)
-        if p + 4 > cend:
-            raise Corrupt("record cut off", pos)
-        (dl,) = U32.unpack_from(raw, p)
-        if p + 4 + dl > cend:
+        h, op, dp, dl = read_record(raw, pos, cend)
+        if dp + dl > cend:
             raise Corrupt("message data runs past its chunk", pos)
         if op == OP_MSGDATA:
             if hu32(h, "conn", pos) != cid:
                 raise Corrupt("index points at a message of another connection", pos)
-            return p + 4, dl
+            return dp, dl
         if op != OP_CONNECTION:
             raise Corrupt(f"index points at a record of type {op}, not message data", pos)
         pos = p + 4 + dl

@@ -15,7 +15,7 @@ from typing import Mapping
 import numpy as np
 
 __all__ = ["MAGIC", "OP_MSGDATA", "OP_BAGHEADER", "OP_IDXDATA", "OP_CHUNK", "OP_CHUNK_INFO", "OP_CONNECTION",
-           "U32", "Corrupt", "Conn", "RawBag", "read_header", "hu32", "hop", "parse_conn", "decompress",
+           "U32", "Corrupt", "Conn", "RawBag", "read_header", "read_record", "hu32", "hop", "parse_conn", "decompress",
            "u32_at", "gather"]
 
 OP_MSGDATA, OP_BAGHEADER, OP_IDXDATA, OP_CHUNK, OP_CHUNK_INFO, OP_CONNECTION = 2, 3, 4, 5, 6, 7
@@ -89,6 +89,18 @@ class RawBag:
     lengths: dict[int, list[np.ndarray]]
     problem: str = ""               # non-empty: truncated/damaged, what and where
     bytes_read: int = 0
+
+
+def read_record(raw: bytes, pos: int, end: int) -> tuple[dict[str, bytes], int, int, int]:
+    """The record at ``pos``: (header fields, op, data position, data length). Raises Corrupt
+    when the header or the data-length field is cut off; whether the data fits is the
+    caller's to judge (a chunk cut off at the end of a bag is still worth reading)."""
+    h, hp = read_header(raw, pos, end)
+    op = hop(h, pos)
+    if hp + 4 > end:
+        raise Corrupt("record cut off", pos)
+    (dl,) = U32.unpack_from(raw, hp)
+    return h, op, hp + 4, dl
 
 
 def parse_conn(raw: bytes, pos: int, end: int) -> tuple[Conn, int]:

@@ -10,8 +10,8 @@ from typing import Any
 
 import numpy as np
 
-from .rawbag import (MAGIC, OP_BAGHEADER, OP_CHUNK, OP_CHUNK_INFO, OP_CONNECTION, OP_IDXDATA, OP_MSGDATA, U32,
-                     Conn, Corrupt, RawBag, decompress, hop, hu32, parse_conn, read_header)
+from .rawbag import (MAGIC, OP_BAGHEADER, OP_CHUNK, OP_CHUNK_INFO, OP_CONNECTION, OP_IDXDATA, OP_MSGDATA, Conn,
+                     Corrupt, RawBag, decompress, hu32, parse_conn, read_record)
 
 __all__ = ["scan"]
 
@@ -31,12 +31,8 @@ def scan(raw: bytes, problem: str, bar: Any) -> RawBag:
         """Records inside a chunk; returns (last good position, problem or '')."""
         while p < dend:
             try:
-                h, hp = read_header(data_raw, p, dend)
-                op = hop(h, p)
-                if hp + 4 > dend:
-                    raise Corrupt("record cut off", p)
-                (dl,) = U32.unpack_from(data_raw, hp)
-                if hp + 4 + dl > dend:
+                h, op, dp, dl = read_record(data_raw, p, dend)
+                if dp + dl > dend:
                     raise Corrupt("record data cut off", p)
                 if op == OP_CONNECTION:
                     c, _ = parse_conn(data_raw, p, dend)
@@ -47,20 +43,15 @@ def scan(raw: bytes, problem: str, bar: Any) -> RawBag:
                     if len(tv) != 8:
                         raise Corrupt("message record without a time", p)
                     sec, nsec = struct.unpack("<II", tv)
-                    msgs.setdefault(cid, []).append((sec * 1_000_000_000 + nsec, hp + 4 + base_shift, dl))
-                p = hp + 4 + dl
+                    msgs.setdefault(cid, []).append((sec * 1_000_000_000 + nsec, dp + base_shift, dl))
+                p = dp + dl
             except Corrupt as exc:
                 return p, exc.args[0]
         return p, ""
 
     while pos < end:
         try:
-            h, hp = read_header(raw, pos, end)
-            op = hop(h, pos)
-            if hp + 4 > end:
-                raise Corrupt("record cut off", pos)
-            (dl,) = U32.unpack_from(raw, hp)
-            dpos = hp + 4
+            h, op, dpos, dl = read_record(raw, pos, end)
             if op == OP_CHUNK:
                 comp = h.get("compression", b"none").decode("latin-1")
                 if dpos + dl > end:
