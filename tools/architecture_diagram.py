@@ -24,7 +24,7 @@ SPINE = [("navigation\nmessage", "NavSts"), ("filter", "gnc/navigation"), ("guid
 LAYERS = [
     [("cli/", "g500 commands: argparse,\nprinting, exit codes"), ("ros/", "thin nodes, convert,\ndemo, monitor"),
      ("bench/", "make bench figures;\nnothing imports it")],
-    [("trials/", "simulate, campaign, bag I/O,\nanalysis, report, identification")],
+    [("sim/", "headless closed loop,\ncampaigns (pool | Dask)"), ("trials/", "bag I/O, analysis,\nreport, identification")],
     [("gnc/", "coverage, guidance, control, navigation,\narbiter, cycle.py (the spine)")],
     [("vehicle/", "model, thrusters, sensors,\nlink, COLA2 watchdog")],
     [("params/", "config/*.yaml, validated,\ndotted-key overrides"), ("records.py", "NavSample, Command,\nProgress, enums, JSON"),
@@ -69,7 +69,7 @@ def main() -> None:
             arrow(ax, (x0 + i * (w + gap) - gap, y0 + h / 2), (x0 + i * (w + gap), y0 + h / 2))
     # the two callers
     box(ax, 1.6, 7.45, 4.6, 0.85, "onshore bridge", "ros/onshore_node.py: timer at 10 Hz, rospy", GREEN, fs=9.5)
-    box(ax, 7.8, 7.45, 4.6, 0.85, "headless simulator", "trials/simulate.py: simulated time, no ROS", GREEN, fs=9.5)
+    box(ax, 7.8, 7.45, 4.6, 0.85, "headless simulator", "sim/loop.py: simulated time, no ROS", GREEN, fs=9.5)
     arrow(ax, (3.9, 8.3), (5.2, 9.0))
     arrow(ax, (10.1, 8.3), (8.8, 9.0))
     ax.text(7.0, 8.55, "both call the same cycle", ha="center", fontsize=8.5, style="italic", family="DejaVu Sans")

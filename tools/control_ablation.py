@@ -13,7 +13,7 @@ from dataclasses import replace
 from multiprocessing import Pool
 
 from g500_onshore.params import load_controller, load_mission, load_scenario
-from g500_onshore.trials.simulate import simulate_mission
+from g500_onshore.sim.loop import simulate_mission
 
 H = {"plant.thruster_time_constant": 0.2, "plant.thrust_scale": 0.85, "link.loss": 0.3}
 P = "plants/perturbed_{}.yaml"

@@ -34,14 +34,28 @@ EXPECTED_FIELDS = {
         ("std_msgs/Header", "header"), ("uint32", "status_code"),
         ("cola2_msgs/RecoveryAction", "recovery_action"),
     ],
+    "MissionState": [("string", "name"), ("int32", "current_step"), ("time", "last_active")],
+    "CaptainStatus": [
+        ("std_msgs/Header", "header"), ("uint8", "state"), ("string", "message"),
+        ("cola2_msgs/MissionState[]", "loaded_missions"),
+    ],
 }
+#: md5sums the SPEC gives (SPEC section 3), for the wire with a real vehicle.
+EXPECTED_MD5 = {"CaptainStatus": "815ee2fcdca21935c6a469f91057679d"}
 EXPECTED_CONSTANTS = {
     "GoalDescriptor": {"PRIORITY_TELEOPERATION_LOW": 0, "PRIORITY_SAFETY_LOW": 5, "PRIORITY_NORMAL": 10,
                        "PRIORITY_SAFETY": 30, "PRIORITY_TELEOPERATION": 40, "PRIORITY_SAFETY_HIGH": 50,
                        "PRIORITY_TELEOPERATION_HIGH": 60},
     "RecoveryAction": {"NONE": 0, "INFORMATIVE": 1, "ABORT": 2, "ABORT_AND_SURFACE": 3,
                        "EMERGENCY_SURFACE": 4, "DROP_WEIGHT": 5},
+    "CaptainStatus": {"IDLE": 0, "GOTO": 1, "MISSION": 2, "KEEPPOSITION": 3, "SAFETYKEEPPOSITION": 4,
+                      "EXTERNALMISSION": 5, "SECTION": 6},
 }
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED_MD5))
+def test_md5_as_the_spec_gives(name: str) -> None:
+    assert interfaces.rospy_class(name)._md5sum == EXPECTED_MD5[name]
 
 
 def test_every_spec_type_is_shipped() -> None:

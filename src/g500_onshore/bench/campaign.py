@@ -22,8 +22,8 @@ import time
 from pathlib import Path
 
 from ..params import config_path
-from ..trials.campaign import LocalPool, expand, parse_campaign, run_campaign
-from ..trials.campaign.runs import RunTask, fly, warm_up
+from ..sim.campaign import LocalPool, expand, parse_campaign, run_campaign
+from ..sim.campaign.runs import RunTask, fly, warm_up
 from .figure import Bar, Figure
 
 #: 40 runs: with 16, the tail (one worker idle while the other flies the last mission, about

@@ -104,7 +104,7 @@ def _timing() -> list[Figure]:
 
 def _closed_loop(res: I.IdentificationResult, truth: VehicleParams) -> list[Figure]:
     from ..params import load_mission, load_scenario
-    from ..trials.simulate import simulate_mission
+    from ..sim.loop import simulate_mission
 
     identified = truth.with_coefficients(load_coefficients(_yaml_roundtrip(res)))
     out = []

@@ -13,8 +13,8 @@ from dataclasses import replace
 from typing import Any
 
 from ..params import CONFIG_DIR, load_mission, load_scenario, parse_scenario
-from ..trials.campaign.grid import expand, load_campaign
-from ..trials.simulate import simulate_mission
+from ..sim.campaign.grid import expand, load_campaign
+from ..sim.loop import simulate_mission
 from .figure import Bar, Figure
 
 CAMPAIGN = CONFIG_DIR / "campaigns" / "robustness_bench.yaml"

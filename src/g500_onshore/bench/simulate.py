@@ -1,4 +1,4 @@
-"""Benchmark figures of the headless closed loop (``trials/simulate.py``), SPEC section 8.
+"""Benchmark figures of the headless closed loop (``sim/loop.py``), SPEC section 8.
 
 * the Table 4 bars of the default mission (``paper`` and ``harsh``) and the in-loop
   real-time factor (the loop alone, ``simulate_mission``'s own wall time);
@@ -25,7 +25,7 @@ import numpy as np
 from ..gnc.cycle import ControlCycle
 from ..params import load_bridge
 from ..params import CONFIG_DIR, load_controller, load_mission, load_scenario, load_vehicle
-from ..trials.simulate import simulate_mission
+from ..sim.loop import simulate_mission
 from .figure import Bar, Figure, percentile
 
 REPO_ROOT = CONFIG_DIR.parent

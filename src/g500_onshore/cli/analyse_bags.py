@@ -14,8 +14,8 @@ __all__ = ["run"]
 
 def run(args: argparse.Namespace) -> int:
     from ..params import load_mission
-    from ..trials.campaign import LocalPool, default_workers
-    from ..trials.campaign.batch import analyse_bags
+    from ..sim.campaign import LocalPool, default_workers
+    from ..sim.campaign.batch import analyse_bags
 
     bags = list(args.bag)
     if not getattr(args, "out", None):

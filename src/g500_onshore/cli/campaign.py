@@ -56,8 +56,8 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..trials.campaign import DaskCluster, LocalPool, default_workers, load_campaign, run_campaign, summary
-    from ..trials.campaign.runs import warm_up
+    from ..sim.campaign import DaskCluster, LocalPool, default_workers, load_campaign, run_campaign, summary
+    from ..sim.campaign.runs import warm_up
 
     spec = load_campaign(args.file)
     out = Path(args.out) if args.out else Path("runs") / f"campaign-{spec.name}-{time.strftime('%Y%m%d-%H%M%S')}"

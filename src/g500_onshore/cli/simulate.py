@@ -26,7 +26,7 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
 
 
 def print_summary(s: dict[str, Any], bag: str | None = None) -> None:
-    """The human-readable summary of :func:`~g500_onshore.trials.simulate.simulate_mission`."""
+    """The human-readable summary of :func:`~g500_onshore.sim.loop.simulate_mission`."""
     print(f"scenario {s['scenario']} (mode {s['mode']}): "
           f"{'completed' if s['completed'] else 'NOT completed'} in {s['mission_time']:.1f} s, "
           f"waypoint {s['final_waypoint'] + 1}/{s['waypoints']}")
@@ -45,7 +45,7 @@ def print_summary(s: dict[str, Any], bag: str | None = None) -> None:
 def run(args: argparse.Namespace) -> int:
     """Fly the mission; exit status 0 when it completed, 1 when not."""
     from ..params import ParameterError, load_mission, load_scenario, load_vehicle
-    from ..trials.simulate import simulate_mission
+    from ..sim.loop import simulate_mission
 
     mission = load_mission(args.mission)
     scenario = load_scenario(args.scenario)

@@ -248,7 +248,7 @@ class SimVehicleNode:
             if not path.is_file():
                 raise P.ParameterError("mission_file", f"no such file: {mission_file}")
             waypoints = mission_waypoints(P.load_mission(path))
-        from ..trials.simulate import initial_state  # the headless simulator's rule, shared
+        from ..sim.loop import initial_state  # the headless simulator's rule, shared
 
         return tuple(float(v) for v in initial_state(self.scenario, waypoints))
 

@@ -1,7 +1,7 @@
 """The simulated vehicle side, one class for every simulator (SPEC section 10).
 
 :class:`SimulatedVehicle` is what sits on the far side of the buoy link in the headless loop
-(``trials/simulate.py``), in ``sim_vehicle_node`` and in the fault tests' closed loop:
+(``sim/loop.py``), in ``sim_vehicle_node`` and in the fault tests' closed loop:
 
     setpoints received -> COLA2 watchdog (``cola2.py``) -> thruster curves (setpoint -> force,
     ``thrusters.py``) x thrust_scale -> first-order lag of each thruster's force -> wrench

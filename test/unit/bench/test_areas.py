@@ -27,7 +27,7 @@ def test_every_area_builds_its_own_figures(area: str) -> None:
 
 @pytest.mark.parametrize("module", ["g500_onshore.vehicle", "g500_onshore.vehicle.model",
                                     "g500_onshore.vehicle.thrusters", "g500_onshore.vehicle.sensors",
-                                    "g500_onshore.gnc.guidance", "g500_onshore.trials.simulate",
+                                    "g500_onshore.gnc.guidance", "g500_onshore.sim.loop",
                                     "g500_onshore.trials.analysis", "g500_onshore.ros.latency_bench",
                                     "g500_onshore.trials.bagio"])
 def test_domain_modules_keep_no_benchmark_code(module: str) -> None:

@@ -15,7 +15,7 @@ HEAVY = ("scipy", "matplotlib", "rosbags", "filterpy", "pandas", "dask", "tqdm",
 
 def test_simulate_path_imports_no_heavy_library() -> None:
     code = ("import sys, json\n"
-            "import g500_onshore.cli, g500_onshore.trials.simulate, g500_onshore.gnc.cycle, g500_onshore.params\n"
+            "import g500_onshore.cli, g500_onshore.sim.loop, g500_onshore.gnc.cycle, g500_onshore.params\n"
             "from g500_onshore.gnc.navigation import NavigationFilter\n"
             "NavigationFilter()\n"
             f"print(json.dumps(sorted({{m.split('.')[0] for m in sys.modules}} & set({list(HEAVY)!r}))))\n")

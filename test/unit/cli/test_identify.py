@@ -137,7 +137,7 @@ def test_identify_cli_current_lag_and_validation(current_bags, tmp_path, capsys)
 def test_identified_model_flies_the_mission_like_the_true_one(current_bags, tmp_path, capsys):
     """identify -> coefficients YAML -> the controller's model; the truth is the plant."""
     from g500_onshore.params import load_mission, load_scenario
-    from g500_onshore.trials.simulate import simulate_mission
+    from g500_onshore.sim.loop import simulate_mission
 
     bags = sorted(str(p) for p in current_bags.glob("ident_*.bag"))
     out = tmp_path / "out"

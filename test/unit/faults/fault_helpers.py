@@ -1,6 +1,6 @@
 """Shared helpers of the fault-matrix tests (issue 8).
 
-:class:`ClosedLoop` is ``trials/simulate.py``'s loop (plant -> navigator -> uplink ->
+:class:`ClosedLoop` is ``sim/loop.py``'s loop (plant -> navigator -> uplink ->
 ``ControlCycle`` -> downlink -> COLA2 setpoint watchdog -> plant) run through its hooks,
 and records every command the bridge sends and every setpoint message the vehicle receives,
 so that the tests can look at what happens during and after a link fault. Hooks let a test
@@ -20,7 +20,7 @@ from g500_onshore.params import BridgeSettings, load_bridge
 from g500_onshore.params import (LinkParams, MissionSpec, ScenarioParams, load_controller, load_mission,
                                  load_vehicle, parse_mission)
 from g500_onshore.records import NavSample
-from g500_onshore.trials.simulate import MissionLoop
+from g500_onshore.sim.loop import MissionLoop
 
 ZERO = (0.0,) * 5
 VEHICLE = load_vehicle()
@@ -56,7 +56,7 @@ class Record:
 
 @dataclass
 class ClosedLoop:
-    """The headless closed loop (``trials.simulate.MissionLoop``) with the bridge's commands
+    """The headless closed loop (``sim.loop.MissionLoop``) with the bridge's commands
     exposed (see the module docstring)."""
 
     scenario: ScenarioParams

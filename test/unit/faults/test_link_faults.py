@@ -14,7 +14,7 @@ import pytest
 
 from fault_helpers import CYCLE, NAV_TIMEOUT, ClosedLoop, is_zero, well_formed
 from g500_onshore.params import LinkParams, load_mission, load_scenario
-from g500_onshore.trials.simulate import simulate_mission
+from g500_onshore.sim.loop import simulate_mission
 
 MISSION = load_mission()
 HARSH = load_scenario("harsh")      # 0.2 m/s current, nav noise; mode: the product's default

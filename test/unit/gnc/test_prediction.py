@@ -10,7 +10,7 @@ from g500_onshore.gnc.control import Controller, _Axis
 from g500_onshore.gnc.prediction import LoopPredictor, PredictorSettings, predictor_settings
 from g500_onshore.params import (CONFIG_DIR, ParameterError, PlantParams, load_controller, load_mission, load_scenario,
                                  load_vehicle, load_yaml, parse_controller)
-from g500_onshore.trials.simulate import MissionLoop, simulate_mission
+from g500_onshore.sim.loop import MissionLoop, simulate_mission
 from g500_onshore.vehicle.model import Girona500Model
 
 VEH = load_vehicle()

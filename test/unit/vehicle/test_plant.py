@@ -10,7 +10,7 @@ import pytest
 
 from g500_onshore.params import (CONFIG_DIR, ParameterError, PlantParams, load_coefficients, load_mission,
                                  load_scenario, load_vehicle, parse_scenario, resolve_plant_coefficients)
-from g500_onshore.trials.simulate import MissionLoop, simulate_mission
+from g500_onshore.sim.loop import MissionLoop, simulate_mission
 from g500_onshore.vehicle.plant import SimulatedVehicle, plant_vehicle
 
 SP = (-0.4, -0.4, 0.3, 0.3, 0.5)       # forward, down, sway: a wrench with every DOF but yaw

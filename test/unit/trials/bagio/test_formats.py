@@ -15,7 +15,7 @@ from g500_onshore.trials.bagio import BagError, BagWriter, read_trial
 from g500_onshore.trials.bagio.convert import bag_to_ros1_mcap, convert_bag
 from g500_onshore.trials.bagio.formats import BagFormat, bag_format
 from g500_onshore.trials.bagio.series import TrialData
-from g500_onshore.trials.simulate import simulate_mission
+from g500_onshore.sim.loop import simulate_mission
 
 import trial_fixtures as tf
 

@@ -7,8 +7,8 @@ import pytest
 
 from g500_onshore.cli import main
 from g500_onshore.params import ParameterError, parse_scenario
-from g500_onshore.trials.campaign import apply_dotted, expand, load_campaign
-from g500_onshore.trials.campaign.report import heatmap_axes
+from g500_onshore.sim.campaign import apply_dotted, expand, load_campaign
+from g500_onshore.sim.campaign.report import heatmap_axes
 
 from campaign_fixtures import SHORT_MISSION, write_campaign
 

@@ -10,7 +10,7 @@ from pathlib import Path
 import trial_fixtures as tf
 
 from g500_onshore.cli import main
-from g500_onshore.trials.campaign.batch import SUMMARY_COLUMNS, report_dirs
+from g500_onshore.sim.campaign.batch import SUMMARY_COLUMNS, report_dirs
 
 
 def test_several_bags_in_parallel_give_each_bags_own_figures(tmp_path: Path, capsys) -> None:

@@ -30,7 +30,7 @@ from ..params import (BridgeSettings, ControllerParams, LinkParams, MissionSpec,
 from ..vehicle.link import LinkModel
 from ..vehicle.model import DEFAULT_DT
 from ..vehicle.plant import SimulatedVehicle
-from .indicators import depth_indicators, table4
+from ..trials.indicators import depth_indicators, table4
 
 __all__ = ["SimulationResult", "MissionLoop", "initial_state", "simulate_mission"]
 

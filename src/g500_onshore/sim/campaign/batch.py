@@ -46,9 +46,9 @@ def report_dirs(bags: Sequence[str | Path], out: str | Path) -> list[Path]:
 
 def analyse_one(task: BagTask) -> dict[str, Any]:
     """Analyse one bag and write its report; the summary row (``error`` set if it failed)."""
-    from ..analysis import analyse_trial, metrics
-    from ..bagio import read_trial
-    from ..report import write_report
+    from ...trials.analysis import analyse_trial, metrics
+    from ...trials.bagio import read_trial
+    from ...trials.report import write_report
 
     row: dict[str, Any] = {c: None for c in SUMMARY_COLUMNS}
     row["bag"] = task.bag

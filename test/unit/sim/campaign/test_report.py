@@ -8,9 +8,9 @@ from pathlib import Path
 import yaml
 
 from g500_onshore.params import parse_scenario
-from g500_onshore.trials.campaign import CampaignOutcome, expand, load_campaign
-from g500_onshore.trials.campaign.report import worst_runs, write_report
-from g500_onshore.trials.campaign.results import columns
+from g500_onshore.sim.campaign import CampaignOutcome, expand, load_campaign
+from g500_onshore.sim.campaign.report import worst_runs, write_report
+from g500_onshore.sim.campaign.results import columns
 
 from campaign_fixtures import write_campaign
 

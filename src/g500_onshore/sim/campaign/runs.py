@@ -1,4 +1,4 @@
-"""One campaign run: a headless mission (:func:`trials.simulate.simulate_mission`) of the
+"""One campaign run: a headless mission (:func:`sim.loop.simulate_mission`) of the
 applied scenario, in whichever process the executor chose.
 
 A run's randomness comes only from its scenario mapping (its case and its seed, see
@@ -16,7 +16,7 @@ from typing import Any, Mapping, Sequence
 from ...params import BridgeSettings, load_bridge
 from ...params import (ControllerParams, MissionSpec, VehicleParams, load_controller, load_vehicle, parse_mission,
                        parse_scenario)
-from ..simulate import simulate_mission
+from ..loop import simulate_mission
 
 __all__ = ["RunTask", "METRICS", "fly", "error_row", "verdict", "warm_up"]
 

@@ -16,9 +16,9 @@ from pathlib import Path
 import pytest
 
 from g500_onshore.cli import main
-from g500_onshore.trials.campaign import LocalPool, load_campaign, run_campaign
-from g500_onshore.trials.campaign.results import columns
-from g500_onshore.trials.campaign.runs import warm_up
+from g500_onshore.sim.campaign import LocalPool, load_campaign, run_campaign
+from g500_onshore.sim.campaign.results import columns
+from g500_onshore.sim.campaign.runs import warm_up
 
 from campaign_fixtures import write_campaign
 

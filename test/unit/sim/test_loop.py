@@ -7,7 +7,7 @@ from dataclasses import replace
 import pytest
 
 from g500_onshore.params import ParameterError, load_mission, load_scenario, parse_mission
-from g500_onshore.trials.simulate import simulate_mission
+from g500_onshore.sim.loop import simulate_mission
 
 
 @pytest.fixture(scope="module")

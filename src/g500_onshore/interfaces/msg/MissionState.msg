@@ -1,0 +1,3 @@
+string name
+int32 current_step
+time last_active
