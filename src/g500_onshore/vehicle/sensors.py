@@ -14,13 +14,13 @@ Fields of a :class:`~g500_onshore.records.NavSample` produced here:
   the velocity through the water) (+ noise ``velocity``); ``r`` [rad/s] (+ ``yaw_rate_deg``);
 * ``altitude`` = seabed_depth − measured depth, floored at 0 [m] (flat seabed);
 * ``latitude``/``longitude`` [deg] from the measured N, E around the origin, with
-  :func:`ned_to_latlon`; never exactly (0, 0), COLA2's "invalid navigation" mark;
+  :mod:`g500_onshore.geodesy` (``LocalFrame.fast_latlon``); never exactly (0, 0), COLA2's
+  "invalid navigation" mark;
 * ``position_variance`` = (σ_N², σ_E², σ_D²), ``orientation_variance`` = (0, 0, σ_ψ²) [rad²].
 
-Geodesy: a local tangent-plane (flat-earth) approximation using the WGS84 meridian and
-prime-vertical radii of curvature at the origin latitude. Within a few km of the origin its
-error is far below the navigation's (≈ 1 mm at 1 km near 42° N is the neglected curvature
-term); it is exactly invertible (:func:`latlon_to_ned`).
+Geodesy: the product's one conversion, :mod:`g500_onshore.geodesy` (COLA2's local tangent
+plane on WGS-84; ``ned_to_latlon``/``latlon_to_ned`` are re-exported here); the sensor uses its
+second-order expansion about the origin (below 0.1 mm within 1 km), for speed.
 """
 from __future__ import annotations
 
@@ -30,6 +30,8 @@ from typing import Sequence
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .. import geodesy
+from ..geodesy import WGS84_A, WGS84_F, check_origin, earth_radii
 from ..params import NavigationNoise, ParameterError
 from ..records import NavSample
 from .model import _floats
@@ -39,51 +41,27 @@ __all__ = ["NavigationSensor", "ned_to_latlon", "latlon_to_ned", "earth_radii",
 
 #: Origin used by default: the harbour of Sant Feliu de Guíxols (Girona, Spain) [deg].
 DEFAULT_ORIGIN = (41.7775, 3.0345)
-#: WGS84 semi-major axis [m] and flattening.
-WGS84_A = 6378137.0
-WGS84_F = 1.0 / 298.257223563
-_E2 = WGS84_F * (2.0 - WGS84_F)
 _PI = math.pi
 _TWO_PI = 2.0 * math.pi
 #: Samples' worth of Gaussian errors drawn at once (see NavigationSensor.__init__).
 _BLOCK = 256
 
 
-def earth_radii(latitude_deg: float) -> tuple[float, float]:
-    """WGS84 (meridian R_M, prime-vertical R_N) radii of curvature [m] at a latitude [deg]."""
-    s = math.sin(math.radians(latitude_deg))
-    k = 1.0 - _E2 * s * s
-    return WGS84_A * (1.0 - _E2) / (k * math.sqrt(k)), WGS84_A / math.sqrt(k)
-
-
 def _check_origin(origin: Sequence[float]) -> tuple[float, float]:
-    if len(origin) != 2:
-        raise ValueError(f"origin must be (latitude, longitude) [deg], got {origin!r}")
-    lat, lon = float(origin[0]), float(origin[1])
-    if not (math.isfinite(lat) and -89.0 <= lat <= 89.0):
-        raise ValueError(f"origin latitude must be finite and within +-89 deg, got {lat!r}")
-    if not (math.isfinite(lon) and -180.0 <= lon <= 180.0):
-        raise ValueError(f"origin longitude must be finite and within +-180 deg, got {lon!r}")
-    return lat, lon
+    return check_origin(origin)
 
 
 def ned_to_latlon(north: float, east: float, origin: Sequence[float] = DEFAULT_ORIGIN) -> tuple[float, float]:
-    """NED offsets [m] from ``origin`` (lat, lon) [deg] -> (latitude, longitude) [deg]."""
-    lat0, lon0 = _check_origin(origin)
-    rm, rn = earth_radii(lat0)
-    lat = lat0 + math.degrees(float(north) / rm)
-    lon = lon0 + math.degrees(float(east) / (rn * math.cos(math.radians(lat0))))
-    return lat, lon
+    """NED offsets [m] from ``origin`` (lat, lon) [deg] -> (latitude, longitude) [deg]
+    (:func:`g500_onshore.geodesy.ned_to_latlon`, default origin the simulator's)."""
+    return geodesy.ned_to_latlon(north, east, origin)
 
 
 def latlon_to_ned(latitude: float, longitude: float,
                   origin: Sequence[float] = DEFAULT_ORIGIN) -> tuple[float, float]:
-    """(latitude, longitude) [deg] -> (north, east) [m] from ``origin``; inverse of ned_to_latlon."""
-    lat0, lon0 = _check_origin(origin)
-    rm, rn = earth_radii(lat0)
-    dlon = (float(longitude) - lon0 + 180.0) % 360.0 - 180.0
-    return (math.radians(float(latitude) - lat0) * rm,
-            math.radians(dlon) * rn * math.cos(math.radians(lat0)))
+    """(latitude, longitude) [deg] -> (north, east) [m] from ``origin``
+    (:func:`g500_onshore.geodesy.latlon_to_ned`, default origin the simulator's)."""
+    return geodesy.latlon_to_ned(latitude, longitude, origin)
 
 
 class NavigationSensor:
@@ -108,8 +86,6 @@ class NavigationSensor:
             lat0, lon0 = _check_origin((origin_latitude, origin_longitude))
         except ValueError as exc:
             raise ParameterError("sensor.origin", str(exc)) from None
-        if lat0 == 0.0 and lon0 == 0.0:
-            raise ParameterError("sensor.origin", "(0, 0) is COLA2's invalid-navigation mark")
         if not (math.isfinite(seabed_depth) and seabed_depth > 0.0):
             raise ParameterError("sensor.seabed_depth", f"must be finite and > 0, got {seabed_depth!r}")
         self.noise = noise
@@ -118,9 +94,7 @@ class NavigationSensor:
         self.seabed_depth = float(seabed_depth)
         self.frame_id = frame_id
         self._rng = np.random.default_rng(self.seed)
-        rm, rn = earth_radii(lat0)
-        self._deg_per_m_n = math.degrees(1.0 / rm)
-        self._deg_per_m_e = math.degrees(1.0 / (rn * math.cos(math.radians(lat0))))
+        self._latlon = geodesy.LocalFrame(lat0, lon0).fast_latlon
         self._sigma = (float(noise.position), float(noise.position), float(noise.depth),
                        math.radians(noise.yaw_deg), float(noise.velocity), float(noise.velocity),
                        float(noise.velocity), math.radians(noise.yaw_rate_deg))
@@ -145,8 +119,7 @@ class NavigationSensor:
                 ori_var: tuple[float, float, float]) -> NavSample:
         n, e, d, psi, u, v, w, r = xs
         lat0, lon0 = self.origin
-        lat = lat0 + n * self._deg_per_m_n
-        lon = lon0 + e * self._deg_per_m_e
+        lat, lon = self._latlon(n, e)
         if lat == 0.0 and lon == 0.0:   # never COLA2's invalid mark for valid navigation
             lon = 1e-12
         alt = self.seabed_depth - d
