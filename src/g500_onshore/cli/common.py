@@ -58,8 +58,8 @@ def finite_float(text: str) -> float:
     return v
 
 
-#: Options whose value is an "N,E" pair that may start with "-" (``--corner1 -12.5,30``).
-PAIR_OPTIONS = ("--corner1", "--corner2", "--current")
+#: Options whose value is an "N,E" (or "LAT,LON") pair that may start with "-" (``--corner1 -12.5,30``).
+PAIR_OPTIONS = ("--corner1", "--corner2", "--current", "--origin", "--corner1-latlon", "--corner2-latlon")
 
 
 def join_pair_values(argv: Sequence[str]) -> list[str]:

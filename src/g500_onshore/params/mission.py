@@ -3,6 +3,9 @@
 A mission file gives ``coverage: {corner1, corner2, width, radius, depth}`` or
 ``waypoints: [[N, E, D], ...]``, optionally ``acceptance_radius`` [m] and ``yaw_tolerance_deg``
 (1.0 each when absent: the mission-file format's own defaults, SPEC section 7).
+
+A file whose name ends in ``.xml`` is a COLA2 mission (format 2.0, SPEC section 12), read by
+:mod:`.cola2_mission` into waypoints about the NED origin (:func:`load_mission`'s ``origin``).
 """
 from __future__ import annotations
 
@@ -35,7 +38,9 @@ class MissionSpec:
     Waypoints of a coverage mission are laid by :func:`g500_onshore.gnc.coverage.mission_waypoints`.
     ``acceptance_radii`` / ``yaw_tolerances_deg`` hold per-waypoint values where the file
     gives them (else ``None``). ``origin`` says where the mission came from (a file path,
-    "rosparam ~mission", a bag's mission topic).
+    "rosparam ~mission", a bag's mission topic). A mission read from latitude/longitude (a
+    COLA2 mission) keeps the NED origin it was converted about in ``latlon_origin`` (lat, lon)
+    [deg] and what it could not fly as written in ``notes``.
     """
 
     coverage: CoverageSpec | None
@@ -45,6 +50,8 @@ class MissionSpec:
     acceptance_radii: tuple[float, ...] | None = None
     yaw_tolerances_deg: tuple[float, ...] | None = None
     origin: str = ""
+    latlon_origin: tuple[float, float] | None = None
+    notes: tuple[str, ...] = ()
 
 
 def parse_mission(data: Mapping[str, Any], origin: str = "") -> MissionSpec:
@@ -122,7 +129,14 @@ def mission_to_mapping(spec: MissionSpec) -> dict[str, Any]:
     return out
 
 
-def load_mission(path: str | os.PathLike[str] | None = None) -> MissionSpec:
-    """Load a mission YAML file (default ``config/mission_harbour.yaml``)."""
+def load_mission(path: str | os.PathLike[str] | None = None,
+                 origin: Sequence[float] | None = None) -> MissionSpec:
+    """Load a mission YAML file (default ``config/mission_harbour.yaml``), or a COLA2 mission
+    (``.xml``) about ``origin`` (lat, lon) [deg] (else the file's or ``G500_ORIGIN``; see
+    :func:`.cola2_mission.read_cola2_mission`)."""
     p = Path(path) if path is not None else CONFIG_DIR / "mission_harbour.yaml"
+    if p.suffix.lower() == ".xml":
+        from .cola2_mission import read_cola2_mission
+
+        return read_cola2_mission(p, origin)
     return parse_mission(load_yaml(p, "mission"), str(p))
