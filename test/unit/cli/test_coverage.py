@@ -93,3 +93,75 @@ def test_malformed_values_exit_2(capsys, argv, name):
         main(["coverage", *argv])
     assert exc.value.code == 2
     assert name in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------- formats: COLA2, GeoJSON, KML, lat/lon corners
+
+ORIGIN = "41.7775,3.0345"
+C1, C2 = (41.77760, 3.03440), (41.77800, 3.03480)
+
+
+def _ground_distance(a_latlon, b_latlon):
+    from g500_onshore.geodesy import latlon_to_ned
+
+    n, e = latlon_to_ned(b_latlon[0], b_latlon[1], a_latlon)
+    return math.hypot(n, e)
+
+
+def test_geojson_and_kml_put_the_corners_within_0_1_m(tmp_path, capsys):
+    import xml.etree.ElementTree as ET
+
+    gj, kml = tmp_path / "a.geojson", tmp_path / "a.kml"
+    argv = ["coverage", f"--corner1-latlon={C1[0]},{C1[1]}", "--corner2-latlon", f"{C2[0]},{C2[1]}",
+            "--origin", ORIGIN, "--width", "-20", "--radius", "5", "--depth", "4",
+            "--geojson", str(gj), "--kml", str(kml)]
+    data = run_json(capsys, argv)                 # --json stays SPEC 7's object
+    assert {"waypoints", "length", "angle"} <= set(data) and len(data["waypoints"]) == 4
+    fc = json.loads(gj.read_text())
+    feats = {f["properties"]["name"]: f for f in fc["features"]}
+    ring = feats["coverage area"]["geometry"]["coordinates"][0]
+    assert len(ring) == 5 and ring[0] == ring[-1]
+    for lonlat, given in ((ring[0], C1), (ring[1], C2), (feats["corner1"]["geometry"]["coordinates"], C1),
+                          (feats["corner2"]["geometry"]["coordinates"], C2)):
+        assert _ground_distance(given, (lonlat[1], lonlat[0])) < 0.1
+    assert len(feats["coverage path"]["geometry"]["coordinates"]) == 4
+    assert feats["waypoint 1"]["properties"] == {"name": "waypoint 1", "index": 1, "depth": 4.0}
+    # the width: the far corners lie 20 m from the near ones
+    assert _ground_distance((ring[1][1], ring[1][0]), (ring[2][1], ring[2][0])) == pytest.approx(20.0, abs=1e-3)
+
+    ns = {"k": "http://www.opengis.net/kml/2.2"}
+    root = ET.parse(kml).getroot()
+    marks = {pm.find("k:name", ns).text: pm for pm in root.iter("{http://www.opengis.net/kml/2.2}Placemark")}
+    coords = marks["coverage area"].find(".//k:coordinates", ns).text.split()
+    for text, given in ((coords[0], C1), (coords[1], C2), (marks["corner1"].find(".//k:coordinates", ns).text, C1)):
+        lon, lat, _ = (float(v) for v in text.split(","))
+        assert _ground_distance(given, (lat, lon)) < 0.1
+    assert len(marks["coverage path"].find(".//k:coordinates", ns).text.split()) == 4
+
+
+def test_cola2_mission_written_reads_back_the_same_path(tmp_path, capsys):
+    from g500_onshore.gnc.coverage import mission_waypoints
+    from g500_onshore.params import load_mission
+
+    out = tmp_path / "m.xml"
+    data = run_json(capsys, DEFAULT + ["--origin", ORIGIN, "--cola2-mission", str(out), "--mission-kind", "goto"])
+    back = mission_waypoints(load_mission(out))
+    assert max(math.dist(a, b) for a, b in zip(back, data["waypoints"])) < 1e-3
+    assert "COLA2 mission:" in capsys.readouterr().err or out.is_file()
+
+
+@pytest.mark.parametrize("extra,msg", [
+    (["--geojson", "x.json"], "give --origin"),
+    (["--corner1-latlon", "41,3"], "one form, both corners"),
+    (["--origin", "0,0", "--kml", "x.kml"], "invalid-navigation"),
+])
+def test_format_errors_are_one_line(capsys, tmp_path, extra, msg):
+    assert main(DEFAULT + extra) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("g500 coverage: error:") and msg in err and "\n" not in err
+    assert not (tmp_path / "x.json").exists()
+
+
+def test_negative_latlon_pairs_are_joined():
+    assert join_pair_values(["--origin", "-33.9,18.4", "--corner1-latlon", "-33.9,-18.4"]) == [
+        "--origin=-33.9,18.4", "--corner1-latlon=-33.9,-18.4"]
