@@ -21,6 +21,10 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
                    help="analyse what can be recovered from a truncated bag (the report says so)")
     a.add_argument("--workers", type=int, metavar="N", help="several bags: local worker processes (default: the CPUs)")
     a.add_argument("--json", action="store_true", help="print the indicators as one JSON object")
+    a.add_argument("--export", choices=("csv", "mat"), metavar="csv|mat",
+                   help="also write the time series (navigation, truth, setpoints, errors; lat/lon about the "
+                        "bag's NavSts.origin) as CSV files with units in the header, or trial.mat "
+                        "(scipy.io.savemat), into --out (default: the current folder); see README")
     a.set_defaults(run=run)
     return a
 
@@ -60,6 +64,8 @@ def run(args: argparse.Namespace) -> int:
     from ..trials.bagio import BagError, read_trial
 
     bags = args.bag if isinstance(args.bag, list) else [args.bag]
+    if len(bags) > 1 and getattr(args, "export", None):
+        raise CommandError("--export takes one bag (its time series); give the bags one at a time")
     if len(bags) > 1:                      # several bags: in parallel, one summary table
         from .analyse_bags import run as run_many
 
@@ -78,6 +84,11 @@ def run(args: argparse.Namespace) -> int:
 
         html = write_report(result, out)
         print(f"report: {html}", file=sys.stderr)
+    if getattr(args, "export", None):
+        from ..trials.export import export_trial
+
+        for p in export_trial(result, data, args.export, out or "."):
+            print(f"export: {p}", file=sys.stderr)
     if getattr(args, "json", False):
         emit_json(m)
     else:

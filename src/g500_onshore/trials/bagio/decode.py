@@ -82,6 +82,7 @@ _NAV_PATHS = {
     "altitude": "altitude", "latitude": "global_position.latitude", "longitude": "global_position.longitude",
     "roll": "orientation.roll", "pitch": "orientation.pitch", "var_north": "position_variance.north",
     "var_east": "position_variance.east", "var_depth": "position_variance.depth",
+    "origin_latitude": "origin.latitude", "origin_longitude": "origin.longitude",
 }
 
 
@@ -94,7 +95,7 @@ def decode_navsts(buf: np.ndarray, start: np.ndarray, length: np.ndarray, t: np.
     deserialised with a typestore (the bag's own definition) and its fields looked up by name.
     """
     n = start.shape[0]
-    cols = {k: np.full(n, np.nan) for k in NAV_COLUMNS[2:] + ("var_north", "var_east", "var_depth")}
+    cols = {k: np.full(n, np.nan) for k in NAV_COLUMNS[2:] + ("var_north", "var_east", "var_depth", "origin_latitude", "origin_longitude")}
     stamp = np.full(n, np.nan)
     std_md5 = interfaces.msg_definition("NavSts")[1]
     fast_ok = conn is None or conn.md5sum in ("", std_md5)
@@ -128,7 +129,8 @@ def decode_navsts(buf: np.ndarray, start: np.ndarray, length: np.ndarray, t: np.
             stamp[j] = (hs.sec + hs.nanosec * 1e-9) if hs is not None else t[j]
     return NavSeries(t, stamp, cols["north"], cols["east"], cols["depth"], cols["yaw"], cols["u"], cols["v"],
                      cols["w"], cols["r"], cols["altitude"], cols["latitude"], cols["longitude"], cols["roll"],
-                     cols["pitch"], cols["var_north"], cols["var_east"], cols["var_depth"])
+                     cols["pitch"], cols["var_north"], cols["var_east"], cols["var_depth"],
+                     cols["origin_latitude"], cols["origin_longitude"])
 
 
 def decode_setpoints(buf: np.ndarray, raw: bytes, start: np.ndarray, length: np.ndarray, t: np.ndarray,

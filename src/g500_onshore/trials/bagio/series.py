@@ -24,7 +24,8 @@ class NavSeries:
     """A NavSts stream as arrays (one element per message, in bag-time order).
 
     ``t``: bag (record) time [s]; ``stamp``: header.stamp [s]; position [m]; angles [rad];
-    velocities [m/s, rad/s]. ``var_north``... hold position_variance when present.
+    velocities [m/s, rad/s]. ``var_north``... hold position_variance when present;
+    ``origin_latitude``/``origin_longitude`` [deg] the NavSts origin when read from a bag.
     """
 
     t: np.ndarray
@@ -45,6 +46,8 @@ class NavSeries:
     var_north: np.ndarray | None = None
     var_east: np.ndarray | None = None
     var_depth: np.ndarray | None = None
+    origin_latitude: np.ndarray | None = None
+    origin_longitude: np.ndarray | None = None
 
     def __len__(self) -> int:
         return int(self.t.shape[0])
@@ -75,7 +78,8 @@ class NavSeries:
                    a("roll"), a("pitch"),
                    np.array([s.position_variance[0] for s in samples], dtype=float),
                    np.array([s.position_variance[1] for s in samples], dtype=float),
-                   np.array([s.position_variance[2] for s in samples], dtype=float))
+                   np.array([s.position_variance[2] for s in samples], dtype=float),
+                   a("origin_latitude"), a("origin_longitude"))
 
 
 @dataclass

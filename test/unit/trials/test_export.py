@@ -1,0 +1,124 @@
+"""``analyse --export csv|mat``: the time series with units, lat/lon about the bag's origin."""
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.io import loadmat
+
+from g500_onshore import cli
+from g500_onshore.geodesy import ned_to_latlon
+from g500_onshore.records import Command, NavSample
+from g500_onshore.trials.analysis import analyse_trial
+from g500_onshore.trials.bagio import BagWriter, read_trial
+from g500_onshore.trials.export import export_trial
+
+import trial_fixtures as tf
+
+ORIGIN = (41.7775, 3.0345)
+NAMES = ("surge_port", "surge_starboard", "heave_bow", "heave_stern", "sway")
+
+
+def _bag(path: Path, origin=ORIGIN) -> None:
+    """20 s north along E = 0 at 0.5 m/s, e = 0.3 sin(2 pi t / 10); truth 0.1 m west of navigation."""
+    with BagWriter(path) as w:
+        for i in range(400):
+            t = 100.0 + i / 20.0
+            e = float(tf.sine_east(np.array([i / 20.0]))[0])
+            kw = dict(stamp=t, north=0.5 * i / 20.0, depth=4.0, yaw=0.0, u=0.5, latitude=ORIGIN[0] + 1e-6,
+                      longitude=ORIGIN[1], origin_latitude=origin[0], origin_longitude=origin[1])
+            w.nav(t, NavSample(east=e, **kw))
+            w.ground_truth(t, NavSample(east=e - 0.1, **kw))
+            if i % 2 == 0:
+                w.setpoints(t, Command(t, (-0.3, -0.3, 0.1, 0.1, 0.0), "girona500/base_link", "autonomy"))
+                w.progress(t, {**tf.progress_record(t), "start": [0.0, 0.0, 4.0], "target": [100.0, 0.0, 4.0]})
+
+
+def _read_csv(p: Path) -> tuple[list[str], list[list[str]]]:
+    with p.open() as fh:
+        rows = list(csv.reader(fh))
+    return rows[0], rows[1:]
+
+
+@pytest.fixture()
+def trial(tmp_path):
+    p = tmp_path / "t.bag"
+    _bag(p)
+    data = read_trial(p)
+    return data, analyse_trial(data)
+
+
+def test_csv_has_units_errors_and_latlon(trial, tmp_path):
+    data, result = trial
+    paths = export_trial(result, data, "csv", tmp_path / "x", NAMES)
+    assert [p.name for p in paths] == ["navigation.csv", "ground_truth.csv", "setpoints.csv"]
+    head, rows = _read_csv(paths[0])
+    for col in ("t [s]", "north [m]", "east [m]", "depth [m]", "yaw [rad]", "latitude [deg]", "longitude [deg]",
+                "cross_track_error [m]", "yaw_error [rad]", "depth_error [m]", "desired_yaw [rad]",
+                "target_north [m]", "source"):
+        assert col in head
+    assert len(rows) == 400
+    c = {h: i for i, h in enumerate(head)}
+    t = np.array([float(r[c["t [s]"]]) for r in rows])
+    e = np.array([float(r[c["cross_track_error [m]"]]) for r in rows])
+    assert np.max(np.abs(e - tf.sine_east(t))) < 1e-4              # Eq. 16 on a leg due north: e = E
+    lat = np.array([float(r[c["latitude [deg]"]]) for r in rows])
+    lon = np.array([float(r[c["longitude [deg]"]]) for r in rows])
+    want = ned_to_latlon(data.navigation.north, data.navigation.east, ORIGIN)
+    assert np.max(np.abs(lat - want[0])) < 1e-8 and np.max(np.abs(lon - want[1])) < 1e-8
+    assert all(r[c["source"]] == "autonomy" for r in rows)
+    assert all(len(r[c["north [m]"]].split(".")[1]) == 4 for r in rows)    # no 230.20000000000002
+    gh, grows = _read_csv(paths[1])
+    ge = np.array([float(r[gh.index("cross_track_error [m]")]) for r in grows])
+    assert np.max(np.abs(ge - (tf.sine_east(t) - 0.1))) < 1e-4
+    sh, srows = _read_csv(paths[2])
+    assert sh[2:7] == [f"{n} [-1..1]" for n in NAMES] and len(srows) == 200 and float(srows[0][2]) == -0.3
+
+
+#: The variables README and trials/export.py document for trial.mat.
+MAT_VARIABLES = ("nav_t", "nav_bag_time", "nav_stamp", "nav_north", "nav_east", "nav_depth", "nav_yaw", "nav_u",
+                 "nav_v", "nav_w", "nav_r", "nav_altitude", "nav_latitude", "nav_longitude", "nav_target_north",
+                 "nav_target_east", "nav_target_depth", "nav_desired_yaw", "nav_cross_track_error",
+                 "nav_yaw_error", "nav_depth_error", "nav_counted", "nav_source", "truth_t", "truth_north",
+                 "truth_east", "truth_depth", "truth_yaw", "truth_latitude", "truth_longitude",
+                 "truth_cross_track_error", "setpoints_t", "setpoints_surge_port", "setpoints_sway",
+                 "setpoints_frame_id", "origin", "bag", "thruster_names", "units")
+
+
+def test_mat_loads_with_the_documented_variables(trial, tmp_path):
+    data, result = trial
+    (p,) = export_trial(result, data, "mat", tmp_path, NAMES)
+    m = loadmat(p)
+    missing = [k for k in MAT_VARIABLES if k not in m]
+    assert not missing
+    assert m["nav_north"].shape == (400, 1) and m["setpoints_sway"].shape == (200, 1)
+    assert m["origin"].tolist() == [list(ORIGIN)]
+    assert np.allclose(m["nav_cross_track_error"][:, 0], tf.sine_east(m["nav_t"][:, 0]), atol=1e-9)
+    assert str(m["units"]["nav_north"][0, 0][0]) == "m" and str(m["units"]["nav_latitude"][0, 0][0]) == "deg"
+    import g500_onshore.trials.export as ex
+    for k in MAT_VARIABLES:                          # every variable is named in the module's documentation
+        name = k.split("_", 1)[1] if k.startswith(("nav_", "truth_", "setpoints_")) else k
+        assert f"``{name}``" in ex.__doc__, k
+
+
+def test_unknown_origin_leaves_latlon_empty(tmp_path):
+    p = tmp_path / "u.bag"
+    _bag(p, origin=(0.0, 0.0))                      # COLA2's invalid mark
+    data = read_trial(p)
+    (nav_csv, *_) = export_trial(analyse_trial(data), data, "csv", tmp_path / "o", NAMES)
+    head, rows = _read_csv(nav_csv)
+    assert all(r[head.index("latitude [deg]")] == "" for r in rows)
+
+
+def test_cli_export_and_one_bag_only(tmp_path, capsys):
+    p = tmp_path / "t.bag"
+    _bag(p)
+    assert cli.main(["analyse", str(p), "--export", "mat", "--out", str(tmp_path / "o"), "--json"]) == 0
+    cap = capsys.readouterr()
+    assert (tmp_path / "o" / "trial.mat").is_file() and "export:" in cap.err and cap.out.count("\n") == 1
+    assert cli.main(["analyse", str(p), str(p), "--export", "csv", "--out", str(tmp_path / "o2")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("g500 analyse: error: --export takes one bag") and "\n" not in err
