@@ -43,9 +43,12 @@ from typing import Any, Sequence
 import numpy as np
 import pymap3d
 
-__all__ = ["WGS84_A", "WGS84_F", "earth_radii", "check_origin", "parse_origin", "origin_known",
+__all__ = ["MAX_DISTANCE", "WGS84_A", "WGS84_F", "earth_radii", "check_origin", "parse_origin", "origin_known",
            "latlon_to_ned", "ned_to_latlon", "LocalFrame"]
 
+#: Farthest a lat/lon input may lie from the origin [m], as the navigation gates' |N|, |E|
+#: bound (gnc/navigation/gates.py MAX_HORIZONTAL): beyond it the bridge would reject the position.
+MAX_DISTANCE = 1.0e5
 #: WGS-84 semi-major axis [m] and flattening.
 WGS84_A = 6378137.0
 WGS84_F = 1.0 / 298.257223563

@@ -26,7 +26,8 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
                     "NavSts.origin: WGS-84 local tangent plane, as COLA2).",
         epilog="Corners: --corner1/--corner2 in NED metres, or --corner1-latlon/--corner2-latlon in degrees "
                "(then --origin defaults to corner 1 and the table is in NED about it). Files written are "
-               "named on stderr; --json stays one object on stdout.")
+               "named on stderr; --json stays one object on stdout. A COLA2 mission (.xml) is read back wherever a mission file is "
+               "accepted, about the file's <ned_origin> (or G500_ORIGIN=LAT,LON).")
     c.add_argument("--corner1", type=parse_pair, metavar="N,E", help="corner 1 (N1,E1) [m]")
     c.add_argument("--corner2", type=parse_pair, metavar="N,E", help="corner 2 (N2,E2) [m]")
     c.add_argument("--corner1-latlon", type=parse_pair, metavar="LAT,LON", help="corner 1 in latitude,longitude [deg]")
@@ -76,7 +77,7 @@ def _origin(args: argparse.Namespace) -> tuple[float, float] | None:
 
 def corners_ne(args: argparse.Namespace) -> tuple[tuple[float, float], tuple[float, float], tuple[float, float] | None]:
     """(corner 1, corner 2) in NED and the origin, from either form of the corner options."""
-    from ..geodesy import check_origin, latlon_to_ned
+    from ..geodesy import MAX_DISTANCE, check_origin, latlon_to_ned
 
     ned = [getattr(args, "corner1", None), getattr(args, "corner2", None)]
     geo = [getattr(args, "corner1_latlon", None), getattr(args, "corner2_latlon", None)]
@@ -95,6 +96,10 @@ def corners_ne(args: argparse.Namespace) -> tuple[tuple[float, float], tuple[flo
             print(f"g500 coverage: NED origin = corner 1 ({origin[0]:.7f}, {origin[1]:.7f}); give --origin "
                   "for the navigator's", file=sys.stderr)
         c = [latlon_to_ned(v[0], v[1], origin) for v in geo]
+        for name, (n, e) in zip(("--corner1-latlon", "--corner2-latlon"), c):
+            if max(abs(n), abs(e)) > MAX_DISTANCE:
+                raise CommandError(f"{name}: {math.hypot(n, e) / 1000:.0f} km from the origin; positions farther than "
+                                   f"{MAX_DISTANCE / 1000:g} km in N or E are beyond the bridge's navigation gates")
         return (float(c[0][0]), float(c[0][1])), (float(c[1][0]), float(c[1][1])), origin
     raise CommandError("give the corners as --corner1 N,E --corner2 N,E or as --corner1-latlon LAT,LON "
                        "--corner2-latlon LAT,LON (one form, both corners)")

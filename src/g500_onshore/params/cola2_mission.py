@@ -319,6 +319,11 @@ def read_cola2_mission(path: str | os.PathLike[str], origin: Sequence[float] | N
     lats = [q[0] for q in points]
     lons = [q[1] for q in points]
     ns, es = geodesy.latlon_to_ned(lats, lons, (lat0, lon0))
+    for n, e, q in zip(ns, es, points):
+        if max(abs(n), abs(e)) > geodesy.MAX_DISTANCE:
+            raise doc.error(q[4], f"a waypoint {math.hypot(n, e) / 1000:.0f} km from the NED origin ({lat0}, {lon0}): "
+                            f"beyond the {geodesy.MAX_DISTANCE / 1000:g} km of the bridge's navigation gates "
+                            "(is the origin the navigator's?)")
     mapping = {"waypoints": [{"position": [float(n), float(e), q[2]], "acceptance_radius": q[3]}
                              for n, e, q in zip(ns, es, points)]}
     try:

@@ -165,3 +165,9 @@ def test_format_errors_are_one_line(capsys, tmp_path, extra, msg):
 def test_negative_latlon_pairs_are_joined():
     assert join_pair_values(["--origin", "-33.9,18.4", "--corner1-latlon", "-33.9,-18.4"]) == [
         "--origin=-33.9,18.4", "--corner1-latlon=-33.9,-18.4"]
+
+
+def test_latlon_corners_far_from_the_origin_are_refused(capsys):
+    assert main(["coverage", "--corner1-latlon", "41.7775,3.0345", "--corner2-latlon", "43.0,3.0345", "--width", "-20",
+                 "--radius", "5"]) == 2
+    assert "beyond the bridge's navigation gates" in capsys.readouterr().err

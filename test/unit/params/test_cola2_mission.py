@@ -123,3 +123,10 @@ def test_malformed_files_are_one_line_saying_where(tmp_path, text, where):
 def test_yaml_missions_unchanged():
     spec = load_mission()
     assert spec.coverage is not None and spec.latlon_origin is None and spec.notes == ()
+
+
+def test_a_mission_far_from_its_origin_is_refused(tmp_path):
+    f = tmp_path / "far.xml"
+    f.write_text(write_cola2_mission(WPS[:2], ORIGIN))
+    with pytest.raises(ParameterError, match=r"far.xml:\d+: a waypoint 1\d\d km from the NED origin"):
+        read_cola2_mission(f, (42.8, 3.0345))
