@@ -113,12 +113,31 @@ def test_unknown_origin_leaves_latlon_empty(tmp_path):
     assert all(r[head.index("latitude [deg]")] == "" for r in rows)
 
 
-def test_cli_export_and_one_bag_only(tmp_path, capsys):
+def test_cli_export_and_one_bag_only(tmp_path, capsys, monkeypatch):
     p = tmp_path / "t.bag"
     _bag(p)
-    assert cli.main(["analyse", str(p), "--export", "mat", "--out", str(tmp_path / "o"), "--json"]) == 0
+    monkeypatch.chdir(tmp_path)                      # no --out: the current folder (and no report)
+    assert cli.main(["analyse", str(p), "--export", "mat", "--json"]) == 0
     cap = capsys.readouterr()
-    assert (tmp_path / "o" / "trial.mat").is_file() and "export:" in cap.err and cap.out.count("\n") == 1
+    assert (tmp_path / "trial.mat").is_file() and not (tmp_path / "report.html").exists()
+    assert "export: trial.mat" in cap.err and cap.out.count("\n") == 1
     assert cli.main(["analyse", str(p), str(p), "--export", "csv", "--out", str(tmp_path / "o2")]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("g500 analyse: error: --export takes one bag") and "\n" not in err
+
+
+def test_simulator_bag_latlon_matches_its_navigator_global_position(tmp_path, capsys):
+    """One conversion: the exported lat/lon (exact, from N/E and NavSts.origin) and the simulated
+    navigator's global_position (its second-order expansion) agree to 1e-9 deg (0.1 mm)."""
+    mission = tmp_path / "m.yaml"
+    mission.write_text("waypoints: [[0, 0, 0.5], [8, 6, 0.5]]\n")
+    bag = tmp_path / "s.bag"
+    assert cli.main(["simulate", "--mission", str(mission), "--bag", str(bag), "--json"]) == 0
+    capsys.readouterr()
+    data = read_trial(bag)
+    (p,) = export_trial(analyse_trial(data), data, "mat", tmp_path, NAMES)
+    m = loadmat(p)
+    assert np.all(np.isfinite(m["nav_latitude"])) and m["origin"].shape == (1, 2)
+    assert np.max(np.abs(m["nav_latitude"][:, 0] - data.navigation.latitude)) < 1e-9
+    assert np.max(np.abs(m["nav_longitude"][:, 0] - data.navigation.longitude)) < 1e-9
+    assert np.max(np.abs(m["truth_latitude"][:, 0] - data.ground_truth.latitude)) < 1e-9
