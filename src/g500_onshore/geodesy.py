@@ -3,8 +3,11 @@
 Method (the one COLA2's navigator uses, cola2_lib's ``Ned`` class): a **local tangent plane on
 WGS-84**. A point's geodetic (latitude, longitude, height 0) goes to Earth-centred Earth-fixed
 (ECEF) coordinates and is rotated into the North-East-Down frame tangent to the ellipsoid at the
-origin; (N, E) are its first two coordinates. The conversions themselves are pymap3d's
-(``geodetic2ned`` / ``ned2geodetic``, pinned in requirements.txt).
+origin; (N, E) are its first two coordinates. Written here with NumPy (geodetic -> ECEF in
+closed form, ECEF -> geodetic by Bowring's formula iterated twice, below 1e-9 m near the
+surface) rather than imported: pymap3d (pinned in requirements.txt) costs 20-90 ms of import on
+every ``g500`` start, against a start-up bar of 3x numpy's import; the tests check this module
+against pymap3d's ``geodetic2ned`` / ``ned2geodetic`` to 1e-6 m.
 
 * :func:`latlon_to_ned` is exactly that projection (height 0: a mission's depth is its own
   number, never taken from the conversion, as COLA2's captain does);
@@ -41,7 +44,6 @@ from dataclasses import dataclass
 from typing import Any, Sequence
 
 import numpy as np
-import pymap3d
 
 __all__ = ["MAX_DISTANCE", "WGS84_A", "WGS84_F", "earth_radii", "check_origin", "parse_origin", "origin_known",
            "latlon_to_ned", "ned_to_latlon", "LocalFrame"]
@@ -53,6 +55,8 @@ MAX_DISTANCE = 1.0e5
 WGS84_A = 6378137.0
 WGS84_F = 1.0 / 298.257223563
 _E2 = WGS84_F * (2.0 - WGS84_F)
+_B = WGS84_A * (1.0 - WGS84_F)          # semi-minor axis [m]
+_EP2 = _E2 / (1.0 - _E2)                # second eccentricity squared
 
 
 def earth_radii(latitude_deg: float) -> tuple[float, float]:
@@ -101,25 +105,56 @@ def _out(x: Any, like: Any) -> Any:
     return float(x) if np.ndim(like) == 0 else np.asarray(x, dtype=float)
 
 
+def _ecef(lat: np.ndarray, lon: np.ndarray, h: np.ndarray | float) -> np.ndarray:
+    """Geodetic (radians, metres) -> ECEF [m], shape (3, ...)."""
+    s, c = np.sin(lat), np.cos(lat)
+    n = WGS84_A / np.sqrt(1.0 - _E2 * s * s)
+    return np.stack([(n + h) * c * np.cos(lon), (n + h) * c * np.sin(lon), (n * (1.0 - _E2) + h) * s])
+
+
+def _geodetic(xyz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """ECEF [m] -> (latitude, longitude) [rad]: Bowring's formula, iterated twice."""
+    x, y, z = xyz
+    p = np.hypot(x, y)
+    beta = np.arctan2(WGS84_A * z, _B * p)
+    for _ in range(2):
+        lat = np.arctan2(z + _EP2 * _B * np.sin(beta) ** 3, p - _E2 * WGS84_A * np.cos(beta) ** 3)
+        beta = np.arctan2((1.0 - WGS84_F) * np.sin(lat), np.cos(lat))
+    return lat, np.arctan2(y, x)
+
+
+def _frame(origin: Sequence[float]) -> tuple[float, float, np.ndarray, np.ndarray]:
+    """(lat0, lon0) [deg], the origin's ECEF (3, 1) and the ECEF -> NED rotation (3, 3)."""
+    lat0, lon0 = check_origin(origin)
+    p, l = math.radians(lat0), math.radians(lon0)
+    sp, cp, sl, cl = math.sin(p), math.cos(p), math.sin(l), math.cos(l)
+    rot = np.array([[-sp * cl, -sp * sl, cp], [-sl, cl, 0.0], [-cp * cl, -cp * sl, -sp]])
+    return lat0, lon0, _ecef(np.array(p), np.array(l), 0.0).reshape(3, 1), rot
+
+
 def latlon_to_ned(latitude: Any, longitude: Any, origin: Sequence[float]) -> tuple[Any, Any]:
     """(latitude, longitude) [deg] -> (north, east) [m] on the tangent plane at ``origin``."""
-    lat0, lon0 = check_origin(origin)
-    lat = np.asarray(latitude, dtype=float)
-    lon = np.asarray(longitude, dtype=float)
-    n, e, _ = pymap3d.geodetic2ned(lat, lon, np.zeros_like(lat), lat0, lon0, 0.0)
-    return _out(n, latitude), _out(e, latitude)
+    _, _, x0, rot = _frame(origin)
+    lat = np.radians(np.asarray(latitude, dtype=float))
+    lon = np.radians(np.asarray(longitude, dtype=float))
+    xyz = _ecef(lat.ravel(), lon.ravel(), 0.0)
+    ned = rot @ (xyz - x0)
+    return _out(ned[0].reshape(lat.shape), latitude), _out(ned[1].reshape(lat.shape), latitude)
 
 
 def ned_to_latlon(north: Any, east: Any, origin: Sequence[float]) -> tuple[Any, Any]:
     """(north, east) [m] from ``origin`` -> (latitude, longitude) [deg]; the exact inverse of
     :func:`latlon_to_ned` (see the module text)."""
-    lat0, lon0 = check_origin(origin)
+    lat0, lon0, x0, rot = _frame(origin)
     rm, rn = earth_radii(lat0)
     n = np.asarray(north, dtype=float)
     e = np.asarray(east, dtype=float)
-    sag = 0.5 * (n * n / rm + e * e / rn)          # the ellipsoid below the tangent plane
-    lat, lon, _ = pymap3d.ned2geodetic(n, e, sag, lat0, lon0, 0.0)
-    return _out(lat, north), _out(lon, north)
+    nr, er = n.ravel(), e.ravel()
+    sag = 0.5 * (nr * nr / rm + er * er / rn)          # the ellipsoid below the tangent plane
+    xyz = x0 + rot.T @ np.stack([nr, er, sag])
+    lat, lon = _geodetic(xyz)
+    lon_deg = (np.degrees(lon) + 180.0) % 360.0 - 180.0
+    return _out(np.degrees(lat).reshape(n.shape), north), _out(lon_deg.reshape(n.shape), north)
 
 
 @dataclass(frozen=True)

@@ -37,6 +37,18 @@ def test_points_are_on_the_ellipsoid_and_project_onto_the_tangent_plane():
     assert d == pytest.approx(5000.0, rel=5e-3)
 
 
+@pytest.mark.parametrize("origin", [ORIGIN, (-33.9, 18.4), (60.0, -179.999), (88.5, 45.0)])
+def test_same_as_pymap3d(origin):
+    """The reference implementation (pymap3d 3.2.0) agrees to 1e-6 m both ways."""
+    rng = np.random.default_rng(3)
+    n, e = rng.uniform(-10000, 10000, 200), rng.uniform(-10000, 10000, 200)
+    lat, lon = ned_to_latlon(n, e, origin)
+    pn, pe, _ = pymap3d.geodetic2ned(lat, lon, np.zeros_like(lat), *origin, 0.0)
+    assert np.max(np.hypot(pn - n, pe - e)) < 1e-6
+    qn, qe = latlon_to_ned(lat, lon, origin)
+    assert np.max(np.hypot(qn - pn, qe - pe)) < 1e-6
+
+
 def test_scalars_give_floats_arrays_give_arrays():
     lat, lon = ned_to_latlon(10.0, 20.0, ORIGIN)
     assert type(lat) is float and type(lon) is float

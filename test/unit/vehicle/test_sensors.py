@@ -41,7 +41,7 @@ def test_geodesy_against_haversine():
         lat, lon = ned_to_latlon(n, e, origin)
         d = haversine(origin[0], origin[1], lat, lon)
         assert d == pytest.approx(math.hypot(n, e), rel=5e-3)    # sphere vs ellipsoid
-        assert latlon_to_ned(lat, lon, origin) == pytest.approx((n, e), abs=1e-9)
+        assert latlon_to_ned(lat, lon, origin) == pytest.approx((n, e), abs=1e-8)   # ECEF coordinates (6e6 m) carry ~1e-9 m of rounding
     # 1 degree of latitude near 41.8 N is about 111.07 km on WGS84.
     assert latlon_to_ned(42.7775, 3.0345, origin)[0] == pytest.approx(111_070, rel=1e-3)
     with pytest.raises(ValueError, match="latitude"):
