@@ -191,7 +191,9 @@ def _float(doc: _Located, el: ET.Element, tag: str, ctx: str, *, lo: float | Non
     if positive and x <= 0.0:
         raise doc.error(line, f"{ctx}, {tag}: must be > 0, got {text}")
     if (lo is not None and x < lo) or (hi is not None and x > hi):
-        raise doc.error(line, f"{ctx}, {tag}: must be within [{lo}, {hi}], got {text}")
+        rng = f"within [{lo:g}, {hi:g}]" if lo is not None and hi is not None else (
+            f">= {lo:g}" if lo is not None else f"<= {hi:g}")
+        raise doc.error(line, f"{ctx}, {tag}: must be {rng}, got {text}")
     return x
 
 

@@ -130,3 +130,13 @@ def test_a_mission_far_from_its_origin_is_refused(tmp_path):
     f.write_text(write_cola2_mission(WPS[:2], ORIGIN))
     with pytest.raises(ParameterError, match=r"far.xml:\d+: a waypoint 1\d\d km from the NED origin"):
         read_cola2_mission(f, (42.8, 3.0345))
+
+
+def test_out_of_range_values_say_the_range(tmp_path):
+    f = tmp_path / "r.xml"
+    f.write_text(_one_step("goto", GOTO.format(hm="0").replace("<final_depth>3", "<final_depth>-1")))
+    with pytest.raises(ParameterError, match=r"r.xml:7: .*final_depth: must be >= 0, got -1"):
+        read_cola2_mission(f, ORIGIN)
+    f.write_text(_one_step("goto", GOTO.format(hm="0").replace("41.7780", "91")))
+    with pytest.raises(ParameterError, match=r"final_latitude: must be within \[-90, 90\], got 91"):
+        read_cola2_mission(f, ORIGIN)
