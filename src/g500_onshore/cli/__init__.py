@@ -18,7 +18,7 @@ import sys
 from typing import Sequence
 
 from ..params import ParameterError
-from .common import CommandError, emit_json, finite_float, join_pair_values, parse_pair
+from .common import CommandError, Parser, emit_json, finite_float, join_pair_values, parse_pair
 
 __all__ = ["main", "build_parser", "CommandError", "emit_json", "parse_pair", "finite_float",
            "join_pair_values", "COMMANDS"]
@@ -28,7 +28,7 @@ COMMANDS: tuple[str, ...] = ("coverage", "simulate", "analyse", "ident_data", "i
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
+    p = Parser(
         prog="g500",
         description="Onshore GNC tools for the Girona500 AUV (Villa et al. 2021).",
     )
@@ -40,12 +40,19 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(join_pair_values(sys.argv[1:] if argv is None else list(argv)))
+    args, extra = parser.parse_known_args(join_pair_values(sys.argv[1:] if argv is None else list(argv)))
+    if extra:                       # named after the sub-command, as its own errors are
+        parser.exit(2, f"g500 {args.command}: error: unrecognized arguments: {' '.join(extra)}\n")
     try:
         return int(args.run(args) or 0)
     except (ParameterError, CommandError, FileNotFoundError) as exc:
         print(f"g500 {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:         # stdout closed early (``g500 coverage ... | head``): not an error
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except KeyboardInterrupt:
         print(f"g500 {args.command}: interrupted", file=sys.stderr)
         return 130

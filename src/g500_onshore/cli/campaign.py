@@ -1,9 +1,10 @@
-"""``g500 campaign FILE.yaml [--workers N] [--scheduler ADDRESS [--connect-timeout S]] [--out DIR] [--json]``.
+"""``g500 campaign FILE.yaml [--workers N] [--scheduler ADDRESS [--connect-timeout S]] [--out DIR] [--force] [--json]``.
 
 A grid of headless missions (SPEC section 10) on a local process pool (``--workers``, default
-the number of CPUs) or on a running Dask cluster (``--scheduler tcp://HOST:PORT``). Exit
-status: 0 every run passed, 1 some run failed, 2 bad input, 130 interrupted (every finished
-row is kept; the same ``--out`` resumes).
+the number of CPUs; more than the CPUs are clamped to them, with a note) or on a running Dask
+cluster (``--scheduler tcp://HOST:PORT``). Exit status: 0 every run passed, 1 some run failed,
+2 bad input (also: ``--out`` holds another campaign, see ``--force``), 130 interrupted (every
+finished row is kept; the same ``--out`` resumes the same campaign).
 """
 from __future__ import annotations
 
@@ -13,19 +14,9 @@ import time
 from pathlib import Path
 from typing import Any
 
-from .common import CommandError, emit_json
+from .common import CommandError, clamp_workers, emit_json, workers_option
 
 __all__ = ["register", "run"]
-
-
-def _workers(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number of workers, got {text!r}") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"expected at least 1 worker, got {n}")
-    return n
 
 
 def _seconds(text: str) -> float:
@@ -44,23 +35,32 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
                                           "values and seeds (SPEC section 10).")
     p.add_argument("file", metavar="FILE.yaml", help="campaign file (name, scenario, grid, seeds, bars)")
     where = p.add_mutually_exclusive_group()
-    where.add_argument("--workers", type=_workers, metavar="N", help="local worker processes (default: the CPUs)")
+    where.add_argument("--workers", type=workers_option, metavar="N",
+                       help="local worker processes (default and most: the CPUs)")
     where.add_argument("--scheduler", metavar="ADDRESS", help="a running Dask scheduler, e.g. tcp://host:8786")
     p.add_argument("--connect-timeout", type=_seconds, default=10.0, metavar="S",
                    help="with --scheduler: how long to try reaching it (default 10 s)")
     p.add_argument("--out", metavar="DIR", help="output folder (default runs/campaign-<name>-<timestamp>); "
-                                                "an existing one is resumed")
+                                                "an existing one of the same campaign is resumed")
+    p.add_argument("--force", action="store_true",
+                   help="start over in --out even if it holds another campaign (its outputs are moved to "
+                        "--out/previous-<time>/)")
     p.add_argument("--json", action="store_true", help="print one JSON summary with every run's results")
     p.set_defaults(run=run)
     return p
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..sim.campaign import DaskCluster, LocalPool, default_workers, load_campaign, run_campaign, summary
+    from ..sim.campaign import (CampaignMismatch, DaskCluster, LocalPool, check_out, default_workers, load_campaign,
+                                mismatch, run_campaign, summary)
     from ..sim.campaign.runs import warm_up
 
     spec = load_campaign(args.file)
     out = Path(args.out) if args.out else Path("runs") / f"campaign-{spec.name}-{time.strftime('%Y%m%d-%H%M%S')}"
+    force = bool(getattr(args, "force", False))
+    _, diffs = check_out(spec, out)
+    if diffs and not force:         # before any worker starts
+        raise CommandError(str(mismatch(out, diffs)))
     if args.scheduler:
         try:
             executor: Any = DaskCluster(args.scheduler, timeout=args.connect_timeout)
@@ -68,12 +68,16 @@ def run(args: argparse.Namespace) -> int:
             raise CommandError(str(exc)) from None
     else:
         warm_up(fly_once=True)         # config/ read and code warmed here: the forked workers inherit it
-        executor = LocalPool(args.workers or default_workers(), initializer=warm_up)
+        executor = LocalPool(clamp_workers(args.workers, default_workers(), "campaign"), initializer=warm_up)
     print(f"campaign {spec.name}: {spec.runs} runs on a {executor.description}, results in {out}", file=sys.stderr)
     try:
-        outcome = run_campaign(spec, executor, out, clock=time.perf_counter, progress=True)
+        outcome = run_campaign(spec, executor, out, clock=time.perf_counter, progress=True, force=force)
+    except CampaignMismatch as exc:
+        raise CommandError(str(exc)) from None
     finally:
         executor.close()
+    if outcome.moved_to is not None:
+        print(f"g500 campaign: --force: the earlier outputs of {out} are in {outcome.moved_to}", file=sys.stderr)
     s = summary(outcome)
     if args.json:
         emit_json(s)

@@ -40,6 +40,7 @@ from typing import Sequence
 
 from .. import params
 from ..params import ParameterError
+from ..params.limits import check_coverage
 
 __all__ = [
     "CoveragePath",
@@ -113,6 +114,8 @@ def coverage_path(spec: params.CoverageSpec, *, prefix: str = "coverage.") -> Co
     if depth < 0.0:
         raise ParameterError(f"{prefix}depth", f"must be >= 0 (positive down), got {depth!r}")
 
+    # lanes and path length counted against config/limits.yaml before a waypoint is laid
+    check_coverage(prefix, (n1, e1), (n2, e2), width, radius, depth, _LANE_SLACK)
     alpha = math.atan2(e2 - e1, n2 - n1)
     along = ((n2 - n1) / length, (e2 - e1) / length)           # unit corner1 -> corner2
     side = 1.0 if width > 0.0 else -1.0                          # +1: right, -1: left

@@ -15,6 +15,7 @@ value raises :class:`ParameterError`, whose message names the dotted parameter
 :mod:`.scenario`   ``scenarios/*.yaml`` (current, noise, link, plant)
 :mod:`.bridge`     ``bridge.yaml`` (filter, arbiter, joystick, clock, access, viz)
 :mod:`.topics`     ``topics.yaml`` (ROS topic names)
+:mod:`.limits`     ``limits.yaml`` (bounds on every size a user types)
 =================  ==========================================================
 
 Nothing here imports ROS.
@@ -28,6 +29,7 @@ from .control import (CONTROL_MODES, ControllerParams, PathframeSettings, PidGai
                       load_controller, parse_controller)
 from .core import (CONFIG_DIR, ParameterError, apply_overrides, check_keys, config_path, flatten, load_yaml,
                    mapping, number, vector)
+from .limits import Limits, load_limits
 from .mission import CoverageSpec, MissionSpec, load_mission, mission_to_mapping, parse_mission
 from .scenario import (BUILTIN_SCENARIOS, LinkParams, NavigationNoise, PlantParams, ScenarioParams, load_scenario,
                        parse_scenario, resolve_plant_coefficients, scenario_from_mapping, scenario_path)
@@ -91,4 +93,6 @@ __all__ = [
     "parse_bridge",
     "load_bridge",
     "load_topics",
+    "Limits",
+    "load_limits",
 ]

@@ -25,6 +25,7 @@ __all__ = [
     "CONFIG_DIR",
     "ParameterError",
     "UnknownKeyError",
+    "YAMLSyntaxError",
     "config_path",
     "load_yaml",
     "number",
@@ -75,6 +76,21 @@ class UnknownKeyError(ParameterError):
     """A key the file's schema does not have (raised by :func:`check_keys`)."""
 
 
+class YAMLSyntaxError(ParameterError):
+    """A file that is not valid YAML, as one line: ``FILE:LINE:COL: <what> is not valid YAML:
+    <problem>`` (line and column 1-based, where the parser stopped)."""
+
+    def __init__(self, what: str, path: Path, exc: Exception) -> None:
+        mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
+        problem = getattr(exc, "problem", None) or str(exc)
+        context = getattr(exc, "context", None)
+        where = f"{path}:{mark.line + 1}:{mark.column + 1}" if mark is not None else str(path)
+        detail = " ".join(f"{problem}{f' ({context})' if context else ''}".split())
+        ValueError.__init__(self, f"{where}: {what} is not valid YAML: {detail}")
+        self.name = what
+        self.detail = f"{where}: not valid YAML: {detail}"
+
+
 def config_path(name: str | os.PathLike[str]) -> Path:
     """Path of a file in ``config/`` (``name`` may also be an absolute or relative path)."""
     p = Path(name)
@@ -93,7 +109,7 @@ def load_yaml(path: str | os.PathLike[str], what: str = "file") -> dict[str, Any
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
-        raise ParameterError(what, f"{p} is not valid YAML: {exc}") from exc
+        raise YAMLSyntaxError(what, p, exc) from None
     if data is None:
         data = {}
     if not isinstance(data, dict):

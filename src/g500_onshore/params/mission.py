@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any, Mapping, Sequence
 
 from .core import CONFIG_DIR, ParameterError, check_keys, load_yaml, mapping, number, vector
+from .limits import check_coverage, check_path_length, check_point, check_waypoint_count
 
 __all__ = ["CoverageSpec", "MissionSpec", "parse_mission", "mission_to_mapping", "load_mission"]
 
@@ -61,6 +62,7 @@ def parse_mission(data: Mapping[str, Any], origin: str = "") -> MissionSpec:
         raw = data["waypoints"]
         if isinstance(raw, str) or not isinstance(raw, Sequence) or len(raw) < 2:
             raise ParameterError("mission.waypoints", "must be a list of at least 2 [N, E, D] points")
+        check_waypoint_count("mission.waypoints", len(raw))
         wps = []
         accs_l: list[float] = []
         tols_l: list[float] = []
@@ -77,10 +79,12 @@ def parse_mission(data: Mapping[str, Any], origin: str = "") -> MissionSpec:
                 tols_l.append(tol)
             if pos[2] < 0.0:
                 raise ParameterError(f"{name}[2]", f"depth must be >= 0 (positive down), got {pos[2]}")
+            check_point(name, *pos)
             wps.append(pos)
         for i in range(1, len(wps)):
             if math.dist(wps[i][:2], wps[i - 1][:2]) < 1e-6:
                 raise ParameterError(f"mission.waypoints[{i}]", "repeats the previous waypoint's (N, E)")
+        check_path_length("mission.waypoints", sum(math.dist(a[:2], b[:2]) for a, b in zip(wps, wps[1:])))
         accs, tols = tuple(accs_l), tuple(tols_l)
         return MissionSpec(None, tuple(wps), acc, tol, accs, tols, origin)
     c = mapping("mission.coverage", data["coverage"])
@@ -97,6 +101,7 @@ def parse_mission(data: Mapping[str, Any], origin: str = "") -> MissionSpec:
         raise ParameterError("mission.coverage.width", "must be non-zero (sign: negative = area on the left)")
     radius = number("mission.coverage.radius", c["radius"], positive=True)
     depth = number("mission.coverage.depth", c.get("depth", 0.0), nonneg=True)
+    check_coverage("mission.coverage.", c1, c2, width, radius, depth)   # lanes, length: config/limits.yaml
     return MissionSpec(CoverageSpec(c1, c2, width, radius, depth), None, acc, tol, None, None, origin)
 
 

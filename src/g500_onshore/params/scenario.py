@@ -20,6 +20,7 @@ from typing import Any, Mapping
 from .control import CONTROL_MODES
 from .core import (CONFIG_DIR, ParameterError, check_keys, config_path, integer, load_yaml, mapping, number,
                    parse_with_overrides, vector)
+from .limits import load_limits
 from .vehicle import HydroCoefficients, load_coefficients
 
 __all__ = [
@@ -116,9 +117,19 @@ def _plant(m: Mapping[str, Any]) -> PlantParams:
     return PlantParams(
         coefficients=_plant_coefficients_name(f"{n}.coefficients", m.get("coefficients", d.coefficients)),
         thruster_time_constant=number(f"{n}.thruster_time_constant",
-                                      m.get("thruster_time_constant", d.thruster_time_constant), nonneg=True, hi=10.0),
+                                      m.get("thruster_time_constant", d.thruster_time_constant), nonneg=True,
+                                      hi=load_limits().max_thruster_time_constant),
         thrust_scale=number(f"{n}.thrust_scale", m.get("thrust_scale", d.thrust_scale), positive=True, hi=2.0),
     )
+
+
+def max_time(name: str, value: Any) -> float:
+    """A mission time limit [s]: > 0 and within ``config/limits.yaml`` (``simulation.max_time``)."""
+    t = number(name, value, positive=True)
+    lim = load_limits()
+    if t > lim.max_time:
+        raise ParameterError(name, f"{t:g} s is beyond the limit {lim.max_time:g} s ({lim.where('max_time')})")
+    return t
 
 
 def parse_scenario(data: Mapping[str, Any], default_name: str = "custom") -> ScenarioParams:
@@ -164,11 +175,12 @@ def parse_scenario(data: Mapping[str, Any], default_name: str = "custom") -> Sce
         name=str(data.get("name", default_name)),
         start=start,
         mode=mode,
-        current_speed=number("scenario.current.speed", cur.get("speed", 0.0), nonneg=True),
+        current_speed=number("scenario.current.speed", cur.get("speed", 0.0), nonneg=True,
+                             hi=load_limits().max_current_speed),
         current_direction_deg=number("scenario.current.direction_deg", cur.get("direction_deg", 0.0)),
         navigation_noise=noise,
         link=link,
-        max_time=number("scenario.max_time", data.get("max_time", 600.0), positive=True),
+        max_time=max_time("scenario.max_time", data.get("max_time", 600.0)),
         seed=seed,
         plant=_plant(mapping("scenario.plant", data.get("plant"))),
     )

@@ -13,6 +13,7 @@ from typing import Any, Sequence
 
 from ...params import MissionSpec
 from .executors import Executor
+from .results import format_float
 
 __all__ = ["SUMMARY_COLUMNS", "BagTask", "analyse_one", "analyse_bags", "report_dirs"]
 
@@ -73,7 +74,7 @@ def _cell(v: Any) -> str:
         return ""
     if isinstance(v, bool):
         return "true" if v else "false"
-    return repr(v) if isinstance(v, float) else str(v)
+    return format_float(v) if isinstance(v, float) else str(v)
 
 
 def analyse_bags(bags: Sequence[str | Path], out: str | Path, executor: Executor, *,

@@ -16,8 +16,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
-from ...params import (BUILTIN_SCENARIOS, CONFIG_DIR, MissionSpec, ParameterError, apply_overrides, load_mission,
-                       load_yaml, parse_scenario)
+from ...params import (BUILTIN_SCENARIOS, CONFIG_DIR, MissionSpec, ParameterError, apply_overrides, load_limits,
+                       load_mission, load_yaml, parse_scenario)
 
 __all__ = ["CampaignSpec", "Run", "RESULT_METRICS", "apply_dotted", "parse_campaign", "load_campaign",
            "expand", "cell"]
@@ -106,12 +106,19 @@ def _seeds(value: Any) -> tuple[int, ...]:
         return (1,)
     if isinstance(value, bool):
         raise ParameterError("campaign.seeds", f"must be a list of seeds or a count, got {value!r}")
+    lim = load_limits()
     if isinstance(value, int):
         if value < 1:
             raise ParameterError("campaign.seeds", f"a count of seeds must be >= 1, got {value}")
+        if value > lim.max_seeds:
+            raise ParameterError("campaign.seeds", f"{value} seeds are beyond the limit {lim.max_seeds} "
+                                 f"({lim.where('max_seeds')})")
         return tuple(range(1, value + 1))
     if not isinstance(value, list) or not value:
         raise ParameterError("campaign.seeds", f"must be a non-empty list of seeds or a count, got {value!r}")
+    if len(value) > lim.max_seeds:
+        raise ParameterError("campaign.seeds", f"{len(value)} seeds are beyond the limit {lim.max_seeds} "
+                             f"({lim.where('max_seeds')})")
     for i, s in enumerate(value):
         if isinstance(s, bool) or not isinstance(s, int) or s < 0:
             raise ParameterError(f"campaign.seeds[{i}]", f"must be a non-negative integer, got {s!r}")
@@ -190,6 +197,12 @@ def parse_campaign(data: Mapping[str, Any], base_dir: str | Path = ".") -> Campa
     grid_in = data.get("grid") or {}
     if not isinstance(grid_in, Mapping):
         raise ParameterError("campaign.grid", f"must be a mapping of dotted scenario keys -> value lists")
+    seeds = _seeds(data.get("seeds"))
+    lim = load_limits()
+    size = len(seeds) * math.prod(len(v) if isinstance(v, list) else 1 for v in grid_in.values())
+    if size > lim.max_runs:                     # counted before a single run's scenario is built
+        raise ParameterError("campaign.grid", f"{size} runs (the grid's value counts x {len(seeds)} seeds) are "
+                             f"beyond the limit {lim.max_runs} ({lim.where('max_runs')})")
     grid = []
     for key, values in grid_in.items():
         key = str(key)
@@ -207,7 +220,7 @@ def parse_campaign(data: Mapping[str, Any], base_dir: str | Path = ".") -> Campa
         grid.append((key, tuple(values)))
     return CampaignSpec(name=name, mission=mission, mission_source=mission_source, scenario=scenario,
                         scenario_source=scenario_source, mode=mode, grid=tuple(grid),
-                        seeds=_seeds(data.get("seeds")), bars=_bars(data.get("bars")))
+                        seeds=seeds, bars=_bars(data.get("bars")))
 
 
 def load_campaign(path: str | Path) -> CampaignSpec:

@@ -2,8 +2,11 @@
 finishes, read back to resume a campaign where it stopped.
 
 Cells: grid values and the seed as :func:`grid.cell` writes them (strings as they are, numbers
-as JSON), ``completed``/``passed`` as ``true``/``false``, figures as Python's shortest exact
-float text (empty when there is none), ``error`` the message of a run that raised.
+as JSON), ``completed``/``passed`` as ``true``/``false``, figures with
+:data:`SIGNIFICANT_DIGITS` significant digits (:func:`format_float`: ``230.2``, never
+``230.20000000000002``; empty when there is none), ``error`` the message of a run that
+raised. A run's figures are rounded the same way in memory (:func:`round_float`), so the
+``--json`` output, ``results.csv`` and a resumed campaign agree exactly.
 """
 from __future__ import annotations
 
@@ -17,9 +20,23 @@ from ...params import ParameterError
 from .grid import cell
 from .runs import METRICS
 
-__all__ = ["columns", "ResultsFile"]
+__all__ = ["columns", "ResultsFile", "SIGNIFICANT_DIGITS", "format_float", "round_float"]
 
 _BOOLS = ("completed", "passed")
+
+#: Significant digits of a figure in results.csv and summary.csv (float noise beyond them).
+SIGNIFICANT_DIGITS = 12
+
+
+def format_float(x: float) -> str:
+    """A finite float with :data:`SIGNIFICANT_DIGITS` significant digits, trailing zeros
+    dropped (``230.20000000000002`` -> ``230.2``); ``""`` when not finite."""
+    return f"{x:.{SIGNIFICANT_DIGITS}g}" if math.isfinite(x) else ""
+
+
+def round_float(x: float) -> float:
+    """``x`` as :func:`format_float` writes it (non-finite values unchanged)."""
+    return float(format_float(x)) if math.isfinite(x) else x
 
 
 def columns(keys: Sequence[str]) -> list[str]:
@@ -32,8 +49,8 @@ def _text(name: str, value: Any) -> str:
         return "true" if value else "false"
     if name == "error":
         return str(value or "")
-    if isinstance(value, float):
-        return "" if not math.isfinite(value) else repr(value)
+    if name in METRICS and isinstance(value, float):      # grid values and seeds: as grid.cell writes them
+        return format_float(value)
     return cell(value)
 
 

@@ -1,8 +1,17 @@
 """Fly a campaign on an executor: skip the runs already in ``results.csv``, append each run's
-row as it finishes, stop cleanly on Ctrl-C, then write ``campaign.json`` and ``report.html``."""
+row as it finishes, stop cleanly on Ctrl-C, then write ``campaign.json`` and ``report.html``.
+
+A folder is resumed only by the same campaign: ``campaign.json`` holds the campaign's
+fingerprint (:mod:`.fingerprint`), written before the first run; a folder of another campaign
+(or results without a fingerprint) stops with :class:`CampaignMismatch` naming what differs,
+unless ``force``, which moves the old outputs to a dated subfolder ``previous-<time>/`` and
+starts over.
+"""
 from __future__ import annotations
 
+import datetime
 import json
+import shutil
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -13,11 +22,20 @@ import yaml
 from ...records import json_safe
 from ...params import mission_to_mapping
 from .executors import Executor
+from .fingerprint import differences, fingerprint
 from .grid import CampaignSpec, Run, expand
-from .results import ResultsFile, columns
+from .results import ResultsFile, columns, round_float
 from .runs import RunTask, error_row, fly, verdict
 
-__all__ = ["CampaignOutcome", "run_campaign", "summary"]
+__all__ = ["CampaignOutcome", "CampaignMismatch", "OUTPUTS", "run_campaign", "summary", "check_out", "mismatch",
+           "move_aside"]
+
+#: What a campaign writes in its folder (moved aside together by ``force``).
+OUTPUTS = ("results.csv", "results.csv.tmp", "campaign.json", "report.html", "mission.yaml", "worst")
+
+
+class CampaignMismatch(ValueError):
+    """The output folder holds another campaign's results (the message says what differs)."""
 
 
 @dataclass
@@ -32,6 +50,8 @@ class CampaignOutcome:
     interrupted: bool = False
     wall_time: float = 0.0         # of this invocation [s]
     executor: str = ""
+    fingerprint: dict[str, Any] = field(default_factory=dict)
+    moved_to: Path | None = None   # where ``force`` put an earlier campaign's outputs
 
     def ordered(self) -> list[dict[str, Any]]:
         return [self.rows[i] for i in sorted(self.rows)]
@@ -40,7 +60,7 @@ class CampaignOutcome:
 def _row(spec: CampaignSpec, run: Run, figures: dict[str, Any]) -> dict[str, Any]:
     row: dict[str, Any] = dict(zip(spec.keys, run.values))
     row["seed"] = run.seed
-    row.update(figures)
+    row.update({k: round_float(v) if isinstance(v, float) else v for k, v in figures.items()})
     row["passed"] = verdict(row, spec.bars) == ""
     return {c: row[c] for c in columns(spec.keys)}
 
@@ -78,19 +98,76 @@ def summary(outcome: CampaignOutcome, *, with_results: bool = True) -> dict[str,
     return out
 
 
+def _write_json(outcome: CampaignOutcome) -> None:
+    data = summary(outcome, with_results=False)
+    data["fingerprint"] = outcome.fingerprint
+    (outcome.out / "campaign.json").write_text(json.dumps(json_safe(data), indent=1, allow_nan=False) + "\n")
+
+
+def check_out(spec: CampaignSpec, out: str | Path, runs: list[Run] | None = None) -> tuple[dict[str, Any], list[str]]:
+    """The campaign's fingerprint and what differs from the campaign already in ``out``
+    (``[]``: nothing there, or the same campaign). Results without a readable fingerprint
+    count as another campaign."""
+    outdir = Path(out)
+    fp = fingerprint(spec, expand(spec) if runs is None else runs)
+    meta, results = outdir / "campaign.json", outdir / "results.csv"
+    if meta.exists():
+        try:
+            old = json.loads(meta.read_text(encoding="utf-8")).get("fingerprint")
+        except (OSError, ValueError, AttributeError):
+            old = None
+        if not isinstance(old, dict):
+            return fp, ["its campaign.json has no fingerprint (an older version, or not a campaign)"]
+        return fp, differences(old, fp)
+    if results.exists() and results.stat().st_size > 0:
+        return fp, ["its results.csv has no campaign.json beside it"]
+    return fp, []
+
+
+def mismatch(out: Path, diffs: list[str]) -> CampaignMismatch:
+    """The one-line refusal to resume another campaign's folder."""
+    return CampaignMismatch(f"{out} holds another campaign ({'; '.join(diffs)}): --force starts over "
+                            f"(the old results are moved to {out}/previous-<time>/), or choose another --out")
+
+
+def move_aside(out: str | Path, now: datetime.datetime | None = None) -> Path | None:
+    """Move a campaign's outputs in ``out`` to ``out/previous-<YYYYmmdd-HHMMSS>/``; the
+    folder (``None`` when there was nothing to move)."""
+    outdir = Path(out)
+    present = [outdir / n for n in OUTPUTS if (outdir / n).exists()]
+    if not present:
+        return None
+    stamp = (now or datetime.datetime.now()).strftime("%Y%m%d-%H%M%S")
+    dest = outdir / f"previous-{stamp}"
+    i = 2
+    while dest.exists():
+        dest = outdir / f"previous-{stamp}-{i}"
+        i += 1
+    dest.mkdir()
+    for p in present:
+        shutil.move(str(p), str(dest / p.name))
+    return dest
+
+
 def run_campaign(spec: CampaignSpec, executor: Executor, out: str | Path, *, clock: Callable[[], float],
-                 progress: bool = True, report: bool = True) -> CampaignOutcome:
+                 progress: bool = True, report: bool = True, force: bool = False) -> CampaignOutcome:
     """Fly every run of ``spec`` not yet in ``out/results.csv`` on ``executor``.
 
     ``clock`` gives the wall time [s] (``time.perf_counter``). A run that raises is recorded
     with its error and the campaign goes on; Ctrl-C cancels what has not finished and keeps
-    every finished row (running again with the same ``out`` flies only the rest).
+    every finished row (running again with the same ``out`` flies only the rest). A folder of
+    another campaign raises :class:`CampaignMismatch` before any run, unless ``force`` (its
+    outputs are then moved to ``out/previous-<time>/`` and the campaign starts over).
     """
     runs = expand(spec)
     outdir = Path(out)
+    fp, diffs = check_out(spec, outdir, runs)
+    if diffs and not force:
+        raise mismatch(outdir, diffs)
+    moved = move_aside(outdir) if force else None
     outdir.mkdir(parents=True, exist_ok=True)
     results = ResultsFile(outdir / "results.csv", spec.keys)
-    outcome = CampaignOutcome(spec, outdir, runs, executor=executor.description)
+    outcome = CampaignOutcome(spec, outdir, runs, executor=executor.description, fingerprint=fp, moved_to=moved)
     done = results.finished()
     for r in runs:
         got = done.get(r.key())
@@ -98,6 +175,7 @@ def run_campaign(spec: CampaignSpec, executor: Executor, out: str | Path, *, clo
             outcome.rows[r.index] = _row(spec, r, {k: v for k, v in got.items() if k != "passed"})
     outcome.skipped = len(outcome.rows)
     (outdir / "mission.yaml").write_text(yaml.safe_dump(mission_to_mapping(spec.mission), sort_keys=False))
+    _write_json(outcome)           # the fingerprint is there before the first run (an interrupted run resumes)
     todo = [r for r in runs if r.index not in outcome.rows]
 
     bar = None
@@ -132,8 +210,7 @@ def run_campaign(spec: CampaignSpec, executor: Executor, out: str | Path, *, clo
         if bar is not None:
             bar.close()
     outcome.wall_time = clock() - t0
-    (outdir / "campaign.json").write_text(
-        json.dumps(json_safe(summary(outcome, with_results=False)), indent=1, allow_nan=False) + "\n")
+    _write_json(outcome)
     if report and outcome.rows:
         from .report import write_report
 

@@ -28,3 +28,10 @@ def worker_pid(_: object) -> int:
     import os
 
     return os.getpid()
+
+
+def write_broken_plant(path: Path) -> Path:
+    """A plant coefficients file that the scenario parser accepts (it is a readable file) but
+    that fails when a run loads it: such a run raises in its worker."""
+    path.write_text("X_u: not a number\n")
+    return path

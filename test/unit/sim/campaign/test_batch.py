@@ -8,6 +8,7 @@ import json
 from pathlib import Path
 
 import trial_fixtures as tf
+from g500_onshore.sim.campaign.results import format_float
 
 from g500_onshore.cli import main
 from g500_onshore.sim.campaign.batch import SUMMARY_COLUMNS, report_dirs
@@ -32,7 +33,8 @@ def test_several_bags_in_parallel_give_each_bags_own_figures(tmp_path: Path, cap
         assert (out / folder / "report.html").is_file() and row["report"] == str(out / folder / "report.html")
         assert main(["analyse", str(bag), "--json"]) == 0
         alone = json.loads(capsys.readouterr().out)
-        assert float(row["rmse"]) == alone["rmse"] and int(row["samples"]) == alone["samples"]
+        # summary.csv's figures carry SIGNIFICANT_DIGITS digits (no float noise such as 230.20000000000002)
+        assert row["rmse"] == format_float(alone["rmse"]) and int(row["samples"]) == alone["samples"]
         assert row["basis"] == alone["basis"]
     assert rows[0]["basis"] != rows[2]["basis"]
 

@@ -15,7 +15,7 @@ import pytest
 
 from g500_onshore.cli import main
 
-from campaign_fixtures import write_campaign
+from campaign_fixtures import write_broken_plant, write_campaign
 
 DASK = Path(sys.executable).with_name("dask")
 FIGURES = ("completed", "mission_time", "rmse", "mae", "sd", "max_abs", "depth_rmse", "saturation_share",
@@ -67,11 +67,12 @@ def cluster(tmp_path: Path):
 
 
 def _by_run(results: list[dict]) -> dict:
-    return {(r["link.delay"], r["current.speed"], r["seed"]): tuple(r[k] for k in FIGURES) for r in results}
+    return {(r["link.delay"], r["plant.coefficients"], r["seed"]): tuple(r[k] for k in FIGURES) for r in results}
 
 
 def test_dask_cluster_gives_the_local_figures_run_by_run(cluster: str, tmp_path: Path, capsys) -> None:
-    f = write_campaign(tmp_path / "c.yaml", grid={"link.delay": [0.0, 0.3], "current.speed": [0.0, 0.2, 1.0e300]},
+    bad = str(write_broken_plant(tmp_path / "broken_plant.yaml"))
+    f = write_campaign(tmp_path / "c.yaml", grid={"link.delay": [0.0, 0.3], "plant.coefficients": ["current", "previous", bad]},
                        seeds=2)
     main(["campaign", str(f), "--scheduler", cluster, "--out", str(tmp_path / "dask"), "--json"])
     on_dask = json.loads(capsys.readouterr().out)
@@ -81,7 +82,7 @@ def test_dask_cluster_gives_the_local_figures_run_by_run(cluster: str, tmp_path:
     assert on_dask["runs"] == local["runs"] == 12 and len(on_dask["results"]) == 12
     assert _by_run(on_dask["results"]) == _by_run(local["results"])
     errors = [r for r in on_dask["results"] if r["error"]]
-    assert len(errors) == 4 and all(r["rmse"] is None for r in errors)   # the 1e300 current raised, on the cluster too
+    assert len(errors) == 4 and all(r["rmse"] is None for r in errors)   # the broken plant raised, on the cluster too
 
 
 def test_unreachable_scheduler_is_one_error_line(tmp_path: Path, capsys) -> None:

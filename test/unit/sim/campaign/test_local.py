@@ -17,10 +17,10 @@ import pytest
 
 from g500_onshore.cli import main
 from g500_onshore.sim.campaign import LocalPool, load_campaign, run_campaign
-from g500_onshore.sim.campaign.results import columns
+from g500_onshore.sim.campaign.results import columns, round_float
 from g500_onshore.sim.campaign.runs import warm_up
 
-from campaign_fixtures import write_campaign
+from campaign_fixtures import write_broken_plant, write_campaign
 
 FIGURES = ("completed", "mission_time", "rmse", "mae", "sd", "max_abs", "depth_rmse", "saturation_share",
            "passed", "error")
@@ -60,14 +60,14 @@ def test_one_and_two_workers_give_identical_figures_per_run(campaign_file: Path,
 
 
 def test_a_run_that_raises_is_recorded_and_the_campaign_goes_on(tmp_path: Path) -> None:
-    f = write_campaign(tmp_path / "c.yaml", grid={"current.speed": [0.0, 1.0e300, 0.1]}, seeds=1)
+    bad = str(write_broken_plant(tmp_path / "broken_plant.yaml"))
+    f = write_campaign(tmp_path / "c.yaml", grid={"plant.coefficients": ["current", bad, "previous"]}, seeds=1)
     out = _fly(load_campaign(f), tmp_path / "out", 2)
-    rows = {r["current.speed"]: r for r in out.ordered()}
+    rows = {r["plant.coefficients"]: r for r in out.ordered()}
     assert len(rows) == 3
-    bad = rows[1.0e300]
-    assert bad["error"].startswith("ValueError") and not bad["completed"] and not bad["passed"]
-    assert math.isnan(bad["rmse"])
-    assert rows[0.0]["completed"] and rows[0.1]["completed"] and rows[0.0]["error"] == ""
+    assert rows[bad]["error"].startswith("ParameterError") and not rows[bad]["completed"] and not rows[bad]["passed"]
+    assert math.isnan(rows[bad]["rmse"])
+    assert rows["current"]["completed"] and rows["previous"]["completed"] and rows["current"]["error"] == ""
     assert [r["error"] != "" for r in _csv(tmp_path / "out" / "results.csv")].count(True) == 1
 
 
@@ -93,7 +93,7 @@ def test_cli_json_report_and_replay(campaign_file: Path, tmp_path: Path, capsys)
     argv = cmds[0].split()[1:]
     assert main(argv + ["--json"]) in (0, 1)
     replay = json.loads(capsys.readouterr().out)
-    assert replay["rmse"] == worst["rmse"] and replay["mission_time"] == worst["mission_time"]
+    assert round_float(replay["rmse"]) == worst["rmse"] and round_float(replay["mission_time"]) == worst["mission_time"]
 
 
 def test_rerun_with_the_same_out_skips_finished_runs(campaign_file: Path, tmp_path: Path) -> None:
