@@ -4,7 +4,7 @@
 mission:
   max_waypoints: 10000        # waypoints of a mission (a coverage path: 2 per lane)
   max_lanes: 5000             # lanes of a coverage path: ceil(minor side / (2 R_AUV))
-  max_length: 50000.0         # [m] horizontal length of the path through the waypoints
+  max_length: 200000.0        # [m] horizontal length of the path through the waypoints
   max_extent: 100000.0        # [m] |N|, |E| of any corner or waypoint (local NED about the origin)
   max_depth: 500.0            # [m] waypoint depth (the Girona500 is rated to 500 m)
 simulation:

@@ -27,7 +27,7 @@ class Limits:
 
     max_waypoints: int = 10000
     max_lanes: int = 5000
-    max_length: float = 50000.0
+    max_length: float = 200000.0
     max_extent: float = 100000.0
     max_depth: float = 500.0
     max_time: float = 86400.0

@@ -85,7 +85,10 @@ def test_load_yaml_errors_name_the_file_kind(tmp_path) -> None:
     p = tmp_path / "a.yaml"
     p.write_text("[1, 2]\n")
     assert _name(lambda: load_yaml(p, "scenario")) == "scenario"
-    p.write_text("a: [1\n")
-    assert _name(lambda: load_yaml(p, "scenario")) == "scenario"
+    p.write_text("name: x\na: [1\n")
+    with pytest.raises(ParameterError) as e:             # a syntax error: one line FILE:LINE:COL: ...
+        load_yaml(p, "scenario")
+    assert e.value.name == "scenario" and "\n" not in str(e.value)
+    assert str(e.value).startswith(f"{p}:3:1: scenario is not valid YAML: expected ',' or ']'")
     p.write_text("")
     assert load_yaml(p) == {}
