@@ -192,7 +192,8 @@ def _judge(progress: list[dict], truth: list[tuple[float, float, float]], done: 
     res: dict = {"completed": done, "progress_records": len(progress), "autonomy_records": len(auto),
                  "truth_samples": len(truth)}
     if progress:
-        res["final_waypoint"] = progress[-1].get("active_waypoint")
+        k = progress[-1].get("active_waypoint")           # 0-based index in mission_progress
+        res["final_waypoint"] = None if k is None else int(k) + 1   # numbered 1..n (README)
         res["n_waypoints"] = progress[-1].get("n_waypoints")
         res["final_phase"] = progress[-1].get("phase")
     if auto and done:

@@ -1,4 +1,11 @@
-"""``g500 simulate``: the headless closed-loop mission, summarised (or one JSON object)."""
+"""``g500 simulate``: the headless closed-loop mission, summarised (or one JSON object).
+
+``--set dotted.key=value`` (repeatable) changes the scenario as a campaign's grid does (the
+same :func:`~g500_onshore.sim.campaign.grid.apply_dotted` and scenario parser; the value is
+read as YAML: ``0.3``, ``previous``, ``[1, 2]``); ``--mode``, ``--seed`` and ``--max-time``
+are applied after it. ``--max-time`` [s] bounds the mission time (default: the scenario's
+``max_time``); when it is reached first, the summary says so (``stop_reason: time_limit``).
+"""
 from __future__ import annotations
 
 import argparse
@@ -10,6 +17,32 @@ from typing import Any
 from .common import emit_json
 
 
+def setting(text: str) -> tuple[str, Any]:
+    """``dotted.key=value`` for argparse: the key and the value read as YAML."""
+    import yaml
+
+    key, sep, value = text.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise argparse.ArgumentTypeError(f"expected dotted.key=value (e.g. link.delay=0.3), got {text!r}")
+    try:
+        return key, yaml.safe_load(value)
+    except yaml.YAMLError as exc:
+        raise argparse.ArgumentTypeError(f"{key}: the value {value!r} is not valid YAML: "
+                                         f"{' '.join(str(getattr(exc, 'problem', exc)).split())}") from None
+
+
+def seconds_limit(text: str) -> float:
+    """``--max-time S`` for argparse: > 0 and within ``config/limits.yaml``."""
+    from ..params import ParameterError
+    from ..params.scenario import max_time
+
+    try:
+        return max_time("--max-time", text)
+    except ParameterError as exc:
+        raise argparse.ArgumentTypeError(exc.detail) from None
+
+
 def register(subparsers: Any) -> argparse.ArgumentParser:
     s = subparsers.add_parser("simulate", help="headless closed-loop mission",
                               description="Fly a mission with the simulated Girona500, no ROS needed.")
@@ -19,6 +52,10 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     s.add_argument("--mode", choices=("paper", "pathframe"), help="control mode (default: the scenario's)")
     s.add_argument("--coefficients", metavar="FILE", help="hydrodynamic coefficients YAML of the plant")
     s.add_argument("--seed", type=int, help="override the scenario's random seed")
+    s.add_argument("--max-time", type=seconds_limit, metavar="SECONDS",
+                   help="mission time limit [s] (default: the scenario's max_time)")
+    s.add_argument("--set", type=setting, action="append", default=[], metavar="KEY=VALUE", dest="settings",
+                   help="set a dotted scenario key, as a campaign grid does (repeatable), e.g. link.delay=0.3")
     s.add_argument("--bag", metavar="OUT.bag", help="write a ROS 1 bag with the COLA2 topics")
     s.add_argument("--json", action="store_true", help="print one JSON summary")
     s.set_defaults(run=run)
@@ -27,9 +64,11 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
 
 def print_summary(s: dict[str, Any], bag: str | None = None) -> None:
     """The human-readable summary of :func:`~g500_onshore.sim.loop.simulate_mission`."""
-    print(f"scenario {s['scenario']} (mode {s['mode']}): "
-          f"{'completed' if s['completed'] else 'NOT completed'} in {s['mission_time']:.1f} s, "
-          f"waypoint {s['final_waypoint'] + 1}/{s['waypoints']}")
+    if s["completed"]:
+        how = f"completed in {s['mission_time']:.1f} s"
+    else:
+        how = f"NOT completed: {s.get('stop', 'time limit reached')}"
+    print(f"scenario {s['scenario']} (mode {s['mode']}): {how}, waypoint {s['final_waypoint']}/{s['waypoints']}")
     print(f"  cross-track (true position): RMSE {s['rmse']:.4f} m  MAE {s['mae']:.4f} m  "
           f"SD {s['sd']:.4f} m  max {s['max_abs']:.4f} m  ({s['samples']} samples)")
     print(f"  cross-track (navigation):    RMSE {s['nav_rmse']:.4f} m  MAE {s['nav_mae']:.4f} m  "
@@ -44,15 +83,34 @@ def print_summary(s: dict[str, Any], bag: str | None = None) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Fly the mission; exit status 0 when it completed, 1 when not."""
-    from ..params import ParameterError, load_mission, load_scenario, load_vehicle
+    from ..params import ParameterError, load_mission, load_scenario, load_vehicle, scenario_from_mapping
     from ..sim.loop import simulate_mission
 
     mission = load_mission(args.mission)
-    scenario = load_scenario(args.scenario)
+    settings = list(getattr(args, "settings", None) or [])
+    if settings:
+        from ..params import load_yaml, scenario_path
+        from ..sim.campaign.grid import apply_dotted, check_setting
+
+        sp = scenario_path(args.scenario)
+        data = load_yaml(sp, "scenario")
+        data.setdefault("name", sp.stem)
+        for key, value in settings:
+            check_setting(key, f"--set {key}")
+            data = apply_dotted(data, key, value, where="--set ")
+        scenario = scenario_from_mapping(data, default_name=sp.stem)
+    else:
+        scenario = load_scenario(args.scenario)
     if args.mode:
         scenario = replace(scenario, mode=args.mode)
     if args.seed is not None:
         scenario = replace(scenario, seed=int(args.seed))
+    limit_from = "the scenario's max_time"
+    if getattr(args, "max_time", None) is not None:
+        scenario = replace(scenario, max_time=float(args.max_time))
+        limit_from = "--max-time"
+    elif any(k == "max_time" for k, _ in settings):
+        limit_from = "--set max_time"
     vehicle = load_vehicle()
     # --coefficients FILE overrides the scenario's plant.coefficients (the plant, never the model)
     coefficients = str(args.coefficients) if args.coefficients else None
@@ -66,6 +124,8 @@ def run(args: argparse.Namespace) -> int:
     else:
         res = simulate_mission(mission, scenario, vehicle=vehicle, coefficients=coefficients)
     s = res.summary
+    if s["stop_reason"] == "time_limit":
+        s["stop"] = f"time limit {scenario.max_time:g} s reached ({limit_from})"
     if args.bag:
         s["bag"] = str(Path(args.bag))
     if args.json:

@@ -236,9 +236,13 @@ class MissionLoop:
             "scenario": self.scenario.name,
             "mode": self.controller.mode,
             "completed": self.done_at is not None,
+            # why the run ended: the mission done, or the time limit (max_time) reached first
+            "stop_reason": "completed" if self.done_at is not None else "time_limit",
+            "max_time": self.scenario.max_time,
             "mission_time": sim_time,
             "waypoints": len(self.waypoints),
-            "final_waypoint": last.guidance.active_waypoint if last and last.guidance else 0,
+            # numbered 1..n as the operator counts (README "Waypoint numbering"): the target
+            "final_waypoint": (last.guidance.active_waypoint if last and last.guidance else 0) + 1,
         }
         s.update(table4(np.asarray(self.e_true)))
         s.update({f"nav_{k}": v for k, v in table4(np.asarray(self.e_nav)).items()})

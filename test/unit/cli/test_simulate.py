@@ -33,3 +33,45 @@ def test_cli_simulate_bad_scenario_is_a_clear_error(capsys) -> None:
     rc = main(["simulate", "--scenario", "no-such-scenario"])
     err = capsys.readouterr().err
     assert rc == 2 and "scenario" in err and "Traceback" not in err
+
+
+def test_max_time_is_named_as_the_reason_when_hit(capsys) -> None:
+    rc = main(["simulate", "--max-time", "20"])
+    out = capsys.readouterr().out
+    assert rc == 1 and "NOT completed: time limit 20 s reached (--max-time)" in out.splitlines()[0]
+    assert main(["simulate", "--max-time", "20", "--json"]) == 1
+    s = json.loads(capsys.readouterr().out)
+    assert s["completed"] is False and s["stop_reason"] == "time_limit" and s["max_time"] == 20.0
+    assert s["stop"] == "time limit 20 s reached (--max-time)" and s["mission_time"] == pytest.approx(20.0)
+    assert 1 <= s["final_waypoint"] < s["waypoints"]            # numbered 1..n: heading to that one
+
+
+def test_set_changes_the_scenario_as_a_campaign_grid_does(capsys) -> None:
+    argv = ["simulate", "--scenario", "harsh", "--max-time", "15", "--json"]
+    main(argv)
+    base = json.loads(capsys.readouterr().out)
+    main(argv + ["--set", "link.delay=0.4", "--set", "current.speed=0.0"])
+    changed = json.loads(capsys.readouterr().out)
+    assert changed["rmse"] != base["rmse"]
+    main(["simulate", "--set", "max_time=15", "--json"])
+    s = json.loads(capsys.readouterr().out)
+    assert s["max_time"] == 15.0 and s["stop"] == "time limit 15 s reached (--set max_time)"
+
+
+@pytest.mark.parametrize("argv, named", [
+    (["--set", "linkk.delay=1"], "scenario.linkk"),
+    (["--set", "link.delay=-1"], "scenario.link.delay"),
+    (["--set", "current=3"], "scenario.current"),
+    (["--set", "noequals"], "--set"),
+    (["--set", "link.delay=[1"], "--set"),
+    (["--max-time", "0"], "--max-time"),
+    (["--max-time", "1e9"], "config/limits.yaml"),
+])
+def test_bad_set_or_max_time_is_one_line(argv, named, capsys) -> None:
+    try:
+        rc = main(["simulate", *argv])
+    except SystemExit as exc:                                 # argparse's own errors (Parser.error)
+        rc = exc.code
+    err = capsys.readouterr().err
+    assert rc == 2 and len(err.strip().splitlines()) == 1 and err.startswith("g500 simulate: error: ")
+    assert named in err

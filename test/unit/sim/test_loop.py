@@ -77,7 +77,7 @@ def test_same_seed_same_run(mission) -> None:
 def test_the_series_follow_the_path(paper_paper) -> None:
     import numpy as np
 
-    assert paper_paper["final_waypoint"] == 3
+    assert paper_paper["final_waypoint"] == 4 == paper_paper["waypoints"]    # numbered 1..n: the last one
     seg = paper_paper["_series"]["segment"]
     assert np.all(np.diff(seg) >= 0) and seg[0] == 0 and seg[-1] == 2   # legs flown in order
     e = paper_paper["_series"]["e"]

@@ -19,7 +19,8 @@ from typing import Any, Mapping, Sequence
 from ...params import (BUILTIN_SCENARIOS, CONFIG_DIR, MissionSpec, ParameterError, apply_overrides, load_limits,
                        load_mission, load_yaml, parse_scenario)
 
-__all__ = ["CampaignSpec", "Run", "RESULT_METRICS", "apply_dotted", "parse_campaign", "load_campaign",
+__all__ = ["CampaignSpec", "Run", "RESULT_METRICS", "apply_dotted", "check_setting", "check_scenario", "parse_campaign",
+           "load_campaign",
            "expand", "cell"]
 
 #: Per-run figures a ``bars:`` entry may bound (value <= bar).
@@ -75,16 +76,24 @@ def cell(value: Any) -> str:
     return json.dumps(value)
 
 
-def apply_dotted(mapping: Mapping[str, Any], key: str, value: Any) -> dict[str, Any]:
+def apply_dotted(mapping: Mapping[str, Any], key: str, value: Any, where: str = "campaign.grid.") -> dict[str, Any]:
     """A deep copy of ``mapping`` with the dotted ``key`` (``link.delay``) set to ``value``
-    (the params package's one override mechanism, :func:`~g500_onshore.params.apply_overrides`)."""
+    (the params package's one override mechanism, :func:`~g500_onshore.params.apply_overrides`);
+    an error names ``where + key`` (``campaign.grid.link.delay``, ``--set link.delay``)."""
     try:
         return apply_overrides(copy.deepcopy(dict(mapping)), {key: copy.deepcopy(value)}, "scenario")
     except ParameterError as exc:
         if exc.detail.startswith("is not a mapping"):
             section = exc.name[len("scenario."):]
-            raise ParameterError(f"campaign.grid.{key}", f"'{section}' is not a section of the scenario") from None
-        raise ParameterError(f"campaign.grid.{key}", exc.detail) from None
+            raise ParameterError(f"{where}{key}", f"'{section}' is not a section of the scenario") from None
+        raise ParameterError(f"{where}{key}", exc.detail) from None
+
+
+def check_setting(key: str, where: str) -> None:
+    """A key a grid or ``--set`` may set: a dotted scenario key, not ``name`` (and not the
+    ``seed`` in a grid: that comes from ``seeds:``)."""
+    if key == "name" or not key or any(not p for p in key.split(".")):
+        raise ParameterError(where, "not a dotted scenario key")
 
 
 def _resolve_file(text: str, base_dir: Path) -> Path | None:
@@ -142,7 +151,8 @@ def _bars(value: Any) -> tuple[tuple[str, float], ...]:
     return tuple(out)
 
 
-def _check_scenario(mapping: Mapping[str, Any], where: str) -> None:
+def check_scenario(mapping: Mapping[str, Any], where: str) -> None:
+    """Parse an applied scenario mapping; an error is named ``where: scenario.key: ...``."""
     try:
         parse_scenario(mapping)
     except ParameterError as exc:
@@ -191,8 +201,8 @@ def parse_campaign(data: Mapping[str, Any], base_dir: str | Path = ".") -> Campa
     mode = data.get("mode")
     if mode is not None:
         scenario = apply_dotted(scenario, "mode", mode)
-        _check_scenario(scenario, "campaign.mode")
-    _check_scenario(scenario, "campaign.scenario")
+        check_scenario(scenario, "campaign.mode")
+    check_scenario(scenario, "campaign.scenario")
 
     grid_in = data.get("grid") or {}
     if not isinstance(grid_in, Mapping):
@@ -207,16 +217,16 @@ def parse_campaign(data: Mapping[str, Any], base_dir: str | Path = ".") -> Campa
     for key, values in grid_in.items():
         key = str(key)
         where = f"campaign.grid.{key}"
-        if key in ("seed", "name") or not key or any(not p for p in key.split(".")):
-            raise ParameterError(where, "not a grid key (the seed comes from 'seeds:')"
-                                 if key == "seed" else "not a dotted scenario key")
+        if key == "seed":
+            raise ParameterError(where, "not a grid key (the seed comes from 'seeds:')")
+        check_setting(key, where)
         if not isinstance(values, list) or not values:
             raise ParameterError(where, f"must be a non-empty list of values, got {values!r}")
         cells = [cell(v) for v in values]
         if len(set(cells)) != len(cells):
             raise ParameterError(where, f"lists a value twice: {values}")
         for v in values:               # each value alone on the base scenario: names the culprit
-            _check_scenario(apply_dotted(scenario, key, v), f"{where} = {cell(v)}")
+            check_scenario(apply_dotted(scenario, key, v), f"{where} = {cell(v)}")
         grid.append((key, tuple(values)))
     return CampaignSpec(name=name, mission=mission, mission_source=mission_source, scenario=scenario,
                         scenario_source=scenario_source, mode=mode, grid=tuple(grid),
@@ -242,6 +252,6 @@ def expand(spec: CampaignSpec) -> list[Run]:
         label = " ".join(f"{k}={cell(v)}" for k, v in zip(keys, values))
         for seed in spec.seeds:
             m = apply_dotted(mapping, "seed", seed)
-            _check_scenario(m, f"campaign.grid ({label} seed={seed})")
+            check_scenario(m, f"campaign.grid ({label} seed={seed})")
             runs.append(Run(len(runs), tuple(values), seed, m))
     return runs
