@@ -22,6 +22,7 @@ from enum import Enum, StrEnum
 from typing import Any, Mapping, Sequence
 
 __all__ = [
+    "waypoint_number",
     "NavSample",
     "JoySample",
     "SafetySample",
@@ -226,6 +227,19 @@ def _int(value: Any, default: int) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         return default
     return int(value)
+
+
+
+def waypoint_number(index: int, n: int | None = None) -> int:
+    """The waypoint as a person counts it (README "Waypoint numbering"): waypoints are
+    numbered 1..n; ``index`` is the 0-based ``active_waypoint`` (the target), so "k/n" means
+    heading to waypoint k of n; never beyond n.
+
+    >>> waypoint_number(0, 4), waypoint_number(3, 4), waypoint_number(4, 4)
+    (1, 4, 4)
+    """
+    k = int(index) + 1
+    return min(k, int(n)) if n else k
 
 
 @dataclass(frozen=True, slots=True)

@@ -80,7 +80,7 @@ class Restart(unittest.TestCase):
         self.assertTrue(all(p.get("source") != "autonomy" for _, p in back), "autonomy off after a restart")
         self.assertTrue(all(is_zero(v) for _, v, _, _ in g.setpoints(t_restart)))
         self.assertEqual(back[-1][1]["active_waypoint"], k_saved, back[-1][1])
-        g.rec.wait_for(lambda: log.find(NODE.lstrip("/"), f"was on waypoint {k_saved}"), 5.0,
+        g.rec.wait_for(lambda: log.find(NODE.lstrip("/"), f"was on waypoint {k_saved + 1}"), 5.0,
                        what="the restart warning naming the waypoint")
         # ---- resume: continues from the saved waypoint, not from the first one
         ok, message = call_trigger(f"{NODE}/resume")

@@ -12,10 +12,29 @@ from .common import emit_json, finite_float, parse_pair
 def speed_direction(text: str) -> tuple[float, float]:
     """``"SPEED,DIRECTION"`` [m/s, deg] for argparse (the direction may be negative)."""
     try:
-        return parse_pair(text)
+        speed, direction = parse_pair(text)
     except argparse.ArgumentTypeError:
         raise argparse.ArgumentTypeError(f"expected SPEED,DIRECTION (m/s and deg, e.g. 0.08,30), got {text!r}") \
             from None
+    bounded(abs(speed), "max_current_speed", "m/s")
+    return speed, direction
+
+
+def bounded(value: float, limit: str, unit: str) -> float:
+    """``value`` at most ``config/limits.yaml``'s ``limit``, else an argparse error (the sign
+    is checked where the value is used)."""
+    from ..params import load_limits
+
+    lim = load_limits()
+    top = getattr(lim, limit)
+    if value > top:
+        raise argparse.ArgumentTypeError(f"{value:g} {unit} is beyond the limit {top:g} {unit} ({lim.where(limit)})")
+    return value
+
+
+def time_constant(text: str) -> float:
+    """``--thruster-time-constant TAU`` [s] within ``config/limits.yaml``."""
+    return bounded(finite_float(text), "max_thruster_time_constant", "s")
 
 
 def register(subparsers: Any) -> argparse.ArgumentParser:
@@ -30,7 +49,7 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     d.add_argument("--current", type=speed_direction, metavar="SPEED,DIRECTION",
                    help="fly in a constant current [m/s, deg clockwise from north]; each run's direction "
                         "is varied by the seed (+-90 deg)")
-    d.add_argument("--thruster-time-constant", type=finite_float, default=0.0, metavar="TAU",
+    d.add_argument("--thruster-time-constant", type=time_constant, default=0.0, metavar="TAU",
                    help="first-order lag of every thruster's force [s] (default 0: none)")
     d.add_argument("--no-validation", action="store_true",
                    help="only the four estimation runs (default: also the held-out val_* runs)")

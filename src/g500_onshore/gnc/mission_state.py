@@ -17,6 +17,8 @@ import os
 import tempfile
 from typing import Any, Mapping
 
+from ..records import waypoint_number
+
 __all__ = ["StateFile", "mission_key", "saved_phase", "describe_snapshot", "STATE_VERSION", "SAVE_PERIOD"]
 
 STATE_VERSION = 1
@@ -107,12 +109,13 @@ def saved_phase(snapshot: Mapping[str, Any]) -> Any:
 
 
 def describe_snapshot(snapshot: Mapping[str, Any]) -> str:
-    """Where a saved mission was, for the operator: "was on waypoint 2 of 5 (tracking)"."""
+    """Where a saved mission was, for the operator: "was on waypoint 3 of 5 (tracking)" (numbered 1..n)."""
     g = snapshot.get("guidance") if isinstance(snapshot.get("guidance"), Mapping) else snapshot
     k, n, phase = g.get("active_waypoint"), g.get("n_waypoints"), g.get("phase")
     if k is None:
         return "mission progress restored"
-    return f"was on waypoint {k}" + (f" of {n}" if n is not None else "") + (f" ({phase})" if phase else "")
+    return (f"was on waypoint {waypoint_number(k, n)}" + (f" of {n}" if n is not None else "")
+            + (f" ({phase})" if phase else ""))
 
 
 def _json_default(x: Any) -> Any:

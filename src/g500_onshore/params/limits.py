@@ -16,7 +16,7 @@ from typing import Any, Mapping
 from .core import CONFIG_DIR, ParameterError, check_keys, integer, load_yaml, mapping, number
 
 __all__ = ["Limits", "load_limits", "parse_limits", "LIMITS_FILE", "check_point", "check_waypoint_count",
-           "check_path_length", "check_coverage", "coverage_lanes"]
+           "check_path_length", "check_coverage", "coverage_lanes", "within"]
 
 LIMITS_FILE = "limits.yaml"
 
@@ -122,3 +122,13 @@ def check_coverage(prefix: str, corner1: tuple[float, float], corner2: tuple[flo
     n = max(1, math.ceil(lanes))
     check_path_length(f"{prefix}width" if abs(width) >= length else f"{prefix}corner2",
                       n * major + (n - 1) * minor / n)
+
+
+def within(name: str, value: float, bound: str, unit: str = "") -> float:
+    """``value`` if it is at most the bound named ``bound`` (``"max_time"``), else a
+    ParameterError naming ``name``, the value and where the bound is set."""
+    lim = load_limits()
+    top = getattr(lim, bound)
+    if value > top:
+        raise ParameterError(name, f"{value:g}{unit} is beyond the limit {top:g}{unit} ({lim.where(bound)})")
+    return value

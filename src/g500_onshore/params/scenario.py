@@ -20,7 +20,7 @@ from typing import Any, Mapping
 from .control import CONTROL_MODES
 from .core import (CONFIG_DIR, ParameterError, check_keys, config_path, integer, load_yaml, mapping, number,
                    parse_with_overrides, vector)
-from .limits import load_limits
+from .limits import within
 from .vehicle import HydroCoefficients, load_coefficients
 
 __all__ = [
@@ -114,22 +114,19 @@ def _plant(m: Mapping[str, Any]) -> PlantParams:
     n = "scenario.plant"
     check_keys(n, m, (f.name for f in fields(PlantParams)))
     d = PlantParams()
-    return PlantParams(
+    plant = PlantParams(
         coefficients=_plant_coefficients_name(f"{n}.coefficients", m.get("coefficients", d.coefficients)),
         thruster_time_constant=number(f"{n}.thruster_time_constant",
-                                      m.get("thruster_time_constant", d.thruster_time_constant), nonneg=True,
-                                      hi=load_limits().max_thruster_time_constant),
+                                      m.get("thruster_time_constant", d.thruster_time_constant), nonneg=True),
         thrust_scale=number(f"{n}.thrust_scale", m.get("thrust_scale", d.thrust_scale), positive=True, hi=2.0),
     )
+    within(f"{n}.thruster_time_constant", plant.thruster_time_constant, "max_thruster_time_constant", " s")
+    return plant
 
 
 def max_time(name: str, value: Any) -> float:
     """A mission time limit [s]: > 0 and within ``config/limits.yaml`` (``simulation.max_time``)."""
-    t = number(name, value, positive=True)
-    lim = load_limits()
-    if t > lim.max_time:
-        raise ParameterError(name, f"{t:g} s is beyond the limit {lim.max_time:g} s ({lim.where('max_time')})")
-    return t
+    return within(name, number(name, value, positive=True), "max_time", " s")
 
 
 def parse_scenario(data: Mapping[str, Any], default_name: str = "custom") -> ScenarioParams:
@@ -175,8 +172,8 @@ def parse_scenario(data: Mapping[str, Any], default_name: str = "custom") -> Sce
         name=str(data.get("name", default_name)),
         start=start,
         mode=mode,
-        current_speed=number("scenario.current.speed", cur.get("speed", 0.0), nonneg=True,
-                             hi=load_limits().max_current_speed),
+        current_speed=within("scenario.current.speed", number("scenario.current.speed", cur.get("speed", 0.0),
+                                                              nonneg=True), "max_current_speed", " m/s"),
         current_direction_deg=number("scenario.current.direction_deg", cur.get("direction_deg", 0.0)),
         navigation_noise=noise,
         link=link,

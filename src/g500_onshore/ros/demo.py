@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from ..params import CONFIG_DIR, load_mission, load_topics
-from ..records import Progress
+from ..records import Progress, waypoint_number
 from ..trials.indicators import ARTICLE_TABLE4
 from ..trials.monitor import mission_fraction
 from .processes import free_port, ros_env, stop_group
@@ -73,7 +73,7 @@ class _Monitor:
         reason = f" ({p.reason})" if p.reason else ""
         e = p.cross_track
         e_s = f"{float(e):+.3f} m" if isinstance(e, (int, float)) and math.isfinite(e) else "--"
-        return (f"  waypoint {min(k + 1, n)}/{n}  {phase:8s} driver {driver:9s} "
+        return (f"  waypoint {waypoint_number(k, n)}/{n}  {phase:8s} driver {driver:9s} "
                 f"elapsed {elapsed:6.1f} s  {eta_s}  e = {e_s}{reason}")
 
 

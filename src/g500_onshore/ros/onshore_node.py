@@ -60,6 +60,7 @@ from collections import deque
 from typing import Any
 
 from .. import params as P
+from ..records import waypoint_number
 from ..gnc.mission_state import StateFile, describe_snapshot, mission_key
 from ..gnc.schedule import TickSchedule
 from . import params as RP
@@ -312,6 +313,7 @@ class OnshoreNode:
         self._last_logged = key
         source, k, done = key
         n = p.n_waypoints
+        k = waypoint_number(k, n)          # numbered 1..n (README "Waypoint numbering")
         if done:
             self.rospy.loginfo(f"onshore: t={now:.1f} s: mission done (waypoint {k} of {n})")
         elif source == "autonomy":

@@ -30,6 +30,7 @@ from ..params import (BridgeSettings, ControllerParams, LinkParams, MissionSpec,
 from ..vehicle.link import LinkModel
 from ..vehicle.model import DEFAULT_DT
 from ..vehicle.plant import SimulatedVehicle
+from ..records import waypoint_number
 from ..trials.indicators import depth_indicators, table4
 
 __all__ = ["SimulationResult", "MissionLoop", "initial_state", "simulate_mission"]
@@ -242,7 +243,8 @@ class MissionLoop:
             "mission_time": sim_time,
             "waypoints": len(self.waypoints),
             # numbered 1..n as the operator counts (README "Waypoint numbering"): the target
-            "final_waypoint": (last.guidance.active_waypoint if last and last.guidance else 0) + 1,
+            "final_waypoint": waypoint_number(last.guidance.active_waypoint if last and last.guidance else 0,
+                                              len(self.waypoints)),
         }
         s.update(table4(np.asarray(self.e_true)))
         s.update({f"nav_{k}": v for k, v in table4(np.asarray(self.e_nav)).items()})

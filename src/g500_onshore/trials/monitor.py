@@ -25,7 +25,7 @@ from collections import deque
 from dataclasses import asdict, dataclass
 from typing import Any, Mapping, Sequence
 
-from ..records import Progress
+from ..records import Progress, waypoint_number
 
 __all__ = ["LiveMonitor", "MonitorSummary", "mission_fraction", "render"]
 
@@ -200,7 +200,7 @@ class LiveMonitor:
             driver, state = source.value, mission_state.value
         return MonitorSummary(
             t=now, driver=driver, mission_state=state,
-            waypoint=None if k is None or n is None else min(k + 1, n), n_waypoints=n,
+            waypoint=None if k is None or n is None else waypoint_number(k, n), n_waypoints=n,
             phase=p.get("phase"), cross_track=_finite(p.get("cross_track")), depth_error=depth_err,
             elapsed=elapsed, eta=eta, nav_age=nav_age,
             nav_rate=self._rate([a for a, _ in self._nav], now), setpoint_rate=self._rate(list(self._sp), now),

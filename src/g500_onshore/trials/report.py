@@ -5,7 +5,7 @@ Figures (matplotlib, Agg backend, 1000 x 600 px PNG each):
 * ``fig_ned.png`` — Fig. 11/15: North, East, Down and yaw against time, with the references
   (the active leg's target waypoint; psi_d of Eq. 13);
 * ``fig_errors.png`` — Fig. 12/16: cross-track error e(t) (Eq. 16) and yaw error, with the
-  waypoint arrivals marked by their number;
+  waypoint arrivals marked by their number (1..n, README "Waypoint numbering");
 
 on both, every interruption of autonomy (safety stop, supervisor abort, operator stop,
 joystick override, autonomy off) is a shaded band coloured by its kind, and every navigation
@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from ..records import json_safe
+from ..records import json_safe, waypoint_number
 
 __all__ = ["write_report", "FIG_SIZE_PX", "render_figures"]
 
@@ -111,7 +111,23 @@ def _mark_waypoints(ax: Any, events: list[dict]) -> None:
     ymax = ax.get_ylim()[1]
     for ev in events:
         ax.axvline(ev["arrival"], color="k", lw=0.6, ls=":")
-        ax.text(ev["arrival"], ymax, str(ev["waypoint"]), fontsize=7, ha="center", va="bottom")
+        ax.text(ev["arrival"], ymax, _waypoint(ev["waypoint"]), fontsize=7, ha="center", va="bottom")
+
+
+def _waypoint(index: int) -> str:
+    """A waypoint event's waypoint as numbered for people, 1..n (README "Waypoint numbering");
+    the events hold the 0-based index (-1: unknown)."""
+    return str(waypoint_number(index)) if index >= 0 else "?"
+
+
+#: What the yaw error figure holds, beside it in the report (issue 22). Measured on the default
+#: mission (``g500 simulate --scenario paper|harsh --bag``, then ``g500 analyse``): the paper
+#: scenario, without current, gives 15.7 deg RMS and the harsh one 13.7 deg: the RMS is mostly
+#: the turns, not the current.
+YAW_NOTE = ("psi - psi_d over the counted samples: the turns at the waypoints are included, where psi_d steps to "
+            "the next leg's course (tens of degrees for a few seconds), and in a current the heading differs "
+            "from the path's course by the crab angle that holds the path; neither is a tracking fault "
+            "(the cross-track error is the tracking figure)")
 
 
 def _fig_errors(plt: Any, r: dict, path: Path) -> None:
@@ -241,7 +257,7 @@ def _html(result: dict[str, Any], figs: dict[str, Path]) -> str:
         ("mission completed", m["completed"]), ("mission time [s]", m["mission_time"]),
         ("waypoints reached", f"{m['waypoints_reached']} of {m['n_waypoints']}"),
         ("time spent turning [s]", m["turn_time_total"]),
-        ("yaw error RMS / max [deg]", f"{_fmt(m['yaw_rmse_deg'], 2)} / {_fmt(m['yaw_max_abs_deg'], 2)}"),
+        ("yaw error RMS / max [deg]", f"{_fmt(m['yaw_rmse_deg'], 2)} / {_fmt(m['yaw_max_abs_deg'], 2)} ({YAW_NOTE})"),
         ("depth error RMS / max after reaching depth [m]", f"{_fmt(m['depth_rmse'], 3)} / {_fmt(m['depth_max_abs'], 3)}"),
         ("coverage completeness [%]", m["coverage_completeness"]),
         ("thruster saturation share", m["saturation_share"]),
@@ -251,7 +267,7 @@ def _html(result: dict[str, Any], figs: dict[str, Path]) -> str:
         ("joystick overrides [s from start]", ", ".join(f"{x:.1f}-{y:.1f}" for x, y in m["joystick_intervals"]) or "none"),
     ]
     orows = "".join(f"<tr><td>{html.escape(k)}</td><td>{_fmt(v, 3)}</td></tr>" for k, v in other)
-    ev = "".join(f"<tr><td>{e['waypoint']}</td><td>{_fmt(e['arrival'], 1)}</td><td>{_fmt(e['turn_time'], 1)}</td></tr>"
+    ev = "".join(f"<tr><td>{_waypoint(e['waypoint'])}</td><td>{_fmt(e['arrival'], 1)}</td><td>{_fmt(e['turn_time'], 1)}</td></tr>"
                  for e in m["waypoint_events"])
     warn = "".join(f"<li>{html.escape(w)}</li>" for w in m["warnings"]) or "<li>none</li>"
     happened = [(iv["kind"], iv["start"], iv["end"], iv["duration"],

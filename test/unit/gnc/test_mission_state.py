@@ -78,7 +78,7 @@ def test_save_if_due_on_change_period_clock_jump_and_force(tmp_path) -> None:
 
 def test_describe_snapshot() -> None:
     assert describe_snapshot({"guidance": {"active_waypoint": 2, "n_waypoints": 5, "phase": "tracking"}}) == \
-        "was on waypoint 2 of 5 (tracking)"
-    assert describe_snapshot({"active_waypoint": 1}) == "was on waypoint 1"
+        "was on waypoint 3 of 5 (tracking)"                      # index 2: waypoint 3, numbered 1..n
+    assert describe_snapshot({"active_waypoint": 1}) == "was on waypoint 2"
     assert describe_snapshot({"guidance": {}}) == "mission progress restored"
     assert saved_phase({"phase": "done"}) == "done" and saved_phase({"guidance": {"phase": "idle"}}) == "idle"
