@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -16,6 +17,7 @@ from fault_helpers import CYCLE, NAV_TIMEOUT, ClosedLoop, is_zero, well_formed
 from g500_onshore.params import LinkParams, load_mission, load_scenario
 from g500_onshore.sim.loop import simulate_mission
 
+DOC = Path(__file__).resolve().parents[3] / "docs" / "faults.md"
 MISSION = load_mission()
 HARSH = load_scenario("harsh")      # 0.2 m/s current, nav noise; mode: the product's default
 PAPER = load_scenario("paper")
@@ -40,6 +42,15 @@ def test_mild_link_completes_with_bounded_cross_track(name, link, bound):
     assert s["mission_time"] <= 300.0
     assert s["rmse"] <= bound
     assert s["max_abs"] <= 0.5
+    # docs/faults.md quotes today's figures (issue 22: regenerate them when the code changes them)
+    assert f"{s['mission_time']:.1f} s, RMSE {s['rmse']:.4f} m, max {s['max_abs']:.3f} m" in _doc_row(f"[{name}]`")
+
+
+def _doc_row(test_id: str) -> str:
+    """The row of docs/faults.md naming ``test_id``."""
+    rows = [line for line in DOC.read_text(encoding="utf-8").splitlines() if test_id in line]
+    assert len(rows) == 1, f"docs/faults.md has {len(rows)} rows for {test_id}"
+    return rows[0]
 
 
 def test_500ms_delay_completes_degraded():
@@ -53,6 +64,9 @@ def test_500ms_delay_completes_degraded():
     assert s["completed"] and p["completed"]
     assert s["rmse"] <= 0.75 and p["rmse"] <= 0.75
     assert s["max_abs"] <= 1.5
+    row = _doc_row("`test_500ms_delay_completes_degraded`")
+    assert f"{s['mission_time']:.1f} s, RMSE {s['rmse']:.4f} m, max {s['max_abs']:.3f} m" in row
+    assert f"{p['mission_time']:.1f} s, RMSE {p['rmse']:.3f} m" in row
 
 
 def _first_zero_after(records, t0):
