@@ -112,3 +112,19 @@ def test_the_fingerprint_names_every_part(tmp_path: Path) -> None:
     assert differences(other, fp) == ["configuration config/controller.yaml"]
     edited = load_campaign(_campaign(tmp_path, "e.yaml", mode="pathframe"))
     assert differences(fp, fingerprint(edited, expand(edited))) == ["mode paper -> pathframe"]
+
+
+def test_workers_beyond_the_cpus_are_clamped_and_said_truthfully(tmp_path: Path, capsys) -> None:
+    from g500_onshore.sim.campaign import default_workers
+
+    n = default_workers()
+    main(["campaign", str(_campaign(tmp_path)), "--workers", "64", "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert f"--workers 64: this machine has {n} CPU{'s' if n != 1 else ''}, using {n}" in err
+    assert f"local pool of {n} worker" in err and "pool of 64" not in err
+    # figures without float noise: at most 12 significant digits (230.2, not 230.20000000000002)
+    rows = list(csv.DictReader((tmp_path / "o" / "results.csv").open()))
+    for r in rows:
+        for k in ("mission_time", "rmse", "mae", "sd", "max_abs", "wall_time"):
+            digits = r[k].lstrip("-").split("e")[0].replace(".", "").lstrip("0")
+            assert r[k] and len(digits) <= 12, (k, r[k])
