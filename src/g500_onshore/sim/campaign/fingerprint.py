@@ -23,15 +23,15 @@ import hashlib
 import json
 import os
 from pathlib import Path
-from typing import Any, Iterable, Mapping
+from typing import Any, Mapping
 
 from ... import __version__
 from ...params import CONFIG_DIR, load_yaml, mission_to_mapping
 from ...params.scenario import PLANT_COEFFICIENTS
 from ...params.core import config_path
-from .grid import CampaignSpec, Run
+from .grid import CampaignSpec
 
-__all__ = ["fingerprint", "differences", "config_files"]
+__all__ = ["fingerprint", "differences", "config_files", "plant_names"]
 
 
 def _digest(obj: Any) -> str:
@@ -54,7 +54,21 @@ def _label(path: Path) -> str:
         return str(path)
 
 
-def config_files(runs: Iterable[Run]) -> list[Path]:
+def plant_names(spec: CampaignSpec) -> set[str]:
+    """Every ``plant.coefficients`` a run of ``spec`` flies: the base scenario's (``current``
+    when absent) and the grid's values of ``plant.coefficients`` (or of ``plant``, a mapping)."""
+    base = spec.scenario.get("plant") if isinstance(spec.scenario.get("plant"), Mapping) else {}
+    names = {str(base.get("coefficients", "current")).strip()}
+    for key, values in spec.grid:
+        for v in values:
+            if key == "plant.coefficients":
+                names.add(str(v).strip())
+            elif key == "plant" and isinstance(v, Mapping):
+                names.add(str(v.get("coefficients", "current")).strip())
+    return names
+
+
+def config_files(spec: CampaignSpec) -> list[Path]:
     """Every configuration file a run of the campaign reads (see the module text)."""
     files = [CONFIG_DIR / "vehicle.yaml", CONFIG_DIR / "controller.yaml", CONFIG_DIR / "bridge.yaml"]
     try:
@@ -64,10 +78,7 @@ def config_files(runs: Iterable[Run]) -> list[Path]:
     if isinstance(cname, (str, os.PathLike)) and str(cname):
         cp = Path(cname)
         files.append(cp if cp.is_absolute() or cp.is_file() else files[0].parent / cp)
-    for r in runs:
-        plant = r.scenario.get("plant") if isinstance(r.scenario, Mapping) else None
-        name = plant.get("coefficients", "current") if isinstance(plant, Mapping) else "current"
-        s = str(name).strip()
+    for s in sorted(plant_names(spec)):
         files.append(config_path(PLANT_COEFFICIENTS.get(s, s)))
     out: list[Path] = []
     seen: set[str] = set()
@@ -79,7 +90,7 @@ def config_files(runs: Iterable[Run]) -> list[Path]:
     return out
 
 
-def fingerprint(spec: CampaignSpec, runs: Iterable[Run]) -> dict[str, Any]:
+def fingerprint(spec: CampaignSpec) -> dict[str, Any]:
     """The campaign's fingerprint (plain JSON data; see the module text)."""
     return {
         "version": __version__,
@@ -91,7 +102,7 @@ def fingerprint(spec: CampaignSpec, runs: Iterable[Run]) -> dict[str, Any]:
         "grid": [[k, list(v)] for k, v in spec.grid],
         "seeds": list(spec.seeds),
         "bars": {k: v for k, v in spec.bars},
-        "config": {_label(f): _file_digest(f) for f in config_files(runs)},
+        "config": {_label(f): _file_digest(f) for f in config_files(spec)},
     }
 
 

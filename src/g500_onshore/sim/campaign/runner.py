@@ -104,12 +104,12 @@ def _write_json(outcome: CampaignOutcome) -> None:
     (outcome.out / "campaign.json").write_text(json.dumps(json_safe(data), indent=1, allow_nan=False) + "\n")
 
 
-def check_out(spec: CampaignSpec, out: str | Path, runs: list[Run] | None = None) -> tuple[dict[str, Any], list[str]]:
+def check_out(spec: CampaignSpec, out: str | Path) -> tuple[dict[str, Any], list[str]]:
     """The campaign's fingerprint and what differs from the campaign already in ``out``
     (``[]``: nothing there, or the same campaign). Results without a readable fingerprint
     count as another campaign."""
     outdir = Path(out)
-    fp = fingerprint(spec, expand(spec) if runs is None else runs)
+    fp = fingerprint(spec)
     meta, results = outdir / "campaign.json", outdir / "results.csv"
     if meta.exists():
         try:
@@ -161,7 +161,7 @@ def run_campaign(spec: CampaignSpec, executor: Executor, out: str | Path, *, clo
     """
     runs = expand(spec)
     outdir = Path(out)
-    fp, diffs = check_out(spec, outdir, runs)
+    fp, diffs = check_out(spec, outdir)
     if diffs and not force:
         raise mismatch(outdir, diffs)
     moved = move_aside(outdir) if force else None

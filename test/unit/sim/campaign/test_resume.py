@@ -13,7 +13,6 @@ from g500_onshore.cli import main
 from g500_onshore.params import CONFIG_DIR
 from g500_onshore.sim.campaign import load_campaign
 from g500_onshore.sim.campaign.fingerprint import differences, fingerprint
-from g500_onshore.sim.campaign.grid import expand
 
 from campaign_fixtures import write_campaign
 
@@ -102,7 +101,7 @@ def test_results_without_a_fingerprint_are_another_campaign(tmp_path: Path, caps
 
 def test_the_fingerprint_names_every_part(tmp_path: Path) -> None:
     spec = load_campaign(_campaign(tmp_path, mode="paper"))
-    fp = fingerprint(spec, expand(spec))
+    fp = fingerprint(spec)
     assert {"version", "scenario", "mission", "mode", "grid", "seeds", "bars", "config"} <= set(fp)
     assert {"config/vehicle.yaml", "config/controller.yaml", "config/bridge.yaml",
             "config/coefficients_current.yaml"} <= set(fp["config"])
@@ -111,7 +110,7 @@ def test_the_fingerprint_names_every_part(tmp_path: Path) -> None:
     other = {**fp, "config": {**fp["config"], "config/controller.yaml": "0"}}
     assert differences(other, fp) == ["configuration config/controller.yaml"]
     edited = load_campaign(_campaign(tmp_path, "e.yaml", mode="pathframe"))
-    assert differences(fp, fingerprint(edited, expand(edited))) == ["mode paper -> pathframe"]
+    assert differences(fp, fingerprint(edited)) == ["mode paper -> pathframe"]
 
 
 def test_workers_beyond_the_cpus_are_clamped_and_said_truthfully(tmp_path: Path, capsys) -> None:
@@ -128,3 +127,15 @@ def test_workers_beyond_the_cpus_are_clamped_and_said_truthfully(tmp_path: Path,
         for k in ("mission_time", "rmse", "mae", "sd", "max_abs", "wall_time"):
             digits = r[k].lstrip("-").split("e")[0].replace(".", "").lstrip("0")
             assert r[k] and len(digits) <= 12, (k, r[k])
+
+
+def test_the_plant_files_are_those_every_run_flies(tmp_path: Path) -> None:
+    from g500_onshore.sim.campaign.fingerprint import plant_names
+    from g500_onshore.sim.campaign.grid import expand
+
+    for grid in ({"plant.coefficients": ["previous", "config/plants/perturbed_1.yaml"]},
+                 {"plant": [{"coefficients": "config/plants/perturbed_2.yaml"}, {"thrust_scale": 0.9}]},
+                 {"link.delay": [0.0]}):
+        spec = load_campaign(_campaign(tmp_path, grid=grid))
+        flown = {str((r.scenario.get("plant") or {}).get("coefficients", "current")) for r in expand(spec)}
+        assert flown <= plant_names(spec), grid           # (the base scenario's own is there too)
