@@ -23,19 +23,19 @@ LIMITS_FILE = "limits.yaml"
 
 @dataclass(frozen=True)
 class Limits:
-    """The bounds (see ``config/limits.yaml`` for their meaning and units)."""
+    """The bounds (their values, meaning and units: ``config/limits.yaml``, the one place)."""
 
-    max_waypoints: int = 10000
-    max_lanes: int = 5000
-    max_length: float = 200000.0
-    max_extent: float = 100000.0
-    max_depth: float = 500.0
-    max_time: float = 86400.0
-    max_current_speed: float = 3.0
-    max_thruster_time_constant: float = 10.0
-    max_runs: int = 20000
-    max_seeds: int = 10000
-    max_workers: int = 1024
+    max_waypoints: int
+    max_lanes: int
+    max_length: float
+    max_extent: float
+    max_depth: float
+    max_time: float
+    max_current_speed: float
+    max_thruster_time_constant: float
+    max_runs: int
+    max_seeds: int
+    max_workers: int
 
     def where(self, name: str) -> str:
         """``config/limits.yaml section.key`` of a bound, for the error line."""
@@ -60,9 +60,9 @@ def parse_limits(data: Mapping[str, Any]) -> Limits:
         m = mapping(f"limits.{section}", data.get(section))
         check_keys(f"limits.{section}", m, keys)
         for k in keys:
-            if k not in m:
-                continue
             name = f"limits.{section}.{k}"
+            if k not in m:
+                raise ParameterError(name, "missing")
             values[k] = (integer(name, m[k], lo=1, what="a whole number >= 1") if k in _INTS
                          else number(name, m[k], positive=True))
     return Limits(**values)

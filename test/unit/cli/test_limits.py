@@ -82,13 +82,15 @@ def test_every_command_given_sizes_1e9_stops_in_one_line_with_little_memory(tmp_
 
 def test_the_limits_file_is_the_documented_one() -> None:
     lim = load_limits()
-    assert lim == Limits()                      # config/limits.yaml holds the dataclass defaults
+    assert isinstance(lim, Limits) and lim.where("max_lanes") == "config/limits.yaml mission.max_lanes"
     readme = (Path(__file__).resolve().parents[3] / "README.md").read_text()
     for name in ("max_waypoints", "max_lanes", "max_length", "max_extent", "max_depth", "max_time",
                  "max_current_speed", "max_thruster_time_constant", "max_runs", "max_seeds", "max_workers"):
         assert f"`{name}`" in readme, name
     with pytest.raises(ParameterError, match="limits.mission.max_lanes"):
-        parse_limits({"mission": {"max_lanes": 0}})
+        parse_limits({"mission": {"max_waypoints": 10, "max_lanes": 0}})
+    with pytest.raises(ParameterError, match="limits.mission.max_waypoints': missing"):
+        parse_limits({"mission": {}})
 
 
 def test_the_bounds_are_inclusive() -> None:
