@@ -19,9 +19,8 @@ from typing import Any, Mapping, Sequence
 from ...params import (BUILTIN_SCENARIOS, CONFIG_DIR, MissionSpec, ParameterError, apply_overrides, load_limits,
                        load_mission, load_yaml, parse_scenario)
 
-__all__ = ["CampaignSpec", "Run", "RESULT_METRICS", "apply_dotted", "check_setting", "check_scenario", "parse_campaign",
-           "load_campaign",
-           "expand", "cell"]
+__all__ = ["CampaignSpec", "Run", "RESULT_METRICS", "apply_dotted", "check_setting", "check_scenario",
+           "parse_campaign", "load_campaign", "expand", "cell"]
 
 #: Per-run figures a ``bars:`` entry may bound (value <= bar).
 RESULT_METRICS = ("rmse", "mae", "sd", "max_abs", "depth_rmse", "mission_time", "saturation_share")
