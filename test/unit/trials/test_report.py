@@ -42,6 +42,9 @@ def test_report_renders_with_valid_figures(tmp_path: Path) -> None:
     assert "true position" in html and "on the navigation" in html
     assert "http" not in html.split("<body>")[1].replace("http-equiv", "")   # self-contained
     assert (out / "metrics.json").is_file()
+    # the yaw error gets its word: turns included, the crab angle into a current (issue 22)
+    row = re.search(r"yaw error RMS / max \[deg\]</td><td>([^<]*)</td>", html)
+    assert row and "crab angle" in row.group(1) and "turns at the waypoints" in row.group(1)
 
 
 def test_report_without_setpoints_or_mission(tmp_path: Path) -> None:
