@@ -6,7 +6,8 @@
 timeouts:
   navigation: 1.0        # [s] newest accepted fix older than this -> no autonomous thrust (COLA2: 1 s)
   joystick: 0.5          # [s] joystick holding control sends nothing valid for this long -> zero thrust
-  safety_status: null    # [s] supervisor status older than this -> safety (null: the topic is optional)
+  safety_status: 2.5     # [s] a supervisor status seen, then none for this long -> the vehicle's safety is not
+                         # fresh: autonomy stops publishing and latches (COLA2 sends it at 1 Hz; null: never)
   navigation_latch: 5.0  # [s] navigation unusable this long -> autonomy latched off until resume (null: never)
 
 navigation_filter:
@@ -50,9 +51,12 @@ arbiter:
   frame_ids:                 # COLA2 setpoint selector key per source (radio_open_loop > open_loop > safety > other)
     joystick: open_loop      # operator teleoperation, incl. its zero when the joystick is lost
     stop: open_loop          # operator's stop button: zero thrust on the operator's channel
-    safety: girona500/base_link   # our own "no autonomous thrust": never outranks the vehicle's own safety
-    autonomy: girona500/base_link # ordinary controller output
-    idle: girona500/base_link
+    safety: girona500/onshore/safety   # our own zero thrust (output.zero_hold s, then silence)
+    # autonomy contains "safety": it outranks COLA2's controller (girona500/base_link), so the
+    # two never alternate, and has the rank of the vehicle's own "safety" emergency surface,
+    # which it therefore never outranks (and yields to: README "Output modes")
+    autonomy: girona500/onshore/safety
+    idle: girona500/onshore/safety     # never sent: with no autonomy the bridge is silent
 
 joystick:                    # sensor_msgs/Joy mapping (defaults for a common gamepad)
   axes: {surge: 1, sway: 0, heave: 4, yaw: 3}
@@ -71,3 +75,30 @@ viz:                         # the operator's view in RViz (config/onshore.rviz;
   track_interval: 10.0       # [s] ... or this long passed
   track_max_points: 2000     # older half thinned out beyond this (the whole track stays visible)
   track_period: 1.0          # [s] the track topic is re-published at most this often
+
+output:                      # what the bridge sends the vehicle (gnc/output.py; node: ~output_mode)
+  mode: setpoints            # setpoints: our allocation, cola2_msgs/Setpoints (the article's mode);
+                             # body_force: the controller's body wrench as a BodyForceReq (COLA2 allocates)
+  fallback: none             # body_force refused (the link too slow): setpoints, or none (refuse autonomy)
+  zero_hold: 2.0             # [s] our own safety zeros / operator stop: sent this long, then silence
+  body_force:
+    requester: /onshore_bridge   # goal.requester (COLA2 keeps the newest request per requester)
+    priority: 10             # goal.priority: PRIORITY_NORMAL (below the vehicle's SAFETY = 30)
+    max_transit: 0.25        # [s] COLA2 drops a request 0.3 s after its stamp: a measured one-way
+                             # delay (90th percentile of navigation ages) above this refuses body_force
+    transit_window: 100      # navigation ages the percentile is taken over
+    min_samples: 20          # ... at least this many before body_force may drive
+
+cola2:                       # the vehicle's own software (SPEC section 12)
+  station: true              # answer the teleoperation heartbeat "N ok" with "N+1 ack" (while healthy)
+  external_mission: false    # run as the captain's external mission (silences the 60 s heartbeat rule)
+  enable_thrusters: false    # call controller/enable_thrusters when autonomy starts (sim launches: true)
+  loop_timeout: 0.5          # [s] no control cycle for this long -> not healthy: no heartbeat answer
+  captain_busy: [GOTO, MISSION, KEEPPOSITION, SECTION]   # captain states that refuse our start
+
+thruster_check:              # pre-dive check (gnc/thruster_check.py; node: ~thruster_check service)
+  required: true             # autonomy refused until the check passes (or this is false: operator override)
+  pulse: 2.0                 # [s] each axis' pulse
+  rest: 3.0                  # [s] zero wrench before each pulse and after the last
+  magnitude: {surge: 40.0, sway: 40.0, heave: 150.0, yaw: 8.0}      # [N, N, N, N m]; heave down, above the buoyancy
+  threshold: {surge: 0.05, sway: 0.05, heave: 0.05, yaw_deg: 2.0}  # [m/s, deg/s] least response

@@ -21,7 +21,8 @@ Nothing here imports ROS.
 """
 from __future__ import annotations
 
-from .bridge import (AccessSettings, ArbiterSettings, BridgeSettings, ClockSettings, JoystickSettings,
+from .bridge import (OUTPUT_MODES, BodyForceSettings, Cola2Settings, OutputSettings, ThrusterCheckSettings,
+                     AccessSettings, ArbiterSettings, BridgeSettings, ClockSettings, JoystickSettings,
                      NavFilterSettings, ProcessNoise, SigmaFloors, VizSettings, load_bridge, parse_access,
                      parse_bridge, parse_clock, parse_viz)
 from .control import (CONTROL_MODES, ControllerParams, PathframeSettings, PidGains, PredictionSettings,
@@ -90,5 +91,10 @@ __all__ = [
     "parse_access",
     "parse_bridge",
     "load_bridge",
+    "OUTPUT_MODES",
+    "BodyForceSettings",
+    "Cola2Settings",
+    "OutputSettings",
+    "ThrusterCheckSettings",
     "load_topics",
 ]

@@ -40,6 +40,12 @@ __all__ = [
     "ClockSettings",
     "AccessSettings",
     "BridgeSettings",
+    "OUTPUT_MODES",
+    "BodyForceSettings",
+    "OutputSettings",
+    "Cola2Settings",
+    "ThrusterCheckSettings",
+    "CAPTAIN_STATES",
     "node_name",
     "parse_viz",
     "parse_clock",
@@ -210,6 +216,64 @@ class AccessSettings:
     service_callers: tuple[str, ...]
 
 
+#: ``output.mode`` values (``gnc/output.py``)
+OUTPUT_MODES = ("setpoints", "body_force")
+#: ``cola2_msgs/CaptainStatus`` state constants (SPEC 3), by value
+CAPTAIN_STATES = ("IDLE", "GOTO", "MISSION", "KEEPPOSITION", "SAFETYKEEPPOSITION", "EXTERNALMISSION", "SECTION")
+
+
+@dataclass(frozen=True)
+class BodyForceSettings:
+    """``output.body_force``: the ``BodyForceReq``'s ``requester`` and ``priority``, and the
+    transit guard: body_force drives only while the 90th percentile of the newest
+    ``transit_window`` navigation ages (at least ``min_samples``) is at most ``max_transit`` [s]."""
+
+    requester: str
+    priority: int
+    max_transit: float
+    transit_window: int
+    min_samples: int
+
+
+@dataclass(frozen=True)
+class OutputSettings:
+    """``output`` section (``gnc/output.py``): ``mode`` (setpoints | body_force), ``fallback``
+    (setpoints, or None: refuse) when body_force cannot drive, ``zero_hold`` [s] of our own
+    zeros before silence."""
+
+    mode: str
+    fallback: str | None
+    zero_hold: float
+    body_force: BodyForceSettings
+
+
+@dataclass(frozen=True)
+class Cola2Settings:
+    """``cola2`` section: the vehicle's own software (SPEC 12): answer the heartbeat as the
+    ``station`` on shore, run as the captain's ``external_mission``, ``enable_thrusters`` on
+    start, the control loop's ``loop_timeout`` [s] for health, and the captain states
+    (``captain_busy``) that refuse a start."""
+
+    station: bool
+    external_mission: bool
+    enable_thrusters: bool
+    loop_timeout: float
+    captain_busy: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class ThrusterCheckSettings:
+    """``thruster_check`` section (``gnc/thruster_check.py``): ``required`` before autonomy,
+    ``pulse`` / ``rest`` [s], ``magnitude`` per axis [N or N m], ``threshold`` per axis
+    [m/s, rad/s for yaw]."""
+
+    required: bool
+    pulse: float
+    rest: float
+    magnitude: Mapping[str, float]
+    threshold: Mapping[str, float]
+
+
 @dataclass(frozen=True)
 class BridgeSettings:
     """The bridge's settings; ``origin`` says where they were read from."""
@@ -219,6 +283,9 @@ class BridgeSettings:
     viz: VizSettings
     clock: ClockSettings
     access: AccessSettings
+    output: OutputSettings | None = None
+    cola2: Cola2Settings | None = None
+    thruster_check: ThrusterCheckSettings | None = None
     origin: str = ""
 
 
@@ -376,8 +443,65 @@ def parse_access(m: Mapping[str, Any], name: str = f"{_P}.access") -> AccessSett
                           _names(f"{name}.service_callers", m["service_callers"]))
 
 
+def parse_output(m: Any, name: str = f"{_P}.output") -> OutputSettings:
+    """The ``output`` section (every key required)."""
+    m = mapping(name, m)
+    _all_keys(name, m, ("mode", "fallback", "zero_hold", "body_force"))
+    mode = m["mode"]
+    if mode not in OUTPUT_MODES:
+        raise ParameterError(f"{name}.mode", f"must be one of {', '.join(OUTPUT_MODES)}, got {mode!r}")
+    fb = m["fallback"]
+    if fb in (None, "none", ""):
+        fb = None
+    elif fb != "setpoints":
+        raise ParameterError(f"{name}.fallback", f"must be setpoints or none, got {fb!r}")
+    bn = f"{name}.body_force"
+    b = mapping(bn, m["body_force"])
+    _all_keys(bn, b, ("requester", "priority", "max_transit", "transit_window", "min_samples"))
+    req = b["requester"]
+    if not isinstance(req, str) or not req.strip():
+        raise ParameterError(f"{bn}.requester", f"must be a non-empty string, got {req!r}")
+    window = integer(f"{bn}.transit_window", b["transit_window"], lo=1)
+    body = BodyForceSettings(req.strip(), integer(f"{bn}.priority", b["priority"], lo=0),
+                             number(f"{bn}.max_transit", b["max_transit"], positive=True, hi=0.3),
+                             window, integer(f"{bn}.min_samples", b["min_samples"], lo=1, hi=window))
+    return OutputSettings(mode, fb, number(f"{name}.zero_hold", m["zero_hold"], nonneg=True), body)
+
+
+def parse_cola2(m: Any, name: str = f"{_P}.cola2") -> Cola2Settings:
+    """The ``cola2`` section (every key required)."""
+    m = mapping(name, m)
+    _all_keys(name, m, ("station", "external_mission", "enable_thrusters", "loop_timeout", "captain_busy"))
+    busy = m["captain_busy"]
+    if not isinstance(busy, (list, tuple)) or any(b not in CAPTAIN_STATES for b in busy):
+        raise ParameterError(f"{name}.captain_busy", f"must be a list of {', '.join(CAPTAIN_STATES)}, got {busy!r}")
+    return Cola2Settings(boolean(f"{name}.station", m["station"]),
+                         boolean(f"{name}.external_mission", m["external_mission"]),
+                         boolean(f"{name}.enable_thrusters", m["enable_thrusters"]),
+                         number(f"{name}.loop_timeout", m["loop_timeout"], positive=True), tuple(busy))
+
+
+def parse_thruster_check(m: Any, name: str = f"{_P}.thruster_check") -> ThrusterCheckSettings:
+    """The ``thruster_check`` section (every key required)."""
+    m = mapping(name, m)
+    _all_keys(name, m, ("required", "pulse", "rest", "magnitude", "threshold"))
+    mag = mapping(f"{name}.magnitude", m["magnitude"])
+    _all_keys(f"{name}.magnitude", mag, _AXES)
+    thr = mapping(f"{name}.threshold", m["threshold"])
+    tkeys = ("surge", "sway", "heave", "yaw_deg")
+    _all_keys(f"{name}.threshold", thr, tkeys)
+    threshold = {k.removesuffix("_deg"): number(f"{name}.threshold.{k}", thr[k], positive=True) for k in tkeys}
+    threshold["yaw"] = math.radians(threshold["yaw"])
+    return ThrusterCheckSettings(boolean(f"{name}.required", m["required"]),
+                                 number(f"{name}.pulse", m["pulse"], positive=True),
+                                 number(f"{name}.rest", m["rest"], positive=True),
+                                 {k: number(f"{name}.magnitude.{k}", mag[k], positive=True) for k in _AXES},
+                                 threshold)
+
+
 def _parse(data: Mapping[str, Any], origin: str) -> BridgeSettings:
-    check_keys(_P, data, ("timeouts", "navigation_filter", "clock", "access", "arbiter", "joystick", "viz"))
+    check_keys(_P, data, ("timeouts", "navigation_filter", "clock", "access", "arbiter", "joystick", "viz",
+                          "output", "cola2", "thruster_check"))
     t = mapping(f"{_P}.timeouts", data.get("timeouts"))
     tn = f"{_P}.timeouts"
     check_keys(tn, t, ("navigation", "joystick", "safety_status", "navigation_latch"))
@@ -406,7 +530,9 @@ def _parse(data: Mapping[str, Any], origin: str) -> BridgeSettings:
     arb = ArbiterSettings(joystick=joy, nav_timeout=nav_timeout, nav_latch_after=nav_latch,
                           safety_timeout=safety_timeout, abort_level=level, frame_ids=frames)
     return BridgeSettings(navigation=nav, arbiter=arb, viz=parse_viz(data.get("viz")),
-                          clock=parse_clock(data.get("clock")), access=parse_access(data.get("access")), origin=origin)
+                          clock=parse_clock(data.get("clock")), access=parse_access(data.get("access")),
+                          output=parse_output(data.get("output")), cola2=parse_cola2(data.get("cola2")),
+                          thruster_check=parse_thruster_check(data.get("thruster_check")), origin=origin)
 
 
 def parse_bridge(data: Mapping[str, Any], overrides: Mapping[str, Any] | None = None,
