@@ -50,7 +50,7 @@ arbiter:
   abort_level: 2             # supervisor recovery_action >= this (RecoveryAction.ABORT) latches autonomy off
   frame_ids:                 # COLA2 setpoint selector key per source (radio_open_loop > open_loop > safety > other)
     joystick: open_loop      # operator teleoperation, incl. its zero when the joystick is lost
-    stop: open_loop          # operator's stop button: zero thrust on the operator's channel
+    stop: girona500/onshore/safety   # operator's stop button: zero thrust (output.zero_hold s, then silence)
     safety: girona500/onshore/safety   # our own zero thrust (output.zero_hold s, then silence)
     # autonomy contains "safety": it outranks COLA2's controller (girona500/base_link), so the
     # two never alternate, and has the rank of the vehicle's own "safety" emergency surface,

@@ -150,6 +150,8 @@ class PriorityArbiter:
         self._safety: SafetySample | None = None
         self._safety_seen_at: float | None = None
         self._safety_requests_abort = False
+        self._safety_stale = False      # a status was seen, then none for safety_timeout
+        self._pause_reason = ""
         self._autonomy_malformed = 0
         self._allocation_failures = 0
         self._last_now = -math.inf
@@ -168,6 +170,34 @@ class PriorityArbiter:
         return self._stop
 
     @property
+    def vehicle_safety(self) -> str:
+        """The vehicle's own safety acting or latched ("" if not): a recovery action at or
+        above ``abort_level``, or its status not fresh. The bridge is then silent
+        (``gnc/output.py``) and autonomy is latched off until ``resume()``."""
+        return self._abort_latch
+
+    def latches(self) -> dict[str, Any]:
+        """The latches a restarted bridge keeps (``gnc/mission_state.py``)."""
+        return {"owner": self._owner, "stop": self._stop, "abort_latch": self._abort_latch,
+                "mode": self._mode, "pause_reason": self._pause_reason}
+
+    def restore_latches(self, d: Any) -> None:
+        """Put back :meth:`latches` saved by an earlier bridge (unknown values ignored). A
+        running mission comes back paused: autonomy never resumes by itself."""
+        if not isinstance(d, dict):
+            return
+        if d.get("owner") in ("autonomy", "joystick"):
+            self._owner = d["owner"]
+        self._stop = bool(d.get("stop", self._stop))
+        self._abort_latch = str(d.get("abort_latch") or "")
+        if self._abort_latch and "(restored" not in self._abort_latch:
+            self._abort_latch += " (restored from before a restart)"
+        mode = d.get("mode")
+        if mode in ("paused", "aborted", "completed", "running"):
+            self._mode = "paused" if mode == "running" else mode
+        self._pause_reason = str(d.get("pause_reason") or "")
+
+    @property
     def malformed_joystick(self) -> int:
         """How many joystick messages were ignored as malformed."""
         return self._joy.malformed
@@ -182,6 +212,7 @@ class PriorityArbiter:
         return {
             "owner": self._owner, "mode": self._mode, "stop_latched": self._stop,
             "supervisor_abort_latched": self._abort_latch, "navigation_latched": self._nav_latch,
+            "safety_status_stale": self._safety_stale, "pause_reason": self._pause_reason,
             "joystick_malformed": j.malformed, "joystick_last_warning": j.last_warning,
             "joystick_last_valid": j.valid_stamp, "autonomy_malformed": self._autonomy_malformed,
             "allocation_failures": self._allocation_failures,
@@ -204,12 +235,14 @@ class PriorityArbiter:
         self._mode = "running"
         return True, "mission started"
 
-    def pause(self) -> tuple[bool, str]:
-        """Pause a running mission (zero thrust from autonomy) until ``resume()``."""
+    def pause(self, reason: str = "") -> tuple[bool, str]:
+        """Pause a running mission (zero thrust from autonomy) until ``resume()``; ``reason``
+        (e.g. the vehicle's captain ended our external mission) is reported while paused."""
         if self._mode != "running":
             return False, f"no running mission to pause (mode {self._mode})"
         self._mode = "paused"
-        return True, "mission paused"
+        self._pause_reason = reason
+        return True, "mission paused" + (f": {reason}" if reason else "")
 
     def resume(self) -> tuple[bool, str]:
         """Hand control back to autonomy: clears the joystick override, the stop latch, the
@@ -217,6 +250,9 @@ class PriorityArbiter:
         the safety supervisor still asks for an abort."""
         if self._safety_requests_abort:
             return False, "safety supervisor still requests an abort: " + self._supervisor_text(self._safety)
+        if self._safety_stale:
+            return False, ("the vehicle's safety status is not fresh (none for more than "
+                           f"{self.settings.safety_timeout:g} s): resume refused until it is")
         cleared = []
         if self._owner == "joystick":
             cleared.append("joystick override")
@@ -230,6 +266,7 @@ class PriorityArbiter:
         self._stop = False
         self._abort_latch = ""
         self._nav_latch = ""
+        self._pause_reason = ""
         self._nav_bad_since = None
         what = ("cleared " + ", ".join(cleared) + "; ") if cleared else ""
         if self._mode == "paused":
@@ -341,15 +378,19 @@ class PriorityArbiter:
                 self._nav_latch = f"{nav_reason} for more than {s.nav_latch_after:g} s"
         else:
             self._nav_bad_since = None
+        if s.safety_timeout is not None and self._safety_seen_at is not None:
+            stale = now - self._safety_seen_at > s.safety_timeout
+            if stale and not self._safety_stale:
+                # the vehicle's safety is not fresh: latched like an abort (SPEC 12, issue 20)
+                self._abort_latch = f"safety supervisor status lost (none for more than {s.safety_timeout:g} s)"
+            self._safety_stale = stale
         if self._abort_latch:
-            return self._abort_latch + ("" if self._safety_requests_abort else " (latched: call resume)")
+            return self._abort_latch + ("" if self._safety_requests_abort or self._safety_stale
+                                        else " (latched: call resume)")
         if self._nav_latch:
             return f"navigation loss latched ({self._nav_latch}): call resume"
         if nav_reason:
             return nav_reason
-        if s.safety_timeout is not None and self._safety_seen_at is not None:
-            if now - self._safety_seen_at > s.safety_timeout:
-                return f"safety supervisor status lost (> {s.safety_timeout:g} s)"
         return ""
 
     # ------------------------------------------------------------------ output
@@ -473,6 +514,8 @@ class PriorityArbiter:
         if self._mode != "running":
             text = {"idle": "no mission started", "paused": "mission paused", "aborted": "mission aborted",
                     "completed": "mission completed"}[self._mode]
+            if self._mode == "paused" and self._pause_reason:
+                text += f": {self._pause_reason}"
             return self._decision(now, "idle", text, safety_reason)
         if mission_state not in ("active", "completed", "failed"):
             return self._decision(now, "idle", f"unknown mission state {mission_state!r}", safety_reason)

@@ -58,6 +58,9 @@ class CycleResult:
     guidance: GuidanceOutput | None
     estimate: Estimate | None
     decision: Decision | None = None
+    #: the controller's body wrench [X, Y, Z, N] behind an autonomy command (before our
+    #: allocation: what ``body_force`` sends, ``gnc/output.py``); None when autonomy did not compute
+    wrench: tuple[float, float, float, float] | None = None
 
 
 class ControlCycle:
@@ -138,8 +141,8 @@ class ControlCycle:
             self._needs_start = True
         return ok, msg
 
-    def pause(self, now: float) -> tuple[bool, str]:
-        return self.arbiter.pause()
+    def pause(self, now: float, reason: str = "") -> tuple[bool, str]:
+        return self.arbiter.pause(reason)
 
     def resume(self, now: float) -> tuple[bool, str]:
         ok, msg = self.arbiter.resume()
@@ -152,7 +155,8 @@ class ControlCycle:
 
     def snapshot(self) -> dict[str, Any]:
         """Mission progress to persist (survives a bridge restart)."""
-        return {"guidance": self.guidance.snapshot(), "waypoints": [list(w) for w in self.waypoints]}
+        return {"guidance": self.guidance.snapshot(), "waypoints": [list(w) for w in self.waypoints],
+                "latches": self.arbiter.latches()}
 
     def restore(self, state: dict[str, Any]) -> None:
         """Restore persisted progress: the mission is paused on the saved waypoint (whether or
@@ -160,6 +164,14 @@ class ControlCycle:
         self.guidance.restore(state["guidance"])
         self._needs_start = False
         self._resume_pending = True
+        latches = state.get("latches")
+        if isinstance(latches, dict):
+            # the operator's override, stop, the vehicle's abort and an aborted mission
+            # survive the restart (issue 20); a running mission comes back paused
+            self.arbiter.restore_latches(latches)
+            if self.arbiter.mode == "idle":
+                self.arbiter.restore_latches({"mode": "paused"})
+            return
         if self.arbiter.mode != "running":
             self.arbiter.start()
         self.arbiter.pause()
@@ -268,7 +280,8 @@ class ControlCycle:
                 active_waypoint=self.guidance.active_waypoint, n_waypoints=len(self.waypoints),
                 reason=decision.reason, saturated=cmd.saturated)
         self._last = (est, decision)
-        return CycleResult(cmd, progress, xte, psi_d, g, est, decision)
+        return CycleResult(cmd, progress, xte, psi_d, g, est, decision,
+                           wrench if auto is not None else None)
 
     def diagnostics(self) -> list[tuple[str, int, str, dict[str, str]]]:
         """(name, level 0/1/2, message, values) of the filter and the arbiter after the last

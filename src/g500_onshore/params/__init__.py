@@ -21,7 +21,7 @@ Nothing here imports ROS.
 """
 from __future__ import annotations
 
-from .bridge import (OUTPUT_MODES, BodyForceSettings, Cola2Settings, OutputSettings, ThrusterCheckSettings,
+from .bridge import (CAPTAIN_STATES, OUTPUT_MODES, BodyForceSettings, Cola2Settings, OutputSettings, ThrusterCheckSettings,
                      AccessSettings, ArbiterSettings, BridgeSettings, ClockSettings, JoystickSettings,
                      NavFilterSettings, ProcessNoise, SigmaFloors, VizSettings, load_bridge, parse_access,
                      parse_bridge, parse_clock, parse_viz)
@@ -92,6 +92,7 @@ __all__ = [
     "parse_bridge",
     "load_bridge",
     "OUTPUT_MODES",
+    "CAPTAIN_STATES",
     "BodyForceSettings",
     "Cola2Settings",
     "OutputSettings",

@@ -60,7 +60,7 @@ def test_autonomy_drives_only_after_start():
     assert d.source == "idle" and d.setpoints == (0.0,) * 5 and d.reason == "no mission started"
     a.start()
     d = a.step(0.1, nav=GOOD, autonomy=CMD)
-    assert d.source == "autonomy" and d.setpoints == CMD and d.frame_id == "girona500/base_link"
+    assert d.source == "autonomy" and d.setpoints == CMD and d.frame_id == "girona500/onshore/safety"
     assert d.reason == ""
 
 
@@ -155,6 +155,30 @@ def test_supervisor_status_timeout_optional():
     assert a.step(0.0, nav=GOOD, autonomy=CMD, safety=ok).source == "autonomy"
     d = a.step(2.5, nav=GOOD, autonomy=CMD, safety=ok)
     assert d.source == "safety" and "status lost" in d.reason
+    assert "status lost" in a.vehicle_safety                     # the bridge goes silent (gnc/output.py)
+    ok2, msg = a.resume()
+    assert not ok2 and "not fresh" in msg                        # refused while the status is stale
+    fresh = SafetySample(2.6, 0, 0)
+    d = a.step(2.6, nav=GOOD, autonomy=CMD, safety=fresh)
+    assert d.source == "safety" and "latched" in d.reason        # back, but latched: no resume by itself
+    assert a.resume()[0] and a.step(2.7, nav=GOOD, autonomy=CMD, safety=fresh).source == "autonomy"
+
+
+def test_pause_reason_is_reported_and_latches_survive_a_restart():
+    a = running()
+    assert a.pause("the vehicle's captain ended our external mission")[0]
+    d = a.step(0.0, nav=GOOD, autonomy=CMD)
+    assert d.source == "idle" and "captain ended" in d.reason
+    a2 = running()
+    a2.step(0.0, nav=GOOD, autonomy=CMD, safety=SafetySample(0.0, 0, 3, "Missing teleoperation link"))
+    saved = a2.latches()
+    b = arb()
+    b.restore_latches(saved)
+    assert b.mode == "paused" and "Missing teleoperation link" in b.vehicle_safety
+    assert b.step(1.0, nav=GOOD, autonomy=CMD).source == "safety"
+    c = arb()
+    c.restore_latches({"owner": "joystick", "stop": True, "mode": "aborted"})
+    assert c.owner == "joystick" and c.stop_latched and c.mode == "aborted"
 
 
 def test_unreadable_supervisor_status_is_an_abort():
@@ -220,7 +244,7 @@ def test_stop_button_latches_until_take_control_or_resume():
     a = running()
     a.step(0.0, joy=joy(0.0), nav=GOOD, autonomy=CMD)
     d = a.step(0.1, joy=joy(0.1, stop=1), nav=GOOD, autonomy=CMD)
-    assert d.source == "stop" and d.setpoints == (0.0,) * 5 and d.frame_id == "open_loop" and d.reason
+    assert d.source == "stop" and d.setpoints == (0.0,) * 5 and d.frame_id == "girona500/onshore/safety" and d.reason
     d = a.step(0.2, joy=joy(0.2), nav=GOOD, autonomy=CMD)                 # released: still stopped
     assert d.source == "stop"
     d = a.step(0.3, joy=joy(0.3, tc=1), nav=GOOD, autonomy=CMD)           # take control clears it
@@ -350,7 +374,7 @@ def test_invalid_cycle_time_gives_zero():
 def test_decision_to_command():
     a = running()
     c = a.step(0.0, nav=GOOD, autonomy=CMD).command()
-    assert c.setpoints == CMD and c.frame_id == "girona500/base_link" and c.source == "autonomy"
+    assert c.setpoints == CMD and c.frame_id == "girona500/onshore/safety" and c.source == "autonomy"
 
 
 # ------------------------------------------------------------------ property-based fuzzing
