@@ -11,6 +11,7 @@
   <arg name="bridge_file" default="$(find g500_onshore)/config/bridge.yaml"/>
   <arg name="use_sim_time" default="false" doc="true: set /use_sim_time (bag replay, simulators); false: leave the master's setting alone"/>
   <arg name="required" default="false"/>
+  <arg name="output_mode" default="" doc="setpoints | body_force (empty: config/bridge.yaml's output.mode)"/>
 
   <param if="$(arg use_sim_time)" name="/use_sim_time" value="true"/>
   <node pkg="g500_onshore" type="onshore_node" name="onshore" output="screen" required="$(arg required)">
@@ -24,5 +25,6 @@
     <param name="autostart" value="$(arg autostart)"/>
     <param name="state_file" value="$(arg state_file)"/>
     <param name="restore_state" value="$(arg restore_state)"/>
+    <param name="output_mode" value="$(arg output_mode)"/>
   </node>
 </launch>

@@ -16,6 +16,8 @@
   <arg name="max_mission_time" default="0" doc="bridge ends the launch after this much time (0: never)"/>
   <arg name="state_file" default="" doc="bridge state file ('' = no persistence: every run starts afresh)"/>
   <arg name="bridge_output" default="screen"/>
+  <arg name="output_mode" default="" doc="setpoints | body_force (empty: config/bridge.yaml's output.mode)"/>
+  <arg name="thruster_check_required" default="false" doc="the simulated vehicle starts without the pre-dive check"/>
 
   <!-- shore-side topic names when the link emulator sits in between -->
   <arg name="shore_nav" value="/shore/girona500/navigator/navigation"/>
@@ -54,5 +56,9 @@
     <param name="restore_state" value="false"/>
     <param name="exit_when_done" value="$(arg exit_when_done)"/>
     <param name="max_mission_time" value="$(arg max_mission_time)"/>
+    <param name="output_mode" value="$(arg output_mode)"/>
+    <!-- the simulated vehicle: thrusters enabled on start (COLA2 starts them disabled) -->
+    <param name="bridge/cola2/enable_thrusters" value="true"/>
+    <param name="bridge/thruster_check/required" value="$(arg thruster_check_required)"/>
   </node>
 </launch>

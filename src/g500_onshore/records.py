@@ -222,6 +222,10 @@ def _num(value: Any, default: float = math.nan) -> float:
     return float(value)
 
 
+def _str(value: Any) -> str:
+    return value if isinstance(value, str) else ""
+
+
 def _int(value: Any, default: int) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         return default
@@ -239,6 +243,12 @@ class Progress:
     ``mission_state`` the mission's state, ``reason`` why autonomy did not drive (or "").
     ``frame_id`` is the COLA2 setpoint frame of the command sent and ``clock`` the bridge's
     measured clock offset in plain words ("" when fine); both are "" in the core.
+    The COLA2 vehicle's side (issue 20; "" / NaN in the core and against other vehicles):
+    ``output_mode`` the bridge's output mode (setpoints | body_force, with a fallback
+    said), ``sent`` what went out this cycle (setpoints | body_force | nothing),
+    ``heartbeat_age`` [s] since the vehicle's last teleoperation heartbeat, ``captain`` the
+    captain's state (IDLE, MISSION, EXTERNALMISSION, ...), ``vehicle_recovery`` the vehicle's
+    newest recovery action in words ("NONE", "EMERGENCY_SURFACE (...)").
 
     JSON (:meth:`to_json` / :meth:`from_json`): NaN <-> ``null``, enums as their value.
     Records written before this type (a ``mode`` key meaning who drives or the mission
@@ -261,6 +271,11 @@ class Progress:
     saturated: bool = False
     frame_id: str = ""
     clock: str = ""
+    output_mode: str = ""
+    sent: str = ""
+    heartbeat_age: float = math.nan
+    captain: str = ""
+    vehicle_recovery: str = ""
 
     def as_dict(self) -> dict[str, Any]:
         """The record as a mapping of plain values (NaN kept; enums as strings)."""
@@ -272,6 +287,8 @@ class Progress:
             "active_waypoint": self.active_waypoint, "n_waypoints": self.n_waypoints,
             "reason": self.reason, "cross_track": self.cross_track, "along_track": self.along_track,
             "psi_d": self.psi_d, "saturated": self.saturated, "frame_id": self.frame_id, "clock": self.clock,
+            "output_mode": self.output_mode, "sent": self.sent, "heartbeat_age": self.heartbeat_age,
+            "captain": self.captain, "vehicle_recovery": self.vehicle_recovery,
         }
 
     def to_json(self) -> str:
@@ -325,6 +342,11 @@ class Progress:
             saturated=data.get("saturated") is True,
             frame_id=frame if isinstance(frame, str) else "",
             clock=clock if isinstance(clock, str) else "",
+            output_mode=_str(data.get("output_mode")),
+            sent=_str(data.get("sent")),
+            heartbeat_age=_num(data.get("heartbeat_age")),
+            captain=_str(data.get("captain")),
+            vehicle_recovery=_str(data.get("vehicle_recovery")),
         )
 
     @classmethod

@@ -176,6 +176,11 @@ class PriorityArbiter:
         (``gnc/output.py``) and autonomy is latched off until ``resume()``."""
         return self._abort_latch
 
+    @property
+    def recovery_text(self) -> str:
+        """The vehicle's newest recovery action in words ("" before any status)."""
+        return "" if self._safety is None else self._supervisor_text(self._safety).removeprefix("recovery action ")
+
     def latches(self) -> dict[str, Any]:
         """The latches a restarted bridge keeps (``gnc/mission_state.py``)."""
         return {"owner": self._owner, "stop": self._stop, "abort_latch": self._abort_latch,

@@ -34,6 +34,9 @@ class BridgeInputs:
         self.joy_core_seen = 0
         self._last_joy_rx = -math.inf
         self.subs: list[Any] = []
+        #: called with a navigation message's age on arrival (now - corrected stamp) when the
+        #: cycle accepted it: the link's one-way delay for the body_force guard (gnc/output.py)
+        self.on_nav_age: Callable[[float], None] | None = None
 
     def subscribe(self, topics: dict) -> None:
         """COLA2 navigation and the joystick (tcp_nodelay), the safety status when its topic is set."""
@@ -80,6 +83,8 @@ class BridgeInputs:
                 with self.lock:
                     sample = self.admission.correct(sample, now)
                     verdict = self.cycle.on_navigation(sample, now)
+                    if self.on_nav_age is not None and getattr(verdict, "accepted", False):
+                        self.on_nav_age(now - sample.stamp)
                 if verdict is not None and not getattr(verdict, "accepted", True):
                     reason = self.admission.explain(str(getattr(verdict, "reason", verdict)))
             if reason is not None:

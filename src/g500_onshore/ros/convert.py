@@ -217,6 +217,26 @@ def command_to_setpoints(cmd: Command) -> Any:
     return values_to_setpoints(cmd.setpoints, cmd.stamp, cmd.frame_id)
 
 
+def wrench_to_body_force_req(wrench: Sequence[float], stamp: float, requester: str, priority: int,
+                             frame_id: str = "girona500/base_link") -> Any:
+    """Body wrench [X, Y, Z, N] -> ``cola2_msgs/BodyForceReq`` (issue 20, SPEC 12): force x, y,
+    z and torque z; roll and pitch disabled (``disable_axis`` true = not commanded); ``stamp``
+    in the vehicle's clock (COLA2 drops the request 0.3 s after it)."""
+    msg = rospy_class("BodyForceReq")()
+    msg.header.stamp = to_stamp(stamp)
+    msg.header.frame_id = str(frame_id)
+    msg.goal.requester = str(requester)
+    msg.goal.priority = int(priority)
+    x, y, z, n = (float(v) for v in wrench)
+    msg.wrench.force.x, msg.wrench.force.y, msg.wrench.force.z = x, y, z
+    msg.wrench.torque.x = msg.wrench.torque.y = 0.0
+    msg.wrench.torque.z = n
+    d = msg.disable_axis
+    d.x = d.y = d.z = d.yaw = False
+    d.roll = d.pitch = True
+    return msg
+
+
 # --------------------------------------------------------------------------- joystick, safety
 
 def joy_to_sample(msg: Any, received: float) -> JoySample:

@@ -39,6 +39,19 @@ Timing: the control cycle runs on its own thread at every multiple of the period
 (simulated under ``/use_sim_time``); a tick missed because the process was late is skipped,
 never run twice (``rospy.Timer`` would fire twice at once, doubling a setpoint message).
 
+A COLA2 vehicle (issue 20, SPEC 12; :mod:`..gnc.output`, :mod:`..gnc.cola2_link`,
+:mod:`..gnc.thruster_check`): ``~output_mode`` (setpoints | body_force, over ``output.mode``)
+chooses ``cola2_msgs/Setpoints`` or a ``BodyForceReq`` on ``<ns>/controller/body_force_req``
+(``~vehicle_namespace``, default ``/girona500``), stamped in the vehicle's clock (now minus
+the measured clock correction); the bridge is silent while the vehicle's safety acts and
+while no autonomy drives. It answers the teleoperation heartbeat ``<ns>/teleoperation/ack``
+on ``<ns>/input_to_teleoperation/ack`` while healthy and the station (``cola2.station``),
+names a second station (publishers on that topic, from the master), reads the captain's
+status (a start is refused while it runs a mission of its own), may enable the thrusters and
+run as the captain's external mission on start (``cola2``), and offers ``~disable`` (the
+captain ends our external mission: autonomy pauses) and ``~thruster_check`` (the pre-dive
+check; with ``thruster_check.required`` a start is refused until it passed).
+
 Its parts: the subscriptions are :mod:`.bridge_inputs` (with :mod:`.admission`: who may
 drive, the clock offset), the RViz topics :mod:`.viz`, the ticks
 :class:`~g500_onshore.gnc.schedule.TickSchedule` and the state file
@@ -65,12 +78,17 @@ from ..gnc.schedule import TickSchedule
 from . import params as RP
 from .admission import InputAdmission
 from .bridge_inputs import BridgeInputs
-from .convert import command_to_setpoints, diagnostics_to_msg, waypoints_to_path
+from ..gnc.cola2_link import COLA2_NAMES, Cola2Link
+from ..gnc.output import OutputStage
+from ..gnc.thruster_check import ThrusterCheck
+from .convert import diagnostics_to_msg, values_to_setpoints, waypoints_to_path, wrench_to_body_force_req
 
 __all__ = ["OnshoreNode", "main"]
 
 NODE_NAME = "onshore"
 SERVICES = ("start", "pause", "resume", "abort")
+#: [s] wall time between two looks at the master for a second heartbeat station
+STATION_PERIOD = 5.0
 
 
 class OnshoreNode:
@@ -89,9 +107,13 @@ class OnshoreNode:
         self._init_bookkeeping()
         self._advertise()
         self.inputs = BridgeInputs(rospy, self.cycle, self._lock, self.admission)
+        self.inputs.on_nav_age = self.output.transit.observe
         self.inputs.subscribe(self.topics)
+        self._subscribe_vehicle()
         self.services = [rospy.Service(f"~{what}", Trigger, functools.partial(self._trigger, what))
                          for what in SERVICES]
+        self.services.append(rospy.Service("~disable", Trigger, self._on_disable))
+        self.services.append(rospy.Service("~thruster_check", Trigger, self._on_thruster_check))
         self.viz = VizPublisher.for_mission(rospy.Publisher, self.topics, self.settings.viz, self.mission,
                                             self.waypoints)
         self._start()
@@ -116,6 +138,17 @@ class OnshoreNode:
         self.exit_when_done = RP.get_bool(get, "exit_when_done", False)
         self.max_mission_time = RP.get_number(get, "max_mission_time", 0.0, nonneg=True)
         self.restore_state = RP.get_bool(get, "restore_state", True)
+        ns = RP.get_str(get, "vehicle_namespace", "/girona500").rstrip("/")
+        self.vehicle_names = {k: f"{ns}/{v}" for k, v in COLA2_NAMES.items()}
+        self.output = OutputStage(self.settings.output, self.settings.arbiter.frame_ids)
+        self.link = Cola2Link(self.settings.cola2)
+        self.check = ThrusterCheck(self.settings.thruster_check)
+        blocker = self._start_blocker("start", 0.0) if self.autostart else ""
+        if blocker:
+            self.autostart = False
+            self._autostart_refused = blocker
+        else:
+            self._autostart_refused = ""
         self.waypoints = [tuple(float(c) for c in w) for w in mission_waypoints(self.mission)]
         self.state = StateFile(state_path, mission_key(self.waypoints, self.controller.mode))
 
@@ -136,12 +169,18 @@ class OnshoreNode:
         cycle = fresh(False)
         try:
             cycle.restore(saved)
-            # a restored mission is a paused one (resume continues it): start + pause put an
-            # idle mission there when the core's restore left it idle; no cycle runs between
-            # the two calls, so no thrust is ever commanded by them (both are no-ops when the
-            # restore already paused it)
-            cycle.start(0.0)
-            cycle.pause(0.0)
+            if "latches" not in saved:
+                # an older file: a restored mission is a paused one (resume continues it):
+                # start + pause put an idle mission there; no cycle runs between the two
+                # calls, so no thrust is ever commanded by them
+                cycle.start(0.0)
+                cycle.pause(0.0)
+            lt = cycle.arbiter.latches()
+            kept = [w for w, on in (("joystick override", lt["owner"] == "joystick"), ("stop", lt["stop"]),
+                                    (f"vehicle abort ({lt['abort_latch']})", bool(lt["abort_latch"])),
+                                    ("mission aborted", lt["mode"] == "aborted")) if on]
+            if kept:
+                rospy.logwarn(f"onshore: latches kept across the restart: {', '.join(kept)}")
             rospy.logwarn(f"onshore: {how}: {describe_snapshot(saved)}; autonomy is OFF until the resume "
                           f"service ({self.name}/resume) is called")
             return cycle, True
@@ -163,6 +202,11 @@ class OnshoreNode:
         self._end_at: float | None = None
         self._end_reason = ""
         self.cycles = 0
+        self._last_tick = -math.inf
+        self._vehicle_safety = ""
+        self._check_state = self.check.state
+        self._last_note = ""
+        self._external_active = False
 
     def _advertise(self) -> None:
         from diagnostic_msgs.msg import DiagnosticArray
@@ -180,6 +224,22 @@ class OnshoreNode:
         self.pub_path = rospy.Publisher(t["path"], Path, queue_size=1, latch=True)
         self.pub_mission = rospy.Publisher(t["mission"], String, queue_size=1, latch=True)
         self.pub_diag = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=10)
+        vn = self.vehicle_names
+        self.pub_bf = rospy.Publisher(vn["body_force_req"], rospy_class("BodyForceReq"), queue_size=10,
+                                      tcp_nodelay=True)
+        self.pub_ack = rospy.Publisher(vn["heartbeat_answer"], String, queue_size=10)
+
+    def _subscribe_vehicle(self) -> None:
+        """The vehicle's heartbeat and captain status; the second-station watch."""
+        from std_msgs.msg import String
+
+        from ..interfaces import rospy_class
+
+        rospy, vn = self.rospy, self.vehicle_names
+        self.inputs.subs.append(rospy.Subscriber(vn["heartbeat"], String, self._on_heartbeat, queue_size=10))
+        self.inputs.subs.append(rospy.Subscriber(vn["captain_status"], rospy_class("CaptainStatus"),
+                                                 self._on_captain, queue_size=10))
+        threading.Thread(target=self._watch_stations, name="stations", daemon=True).start()
 
     def _start(self) -> None:
         """Latch the path and the mission, arm the shutdown zeros, start the control thread."""
@@ -192,9 +252,15 @@ class OnshoreNode:
         self.period = 1.0 / self.controller.rate_hz
         self._thread = threading.Thread(target=self._control_loop, name="control_cycle", daemon=True)
         self._thread.start()
+        if self._autostart_refused:
+            rospy.logwarn(f"onshore: autostart refused: {self._autostart_refused}")
+        elif self.autostart and not self.restored:
+            threading.Thread(target=self._after_start, name="after_start", daemon=True).start()
         rospy.loginfo(
             f"onshore: mode {self.controller.mode}, {len(self.waypoints)} waypoints, {self.controller.rate_hz:g} Hz; "
             f"navigation {t['navigation']}, setpoints {t['thruster_setpoints']}, joystick {t['joy']}; "
+            f"output {self.output.describe()}"
+            f"{' to ' + self.vehicle_names['body_force_req'] if self.output.mode == 'body_force' else ''}; "
             f"{'autostart' if self.autostart and not self.restored else 'waiting for the start/resume service'}")
 
     def _now(self) -> float:
@@ -208,14 +274,159 @@ class OnshoreNode:
             return TriggerResponse(success=False, message=f"{what} refused: this caller may not command the mission")
         try:
             now = self._now()
+            blocker = self._start_blocker(what, now)
+            if blocker:
+                self.rospy.logwarn(f"onshore: {what} refused: {blocker}")
+                return TriggerResponse(success=False, message=f"{what} refused: {blocker}")
             with self._lock:
                 ok, message = getattr(self.cycle, what)(now)
+            if ok and what in ("start", "resume"):
+                message += self._after_start()
+            elif ok and what in ("pause", "abort"):
+                message += self._external_mission(False)
             (self.rospy.loginfo if ok else self.rospy.logwarn)(f"onshore: {what}: {message}")
             self._persist(now, force=True)
             return TriggerResponse(success=bool(ok), message=str(message))
         except Exception as exc:  # noqa: BLE001 - a service must answer, not die
             self.rospy.logerr(f"onshore: {what} failed: {exc!r}")
             return TriggerResponse(success=False, message=f"{what} failed: {exc}")
+
+    def _start_blocker(self, what: str, now: float) -> str:
+        """Why ``what`` (start / resume) may not hand the vehicle to autonomy ("" if it may)."""
+        if what not in ("start", "resume"):
+            return ""
+        if self.check.running:
+            return "the thruster check is running"
+        tc = self.settings.thruster_check
+        if tc.required and not self.check.passed:
+            return (f"the pre-dive thruster check has not passed ({self.check.message}): call "
+                    f"{self.rospy.get_name()}/thruster_check with the vehicle in the water, or set "
+                    f"thruster_check.required: false to override")
+        why = self.link.captain_blocks(now)
+        if why:
+            return why
+        why = self.output.refusal()
+        if "refused" in why:
+            return why
+        return ""
+
+    def _call_vehicle(self, key: str) -> str:
+        """Call one of the vehicle's Trigger services; what happened, in words."""
+        from std_srvs.srv import Trigger
+
+        name = self.vehicle_names[key]
+        rospy = self.rospy
+        try:
+            rospy.wait_for_service(name, timeout=2.0)
+            res = rospy.ServiceProxy(name, Trigger)()
+        except rospy.ROSException:
+            return f"{name}: service missing"
+        except Exception as exc:  # noqa: BLE001 - the vehicle's answer must not stop us
+            return f"{name}: call failed ({exc})"
+        return f"{name}: {'ok' if res.success else 'REFUSED by the vehicle'}" + (f" ({res.message})" if res.message else "")
+
+    def _after_start(self) -> str:
+        """On start / resume: enable the thrusters and the external mission when configured;
+        what the vehicle said (appended to the service's answer, and logged)."""
+        c = self.settings.cola2
+        said = []
+        if c.enable_thrusters:
+            said.append(self._call_vehicle("enable_thrusters"))
+        if said:
+            text = said[0]
+            bad = "missing" in text or "REFUSED" in text or "failed" in text
+            (self.rospy.logwarn if bad else self.rospy.loginfo)(f"onshore: thrusters: {text}")
+        return "".join("; " + x for x in said) + self._external_mission(True)
+
+    def _external_mission(self, on: bool) -> str:
+        if not self.settings.cola2.external_mission or on == self._external_active:
+            return ""
+        said = self._call_vehicle("enable_external_mission" if on else "disable_external_mission")
+        self._external_active = on and said.endswith(": ok") or (on and ": ok (" in said)
+        self.rospy.loginfo(f"onshore: external mission: {said}")
+        return "; " + said
+
+    def _on_disable(self, req: Any = None) -> Any:
+        """The captain ended our external mission: autonomy pauses and says why."""
+        from std_srvs.srv import TriggerResponse
+
+        now = self._now()
+        why = self.link.on_disable(now)
+        self._external_active = False
+        with self._lock:
+            ok, msg = self.cycle.pause(now, why)
+        self.rospy.logwarn(f"onshore: {why}: {msg if ok else 'autonomy was not running (' + msg + ')'}")
+        self._persist(now, force=True)
+        return TriggerResponse(success=True, message=f"autonomy paused: {why}" if ok else msg)
+
+    def _on_thruster_check(self, req: Any = None) -> Any:
+        """Start the pre-dive thruster check (refused while a mission runs or the joystick holds)."""
+        from std_srvs.srv import TriggerResponse
+
+        if req is not None and not self.inputs.admitted(self.admission.admit_service, req):
+            return TriggerResponse(success=False, message="thruster check refused: this caller may not command")
+        now = self._now()
+        a = self.cycle.arbiter
+        if a.mode == "running":
+            return TriggerResponse(success=False, message="thruster check refused: a mission is running (pause it first)")
+        if a.owner == "joystick" or a.stop_latched:
+            return TriggerResponse(success=False, message="thruster check refused: the operator holds control "
+                                                          "(call resume first)")
+        if a.vehicle_safety:
+            return TriggerResponse(success=False, message=f"thruster check refused: the vehicle's safety acts "
+                                                          f"({a.vehicle_safety})")
+        note = ""
+        if self.settings.cola2.enable_thrusters:
+            note = "; " + self._call_vehicle("enable_thrusters")
+        with self._lock:
+            ok, msg = self.check.start(now)
+        self.rospy.loginfo(f"onshore: {msg} in {self.output.mode} mode{note}")
+        return TriggerResponse(success=ok, message=f"{msg} in {self.output.mode} mode{note}")
+
+    # ------------------------------------------------------------------ the vehicle's software
+    def _on_heartbeat(self, msg: Any) -> None:
+        from std_msgs.msg import String
+
+        try:
+            now = self._now()
+            res = self._last_result
+            est = None if res is None else res.estimate
+            with self._lock:
+                reply = self.link.on_heartbeat(now, msg.data, loop_age=now - self._last_tick,
+                                               nav_fresh=est is not None and bool(est.healthy))
+            if reply is not None:
+                self.pub_ack.publish(String(data=reply))
+            elif self.link.unanswered_reason:
+                self.rospy.logwarn_throttle(10.0, f"onshore: the vehicle's heartbeat is not answered: "
+                                                  f"{self.link.unanswered_reason}")
+        except Exception as exc:  # noqa: BLE001
+            self.rospy.logwarn_throttle(5.0, f"onshore: heartbeat callback failed: {exc!r}")
+
+    def _on_captain(self, msg: Any) -> None:
+        try:
+            with self._lock:
+                self.link.on_captain(self._now(), int(msg.state), str(msg.message))
+        except Exception as exc:  # noqa: BLE001
+            self.rospy.logwarn_throttle(5.0, f"onshore: captain status callback failed: {exc!r}")
+
+    def _watch_stations(self) -> None:
+        """Every STATION_PERIOD s: the publishers on the heartbeat answer topic, from the master."""
+        import rosgraph
+
+        topic, last = self.vehicle_names["heartbeat_answer"], ""
+        master = rosgraph.Master(self.name)
+        while not self.rospy.is_shutdown() and not self._shutdown_done:
+            try:
+                pubs = next((nodes for t, nodes in master.getSystemState()[0] if t == topic), [])
+                with self._lock:
+                    warning = self.link.on_stations(pubs, self.name)
+                if warning != last:
+                    (self.rospy.logwarn if warning else self.rospy.loginfo)(
+                        f"onshore: {warning or 'this bridge is the only station answering the heartbeat'}")
+                    last = warning
+            except Exception as exc:  # noqa: BLE001 - a master hiccup is not fatal
+                self.rospy.logwarn_throttle(60.0, f"onshore: cannot read the publishers of {topic}: {exc!r}")
+            time.sleep(STATION_PERIOD)
 
     # ------------------------------------------------------------------ the cycle
     def _control_loop(self) -> None:
@@ -249,13 +460,15 @@ class OnshoreNode:
             w0 = time.perf_counter()
             with self._lock:
                 result = self.cycle.step(now)
+                out = self._output(now, result)
             self._cycle_times.append(time.perf_counter() - w0)
             self.cycles += 1
+            self._last_tick = now
             self._last_result = result
             with self._pub_lock:
                 if self._shutdown_done:
                     return      # after the shutdown zeros, nothing else goes out
-                self._publish(now, result)
+                self._publish(now, result, out)
             self._persist(now)
             self._log_changes(now, result)
             self._check_end(now, result)
@@ -264,23 +477,83 @@ class OnshoreNode:
             if self._sent_this_tick:
                 return      # the setpoints of this cycle went out; a later output failed
             try:
-                with self._lock:
-                    cmd = self.cycle.zero_command(now, "control cycle failed")
                 with self._pub_lock:
-                    if not self._shutdown_done:
-                        self.pub_sp.publish(command_to_setpoints(cmd))
+                    if not self._shutdown_done and not self.cycle.arbiter.vehicle_safety:
+                        self._send_zeros(now)
             except Exception:  # noqa: BLE001
                 pass
 
-    def _publish(self, now: float, result: Any) -> None:
+    def _output(self, now: float, result: Any) -> Any:
+        """This cycle's :class:`~g500_onshore.gnc.output.Output` (under the lock): the
+        thruster check's pulse while it runs, else the output stage's choice."""
+        a = self.cycle.arbiter
+        if a.vehicle_safety != self._vehicle_safety:
+            self._vehicle_safety = a.vehicle_safety
+            if a.vehicle_safety:
+                self.rospy.logwarn(f"onshore: t={now:.1f} s: the vehicle's safety acts: {a.vehicle_safety}; the bridge "
+                                   f"is silent and autonomy latched off (resume refused while it stands)")
+                self._external_mission_later(False)
+        if self.check.running:
+            if a.owner == "joystick" or a.stop_latched:
+                self.check.abort(now, "the operator took control" if a.owner == "joystick" else "operator stop")
+            elif a.vehicle_safety:
+                self.check.abort(now, f"the vehicle's safety acts ({a.vehicle_safety})")
+            else:
+                est = result.estimate
+                w = self.check.step(now, est.body_velocity if est is not None and est.healthy else None)
+                if w is not None:
+                    return self.output.for_check(w, self.cycle.thrusters.allocate_setpoints(w)[0])
+        if self.check.state != self._check_state:
+            self._check_state = self.check.state
+            (self.rospy.loginfo if self.check.passed else self.rospy.logwarn)(f"onshore: {self.check.message}")
+        return self.output.select(now, result.command, result.wrench, a.vehicle_safety)
+
+    def _external_mission_later(self, on: bool) -> None:
+        if self.settings.cola2.external_mission:
+            threading.Thread(target=self._external_mission, args=(on,), daemon=True).start()
+
+    def _vehicle_time(self, now: float) -> float:
+        """``now`` in the vehicle's clock: minus the correction the bridge adds to the
+        navigation stamps (gnc/clock.py; with ``clock.offset: auto`` it includes the link's
+        minimum delay, so COLA2 then sees the request older by that much)."""
+        return max(0.0, now - float(self.admission.clock.correction))
+
+    def _send(self, now: float, out: Any) -> None:
+        if out.kind == "setpoints":
+            self.pub_sp.publish(values_to_setpoints(out.setpoints, now, out.frame_id))
+        elif out.kind == "body_force":
+            bf = self.settings.output.body_force
+            self.pub_bf.publish(wrench_to_body_force_req(out.wrench, self._vehicle_time(now), bf.requester,
+                                                         bf.priority))
+
+    def _send_zeros(self, now: float) -> None:
+        """Zero thrust in the mode that flies (the failsafe and the shutdown)."""
+        from ..gnc.output import Output
+
+        if self.output.mode == "body_force":
+            self._send(now, Output("body_force", "stop"))
+        else:
+            self._send(now, Output("setpoints", "stop", (0.0,) * 5, self.settings.arbiter.frame_ids["autonomy"]))
+
+    def _publish(self, now: float, result: Any, out: Any) -> None:
         from std_msgs.msg import Float64, String
 
-        cmd = result.command
-        self.pub_sp.publish(command_to_setpoints(cmd))
+        self._send(now, out)
         self._sent_this_tick = True
-        rec = dataclasses.replace(result.progress, t=now, frame_id=cmd.frame_id)
+        if out.note and out.note != self._last_note and out.source == "autonomy":
+            self.rospy.logwarn(f"onshore: t={now:.1f} s: {out.note}")
+        self._last_note = out.note
+        reason = result.progress.reason or (out.note if out.kind == "nothing" else "")
+        if self.check.running:
+            reason = self.check.message
         with self._lock:
-            rec = dataclasses.replace(rec, clock=self.admission.clock.describe())  # the measured clock offset ("" when fine)
+            hb = self.link.heartbeat_age(now)
+            rec = dataclasses.replace(
+                result.progress, t=now, frame_id=out.frame_id, reason=reason,
+                clock=self.admission.clock.describe(),     # the measured clock offset ("" when fine)
+                output_mode=self.output.describe(), sent=out.kind,
+                heartbeat_age=hb if math.isfinite(hb) else math.nan, captain=self.link.captain(now),
+                vehicle_recovery=self.cycle.arbiter.recovery_text)
         self.pub_progress.publish(String(data=rec.to_json()))
         if math.isfinite(result.cross_track):
             self.pub_xte.publish(Float64(data=float(result.cross_track)))
@@ -293,7 +566,17 @@ class OnshoreNode:
             with self._lock:
                 items = list(diag()) if callable(diag) else list(getattr(result, "diagnostics", []))
                 items += self.admission.status()       # the callbacks update these: under the lock
+                items += [self._vehicle_status(now)]
             self.pub_diag.publish(diagnostics_to_msg(items + [self._own_status()], now, self.hardware_id))
+
+    def _vehicle_status(self, now: float) -> tuple:
+        """The COLA2 vehicle's side for ``/diagnostics`` (under the lock)."""
+        values = self.link.status(now)
+        values.update({"output_mode": self.output.describe(), "transit_p90": f"{self.output.transit.p90:.3f}",
+                       "thruster_check": self.check.message, "vehicle_safety": self.cycle.arbiter.vehicle_safety,
+                       "external_mission": str(self._external_active)})
+        warn = self.link.second_station() or self.link.unanswered_reason or self.cycle.arbiter.vehicle_safety
+        return ("g500_onshore: COLA2 vehicle", 1 if warn else 0, warn or "ok", values)
 
     def _own_status(self) -> tuple:
         times = sorted(self._cycle_times)
@@ -330,6 +613,9 @@ class OnshoreNode:
                 self.rospy.signal_shutdown(self._end_reason)
             return
         prog = result.progress
+        if (prog.phase == "done" or prog.mission_state == "completed") and self._external_active:
+            self._external_active = False
+            threading.Thread(target=self._call_vehicle, args=("disable_external_mission",), daemon=True).start()
         if self.exit_when_done and (prog.phase == "done" or prog.mission_state == "completed"):
             self._end_reason = f"mission complete after {now - self._t_first:.1f} s"
             self._end_at = now + 2.0   # let the last messages reach recorders
@@ -358,13 +644,14 @@ class OnshoreNode:
         try:
             now = max(0.0, self._now())
             with self._lock:
-                cmd = self.cycle.zero_command(now)
                 self._persist(now, force=True)
-            msg = command_to_setpoints(cmd)
-            with self._pub_lock:
-                for _ in range(3):
-                    self.pub_sp.publish(msg)
-            self.rospy.loginfo("onshore: shutting down: zero setpoints sent")
+                silent = bool(self.cycle.arbiter.vehicle_safety)
+            if silent:
+                self.rospy.loginfo("onshore: shutting down: the vehicle's safety acts, nothing sent")
+                return
+            for _ in range(3):
+                self._send_zeros(now)
+            self.rospy.loginfo(f"onshore: shutting down: zero thrust sent ({self.output.mode})")
         except Exception as exc:  # noqa: BLE001
             sys.stderr.write(f"onshore: shutdown: could not send zero setpoints: {exc!r}\n")
 

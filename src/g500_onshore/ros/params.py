@@ -191,8 +191,15 @@ def load_controller_params(get: Getter) -> P.ControllerParams:
 
 
 def load_bridge_settings(get: Getter) -> Any:
-    """``~bridge`` over ``~bridge_file`` (``config/bridge.yaml``) -> ``BridgeSettings``."""
+    """``~bridge`` over ``~bridge_file`` (``config/bridge.yaml``) -> ``BridgeSettings``;
+    ``~output_mode`` (setpoints | body_force; empty: the file's) over ``output.mode``."""
     data, origin = file_section(get, "bridge", "bridge.yaml")
+    mode = get("~output_mode", "")
+    if mode not in ("", None):
+        if mode not in P.OUTPUT_MODES:
+            raise P.ParameterError("output_mode", f"must be one of {', '.join(P.OUTPUT_MODES)}, got {mode!r}")
+        data = dict(data)
+        data["output"] = dict(data.get("output") or {}, mode=mode)
     return P.parse_bridge(data, origin=origin)
 
 

@@ -13,7 +13,9 @@ arrived, and :meth:`LiveMonitor.summary` answers, at any time ``now``:
 * link loss estimate: the share of navigation fixes missing from the stream, from their
   stamps (the navigator publishes at a steady rate: gaps longer than 1.5 periods count their
   missing fixes; the period is the median interval);
-* saturation share of the recent cycles; the last safety reason with its time.
+* saturation share of the recent cycles; the last safety reason with its time;
+* a COLA2 vehicle's side (issue 20, from the progress record): the output mode, the
+  heartbeat's age, the captain's state and the vehicle's recovery action.
 
 Time is passed in (ROS time: simulated under ``/use_sim_time``); nothing here reads a clock
 or imports rospy. :func:`render` makes the one-screen text; ``ros/monitor.py`` is the node.
@@ -79,6 +81,10 @@ class MonitorSummary:
     safety_reason: str | None
     safety_at: float | None       # [s] when that reason was last seen
     reason: str | None            # the bridge's current reason for withholding thrust, if any
+    output_mode: str | None = None      # setpoints | body_force (issue 20)
+    heartbeat_age: float | None = None  # [s] since the vehicle's teleoperation heartbeat
+    captain: str | None = None          # the vehicle's captain state
+    vehicle_recovery: str | None = None  # the vehicle's newest recovery action
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -208,6 +214,8 @@ class LiveMonitor:
             safety_reason=self._safety[0] if self._safety else None,
             safety_at=self._safety[1] if self._safety else None,
             reason=p.get("reason") or None,
+            output_mode=p.get("output_mode") or None, heartbeat_age=_finite(p.get("heartbeat_age")),
+            captain=p.get("captain") or None, vehicle_recovery=p.get("vehicle_recovery") or None,
         )
 
 
@@ -228,6 +236,9 @@ def render(s: MonitorSummary) -> str:
         f"   saturated {_f(None if s.saturation is None else 100 * s.saturation, '.0f', ' %'):>5s}",
         f"  last safety: {s.safety_reason or 'none'}" + (f" (at t = {s.safety_at:.1f} s)" if s.safety_at is not None else ""),
     ]
+    if s.output_mode or s.captain or s.vehicle_recovery or s.heartbeat_age is not None:
+        lines.append(f"  vehicle: output {s.output_mode or '--'}   heartbeat {_f(s.heartbeat_age, '.1f', ' s ago')}"
+                     f"   captain {s.captain or '--'}   recovery {s.vehicle_recovery or '--'}")
     if s.reason and s.reason != s.safety_reason:
         lines.append(f"  now: {s.reason}")
     return "\n".join(lines)
