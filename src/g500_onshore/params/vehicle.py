@@ -65,18 +65,40 @@ class ThrusterPolynomial:
     max_force: float
 
 
+Matrix = tuple[tuple[float, ...], ...]
+
+
 @dataclass(frozen=True)
 class ThrusterParams:
-    """Thrust configuration matrix T (Eq. 6, rows X, Y, Z, N) and the thruster curves."""
+    """Thrust configuration matrix T (Eq. 6, rows X, Y, Z, N) and the thruster curves.
+
+    ``configuration`` names the matrix in use among ``configurations`` (``cola2``, COLA2's
+    Girona500 configuration, the default; ``article``, Eq. 6; SPEC 12), or ``custom`` when
+    ``configuration_matrix`` gave one explicitly. :meth:`with_configuration` gives the same
+    thrusters with another named matrix (a plant flying the other matrix than the controller).
+    """
 
     names: tuple[str, ...]
-    matrix: tuple[tuple[float, ...], ...]
+    matrix: Matrix
     positive: ThrusterPolynomial
     negative: ThrusterPolynomial
+    configuration: str = "custom"
+    #: every named matrix of the file: ((name, matrix), ...) (a tuple: the params stay hashable)
+    configurations: tuple[tuple[str, Matrix], ...] = ()
 
     @property
     def count(self) -> int:
         return len(self.names)
+
+    def with_configuration(self, name: str, key: str = "vehicle.thrusters.configuration") -> "ThrusterParams":
+        """These thrusters with the named configuration matrix (ParameterError naming ``key``)."""
+        named = dict(self.configurations)
+        if name not in named:
+            raise ParameterError(key, f"must be one of {', '.join(named) or '(none defined)'}, got {name!r}")
+        return replace(self, matrix=named[name], configuration=name)
+
+    def with_curves(self, positive: ThrusterPolynomial, negative: ThrusterPolynomial) -> "ThrusterParams":
+        return replace(self, positive=positive, negative=negative)
 
 
 @dataclass(frozen=True)
@@ -157,6 +179,22 @@ def _matrix_entry(name: str, value: Any, arms: Mapping[str, float]) -> float:
     return number(name, value)
 
 
+def _matrix(key: str, rows: Any, names: Sequence[str], arms: Mapping[str, float]) -> Matrix:
+    """A 4 x len(names) matrix of numbers or lever-arm names, checked (full row rank)."""
+    if not isinstance(rows, Sequence) or isinstance(rows, str) or len(rows) != 4:
+        raise ParameterError(key, "must have 4 rows (X, Y, Z, N)")
+    matrix = []
+    for i, row in enumerate(rows):
+        if not isinstance(row, Sequence) or isinstance(row, str) or len(row) != len(names):
+            raise ParameterError(f"{key}[{i}]", f"must have {len(names)} entries, one per thruster")
+        matrix.append(tuple(_matrix_entry(f"{key}[{i}][{j}]", v, arms) for j, v in enumerate(row)))
+    import numpy as np
+
+    if np.linalg.matrix_rank(np.array(matrix, dtype=float)) != 4:
+        raise ParameterError(key, "must have full row rank 4 (every DOF actuated)")
+    return tuple(matrix)
+
+
 _KEYS = ("mass", "volume", "inertia_z", "l_y1", "l_y2", "water_density", "gravity", "coefficients", "thrusters")
 
 
@@ -173,21 +211,26 @@ def parse_vehicle(data: Mapping[str, Any], coefficients: HydroCoefficients) -> V
     grav = number("vehicle.gravity", data.get("gravity"), positive=True)
 
     th = mapping("vehicle.thrusters", data.get("thrusters"))
-    check_keys("vehicle.thrusters", th, ("names", "configuration_matrix", "positive", "negative"))
+    check_keys("vehicle.thrusters", th, ("names", "configuration", "configurations", "configuration_matrix",
+                                         "positive", "negative"))
     names = tuple(str(n) for n in th.get("names", ()))
     if not names:
         raise ParameterError("vehicle.thrusters.names", "missing")
-    rows = th.get("configuration_matrix")
-    if not isinstance(rows, Sequence) or len(rows) != 4:
-        raise ParameterError("vehicle.thrusters.configuration_matrix", "must have 4 rows (X, Y, Z, N)")
     arms = {"l_y1": l_y1, "l_y2": l_y2}
-    matrix = []
-    for i, row in enumerate(rows):
-        if not isinstance(row, Sequence) or len(row) != len(names):
-            raise ParameterError(f"vehicle.thrusters.configuration_matrix[{i}]",
-                                 f"must have {len(names)} entries, one per thruster")
-        matrix.append(tuple(_matrix_entry(f"vehicle.thrusters.configuration_matrix[{i}][{j}]", v, arms)
-                            for j, v in enumerate(row)))
+    named = mapping("vehicle.thrusters.configurations", th.get("configurations"))
+    configurations = tuple((str(k), _matrix(f"vehicle.thrusters.configurations.{k}", rows, names, arms))
+                           for k, rows in named.items())
+    if th.get("configuration_matrix") is not None:
+        # an explicit matrix wins over the named ones (a one-off vehicle)
+        matrix = _matrix("vehicle.thrusters.configuration_matrix", th["configuration_matrix"], names, arms)
+        configuration = "custom"
+    else:
+        configuration = th.get("configuration")
+        if not isinstance(configuration, str) or configuration not in dict(configurations):
+            raise ParameterError("vehicle.thrusters.configuration",
+                                 f"must be one of {', '.join(dict(configurations)) or '(none defined)'}, "
+                                 f"got {configuration!r}")
+        matrix = dict(configurations)[configuration]
 
     def poly(key: str) -> ThrusterPolynomial:
         m = mapping(f"vehicle.thrusters.{key}", th.get(key))
@@ -196,7 +239,7 @@ def parse_vehicle(data: Mapping[str, Any], coefficients: HydroCoefficients) -> V
         fmax = number(f"vehicle.thrusters.{key}.max_force", m.get("max_force"), positive=True)
         return ThrusterPolynomial(c, fmax)
 
-    thrusters = ThrusterParams(names, tuple(matrix), poly("positive"), poly("negative"))
+    thrusters = ThrusterParams(names, matrix, poly("positive"), poly("negative"), configuration, configurations)
     return VehicleParams(mass, volume, inertia, l_y1, l_y2, rho, grav, coefficients, thrusters)
 
 

@@ -23,12 +23,38 @@ def poly(c, a):
     return sum(ci * a ** i for i, ci in enumerate(c))
 
 
-def test_configuration_matrix_is_eq6(tm):
-    expected = np.array([[-1, -1, 0, 0, 0], [0, 0, 0, 0, 1], [0, 0, -1, -1, 0], [L, -L, 0, 0, 0]], float)
+def test_configuration_matrix_default_is_cola2(tm):
+    """SPEC 12: COLA2's Girona500 matrix (yaw row -l_y1, +l_y2) in COLA2's order is the default."""
+    expected = np.array([[-1, -1, 0, 0, 0], [0, 0, 0, 0, 1], [0, 0, -1, -1, 0], [-L, L, 0, 0, 0]], float)
     assert np.array_equal(tm.T, expected)
+    assert load_vehicle().thrusters.configuration == "cola2"
     assert tm.T.shape == (4, 5)
     assert tm.max_positive == F_POS and tm.max_negative == F_NEG
     assert tm.names == ("surge_port", "surge_starboard", "heave_bow", "heave_stern", "sway")
+
+
+def test_article_eq6_matrix_is_a_named_configuration():
+    expected = np.array([[-1, -1, 0, 0, 0], [0, 0, 0, 0, 1], [0, 0, -1, -1, 0], [L, -L, 0, 0, 0]], float)
+    th = load_vehicle().thrusters.with_configuration("article")
+    assert th.configuration == "article"
+    assert np.array_equal(ThrusterModel(th).T, expected)
+    assert np.array_equal(ThrusterModel(load_vehicle(overrides={"thrusters.configuration": "article"})
+                                        .thrusters).T, expected)
+
+
+def test_cola2_matrix_agrees_with_the_physics_of_its_column_names(tm):
+    """A thruster at lateral position y pushing along x gives N = -y X: the port thruster
+    (y = -l_y1) pushing astern (force +1 N -> X = -1) turns the bow to port (N < 0)."""
+    y = {"surge_port": -L, "surge_starboard": +L}
+    for j, name in enumerate(tm.names[:2]):
+        assert tm.T[3, j] == pytest.approx(-y[name] * tm.T[0, j])
+
+
+def test_unknown_configuration_names_the_key():
+    with pytest.raises(ParameterError, match="vehicle.thrusters.configuration"):
+        load_vehicle(overrides={"thrusters.configuration": "upside_down"})
+    with pytest.raises(ParameterError, match="plant.thrust_matrix"):
+        load_vehicle().thrusters.with_configuration("nope", "plant.thrust_matrix")
 
 
 def test_force_to_setpoint_is_cola2_polynomial(tm):
