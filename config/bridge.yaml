@@ -51,7 +51,7 @@ arbiter:
     joystick: open_loop      # operator teleoperation, incl. its zero when the joystick is lost
     stop: open_loop          # operator's stop button: zero thrust on the operator's channel
     safety: girona500/base_link   # our own "no autonomous thrust": never outranks the vehicle's own safety
-    autonomy: girona500/base_link # ordinary controller output
+    autonomy: girona500/onshore/safety   # "safety" rank: above COLA2's controller (girona500/base_link), equal to the vehicle's own emergency surface, never above it (SPEC 12)
     idle: girona500/base_link
 
 joystick:                    # sensor_msgs/Joy mapping (defaults for a common gamepad)

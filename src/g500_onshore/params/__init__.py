@@ -32,7 +32,7 @@ from .mission import CoverageSpec, MissionSpec, load_mission, mission_to_mapping
 from .scenario import (BUILTIN_SCENARIOS, LinkParams, NavigationNoise, PlantParams, ScenarioParams, load_scenario,
                        parse_scenario, resolve_plant_coefficients, scenario_from_mapping, scenario_path)
 from .topics import Topics, load_topics
-from .vehicle import (HydroCoefficients, ThrusterParams, ThrusterPolynomial, VehicleParams, load_coefficients,
+from .vehicle import (Cola2SideParams, HydroCoefficients, load_cola2_side, ThrusterParams, ThrusterPolynomial, VehicleParams, load_coefficients,
                       load_vehicle, parse_vehicle)
 
 __all__ = [
@@ -42,6 +42,8 @@ __all__ = [
     "ThrusterPolynomial",
     "ThrusterParams",
     "VehicleParams",
+    "Cola2SideParams",
+    "load_cola2_side",
     "PidGains",
     "PathframeSettings",
     "PredictionSettings",

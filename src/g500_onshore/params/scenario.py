@@ -3,8 +3,20 @@
 The ``plant:`` section (SPEC section 10) lets a simulator fly a plant other than the
 controller's model: ``coefficients`` (``current`` | ``previous`` | a coefficients YAML path),
 ``thruster_time_constant`` [s] (first-order lag of each thruster's force, >= 0) and
-``thrust_scale`` (delivered / commanded thrust, > 0). The controller and the filter always use
-``config/``'s model.
+``thrust_scale`` (delivered / commanded thrust, > 0). Third round (SPEC 12): ``thrust_matrix``
+(a named configuration of ``vehicle.yaml``, e.g. ``article``: a plant whose thrusters are wired
+with the other matrix than the controller believes; "" = the controller's), ``buoyancy_mass``
+[kg] (the plant's buoyancy as a mass; 0 = Table 1's volume), ``max_thrust`` [N] (the plant's
+thruster force at setpoint +-1, the curves stretched to it; 0 = the tables' maxima) and
+``model``: a named plant of ``config/plants/<model>.yaml`` (a ``plant:`` section) giving the
+defaults of every other key, e.g. ``cola2_girona500``, COLA2's own Girona500 simulation model.
+The controller and the filter always use ``config/``'s model.
+
+``vehicle_side`` (SPEC 12): ``cola2`` (default: the vehicle's COLA2 software, ``vehicle/cola2/``:
+setpoints selector, co-publishing controller, heartbeat, captain, safety supervisor) or
+``passive`` (the vehicle obeys whatever arrives, the 0.3 s watchdog); ``safety_events``: a
+schedule ``[{t, level, text}]`` of recovery actions the vehicle raises (tests);
+``thrusters_enabled_at_start`` (true: the simulated vehicle's thrusters start enabled).
 
 Overrides use the one mechanism of :mod:`g500_onshore.params.core`: dotted scenario keys
 (``{"link.delay": 0.3, "plant.coefficients": "previous"}``), as a campaign grid names them.
@@ -18,7 +30,7 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from .control import CONTROL_MODES
-from .core import (CONFIG_DIR, ParameterError, check_keys, config_path, integer, load_yaml, mapping, number,
+from .core import (CONFIG_DIR, ParameterError, boolean, check_keys, config_path, integer, load_yaml, mapping, number,
                    parse_with_overrides, vector)
 from .vehicle import HydroCoefficients, load_coefficients
 
@@ -34,6 +46,8 @@ __all__ = [
     "scenario_path",
     "load_scenario",
     "resolve_plant_coefficients",
+    "VEHICLE_SIDES",
+    "plant_model_path",
 ]
 
 BUILTIN_SCENARIOS = ("paper", "harsh")
@@ -72,6 +86,10 @@ class PlantParams:
     coefficients: str = "current"        # current | previous | path to a coefficients YAML
     thruster_time_constant: float = 0.0  # [s] first-order lag of each thruster's force
     thrust_scale: float = 1.0            # delivered / commanded thrust
+    thrust_matrix: str = ""              # a configuration of vehicle.yaml; "" = the controller's
+    buoyancy_mass: float = 0.0           # [kg] buoyancy as a mass; 0 = Table 1's volume
+    max_thrust: float = 0.0              # [N] force at setpoint +-1; 0 = the tables' maxima
+    model: str = ""                      # named plant (config/plants/<model>.yaml), "" = none
 
 
 @dataclass(frozen=True)
@@ -89,6 +107,9 @@ class ScenarioParams:
     #: initial (N, E, D, yaw_deg) of the vehicle; None: at the first waypoint, facing the first leg
     start: tuple[float, float, float, float] | None = None
     plant: PlantParams = PlantParams()
+    vehicle_side: str = "cola2"          # cola2 | passive (SPEC 12)
+    safety_events: tuple[tuple[float, int, str], ...] = ()
+    thrusters_enabled_at_start: bool = True
 
     @property
     def current_ned(self) -> tuple[float, float, float]:
@@ -96,7 +117,32 @@ class ScenarioParams:
         return (self.current_speed * math.cos(a), self.current_speed * math.sin(a), 0.0)
 
 
-_KEYS = ("name", "mode", "current", "navigation_noise", "link", "max_time", "seed", "start", "plant")
+_KEYS = ("name", "mode", "current", "navigation_noise", "link", "max_time", "seed", "start", "plant",
+         "vehicle_side", "safety_events", "thrusters_enabled_at_start")
+VEHICLE_SIDES = ("cola2", "passive")
+
+
+def plant_model_path(name: str) -> Path:
+    """The file of a named plant (``config/plants/<name>.yaml``)."""
+    return CONFIG_DIR / "plants" / f"{name}.yaml"
+
+
+def _named_plant(name: str, value: Any) -> Mapping[str, Any]:
+    if not isinstance(value, str) or not value.strip():
+        raise ParameterError(name, f"must name a plant of config/plants/, got {value!r}")
+    p = plant_model_path(value.strip())
+    if not p.is_file():
+        known = sorted(q.stem for q in (CONFIG_DIR / "plants").glob("*.yaml")
+                       if "plant" in load_yaml(q, name))
+        raise ParameterError(name, f"no plant {value!r} (named plants: {', '.join(known) or 'none'})")
+    data = load_yaml(p, name)
+    if "plant" not in data:
+        raise ParameterError(name, f"{p.name} has no 'plant' section (a coefficients file is named by "
+                                   f"plant.coefficients)")
+    sub = mapping(f"{name}:{p.name}.plant", data["plant"])
+    if "model" in sub:
+        raise ParameterError(f"{name}:{p.name}.plant.model", "a named plant cannot name another")
+    return sub
 
 
 def _plant_coefficients_name(name: str, value: Any) -> str:
@@ -112,8 +158,21 @@ def _plant_coefficients_name(name: str, value: Any) -> str:
 def _plant(m: Mapping[str, Any]) -> PlantParams:
     n = "scenario.plant"
     check_keys(n, m, (f.name for f in fields(PlantParams)))
+    model = ""
+    if m.get("model") not in (None, ""):
+        model = str(m["model"]).strip()
+        base = _named_plant(f"{n}.model", m["model"])
+        check_keys(f"{n}.model:{model}", base, (f.name for f in fields(PlantParams)))
+        m = {**base, **{k: v for k, v in m.items() if k != "model"}}
     d = PlantParams()
+    matrix = m.get("thrust_matrix", d.thrust_matrix)
+    if not isinstance(matrix, str):
+        raise ParameterError(f"{n}.thrust_matrix", f"must name a configuration of vehicle.yaml, got {matrix!r}")
     return PlantParams(
+        model=model,
+        thrust_matrix=matrix.strip(),
+        buoyancy_mass=number(f"{n}.buoyancy_mass", m.get("buoyancy_mass", d.buoyancy_mass), nonneg=True, hi=1e4),
+        max_thrust=number(f"{n}.max_thrust", m.get("max_thrust", d.max_thrust), nonneg=True, hi=1e4),
         coefficients=_plant_coefficients_name(f"{n}.coefficients", m.get("coefficients", d.coefficients)),
         thruster_time_constant=number(f"{n}.thruster_time_constant",
                                       m.get("thruster_time_constant", d.thruster_time_constant), nonneg=True, hi=10.0),
@@ -171,7 +230,34 @@ def parse_scenario(data: Mapping[str, Any], default_name: str = "custom") -> Sce
         max_time=number("scenario.max_time", data.get("max_time", 600.0), positive=True),
         seed=seed,
         plant=_plant(mapping("scenario.plant", data.get("plant"))),
+        vehicle_side=_vehicle_side(data.get("vehicle_side", "cola2")),
+        safety_events=_safety_events(data.get("safety_events")),
+        thrusters_enabled_at_start=boolean("scenario.thrusters_enabled_at_start",
+                                           data.get("thrusters_enabled_at_start", True)),
     )
+
+
+def _vehicle_side(value: Any) -> str:
+    if value not in VEHICLE_SIDES:
+        raise ParameterError("scenario.vehicle_side", f"must be one of {', '.join(VEHICLE_SIDES)}, got {value!r}")
+    return str(value)
+
+
+def _safety_events(value: Any) -> tuple[tuple[float, int, str], ...]:
+    """``[{t, level, text}]`` (levels of cola2_msgs/RecoveryAction, 0-5; level 0 clears)."""
+    if value in (None, ""):
+        return ()
+    if not isinstance(value, (list, tuple)):
+        raise ParameterError("scenario.safety_events", f"must be a list of {{t, level, text}}, got {value!r}")
+    out = []
+    for i, ev in enumerate(value):
+        k = f"scenario.safety_events[{i}]"
+        ev = mapping(k, ev)
+        check_keys(k, ev, ("t", "level", "text"))
+        t = number(f"{k}.t", ev.get("t"), nonneg=True)
+        level = integer(f"{k}.level", ev.get("level"), lo=0, hi=5)
+        out.append((t, level, str(ev.get("text", ""))))
+    return tuple(sorted(out, key=lambda e: e[0]))
 
 
 def scenario_from_mapping(data: Mapping[str, Any], overrides: Mapping[str, Any] | None = None,

@@ -17,6 +17,8 @@ __all__ = [
     "load_coefficients",
     "parse_vehicle",
     "load_vehicle",
+    "Cola2SideParams",
+    "load_cola2_side",
 ]
 
 
@@ -266,3 +268,39 @@ def load_vehicle(path: str | os.PathLike[str] | None = None,
             cpath = p.parent / cname
         coeffs = load_coefficients(cpath)
     return parse_vehicle(data, coeffs)
+
+
+@dataclass(frozen=True)
+class Cola2SideParams:
+    """The simulated vehicle's own software (``config/cola2_girona500.yaml``, SPEC 12):
+    ``thrust_matrix`` the configuration of ``vehicle.yaml`` its controller allocates with,
+    ``thrusters_enabled_at_start`` (COLA2's Girona500: false), the status periods [s]."""
+
+    thrust_matrix: str = "cola2"
+    thrusters_enabled_at_start: bool = False
+    safety_status_period: float = 1.0
+    captain_status_period: float = 0.5
+
+
+def load_cola2_side(path: str | os.PathLike[str] | None = None,
+                    overrides: Mapping[str, Any] | None = None) -> Cola2SideParams:
+    """Load ``config/cola2_girona500.yaml`` (or ``path``); ``thrust_matrix`` is checked against
+    ``vehicle.yaml``'s named configurations."""
+    from .core import boolean
+
+    p = Path(path) if path is not None else CONFIG_DIR / "cola2_girona500.yaml"
+    data = apply_overrides(load_yaml(p, "cola2"), overrides, "cola2")
+    check_keys("cola2", data, [f.name for f in fields(Cola2SideParams)])
+    d = Cola2SideParams()
+    matrix = data.get("thrust_matrix", d.thrust_matrix)
+    load_vehicle().thrusters.with_configuration(str(matrix), "cola2.thrust_matrix")
+    return Cola2SideParams(
+        thrust_matrix=str(matrix),
+        thrusters_enabled_at_start=boolean("cola2.thrusters_enabled_at_start",
+                                           data.get("thrusters_enabled_at_start", d.thrusters_enabled_at_start)),
+        safety_status_period=number("cola2.safety_status_period",
+                                    data.get("safety_status_period", d.safety_status_period), positive=True, hi=1.0),
+        captain_status_period=number("cola2.captain_status_period",
+                                     data.get("captain_status_period", d.captain_status_period), positive=True,
+                                     hi=1.0),
+    )

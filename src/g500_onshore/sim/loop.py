@@ -2,13 +2,30 @@
 
 The loop runs exactly the pipeline the bridge runs (``gnc/cycle.py``): navigation message ->
 filter -> guidance -> control -> allocation -> setpoints, with the WiFi buoy link model in
-both directions and the vehicle's COLA2 setpoint watchdog. Time is simulated:
+both directions and the vehicle's side. Time is simulated:
 
 * the plant (``vehicle/plant.py``: the model of Eq. 3-11 with the scenario's ``plant``
   coefficients, thruster lag and thrust scale) steps at ``dt`` = 0.05 s;
 * the navigator publishes at 20 Hz (``vehicle/sensors.py``), up the link to shore;
 * the bridge runs its cycle at the controller rate (10 Hz), setpoints go down the link;
-* the vehicle applies the newest setpoints younger than 0.3 s (``vehicle/cola2.py``).
+* the vehicle side (scenario ``vehicle_side``):
+
+  - ``cola2`` (default; SPEC 12, ``vehicle/cola2/``): the bridge's setpoints (with their
+    frame_id) go through COLA2's setpoints selector; the vehicle's own controller co-publishes
+    into it at 10 Hz framed ``girona500/base_link`` (its zero-velocity hold below 1 m when no
+    request, on the vehicle's own navigation: the true state); the teleoperation heartbeat
+    "N ok" goes up each second on a link of the scenario's parameters and the loop's bridge
+    side answers "N+1 ack" while healthy (a cycle within the last 0.5 s and navigation
+    received within the last 1 s); the captain and the safety supervisor (the scenario's
+    ``safety_events``) act as on the vehicle;
+  - ``passive``: the vehicle applies the newest setpoints younger than 0.3 s
+    (``vehicle/cola2/watchdog.py``), whatever their frame.
+
+  Summary figures of the vehicle side: ``bridge_share`` (share of the vehicle's control
+  cycles in which the setpoints in force were the bridge's, i.e. the selector passed the
+  bridge's message), ``selector`` (messages passed / dropped by frame_id), ``controller_wins``
+  (cycles won by each requester), ``recovery_actions`` ([t, level, text] raised),
+  ``heartbeat`` (sent, answered), ``disable_calls`` (the captain's ``<caller>/disable``).
 
 Indicators (Table 4) are computed on the TRUE position at every navigation instant while
 the autonomy tracks a leg (what the sensor actually covered), with the navigation-based
@@ -27,6 +44,7 @@ from ..gnc.coverage import mission_waypoints
 from ..gnc.cycle import ControlCycle
 from ..params import (BridgeSettings, ControllerParams, LinkParams, MissionSpec, ParameterError, ScenarioParams,
                       VehicleParams, load_bridge, load_controller, load_vehicle)
+from ..vehicle.cola2 import Cola2VehicleSide, heartbeat_answer
 from ..vehicle.link import LinkModel
 from ..vehicle.model import DEFAULT_DT
 from ..vehicle.plant import SimulatedVehicle
@@ -84,13 +102,30 @@ class MissionLoop:
             raise ParameterError("mission.waypoints", "a simulated mission needs at least 2 waypoints")
         self.mission, self.scenario, self.controller = mission, scenario, controller
         self.waypoints = waypoints
+        self.side: Cola2VehicleSide | None = None
+        if scenario.vehicle_side == "cola2":
+            self.side = Cola2VehicleSide(vehicle, thrusters_enabled=scenario.thrusters_enabled_at_start,
+                                         safety_events=scenario.safety_events)
+        source = self.side.selector if self.side is not None else None
         if plant is not None:
             self.vehicle = SimulatedVehicle(plant, scenario.plant, scenario.current_ned,
-                                            noise=scenario.navigation_noise, seed=scenario.seed)
+                                            noise=scenario.navigation_noise, seed=scenario.seed,
+                                            setpoint_source=source)
         else:
-            self.vehicle = SimulatedVehicle.from_scenario(scenario, vehicle, coefficients_override=coefficients)
+            self.vehicle = SimulatedVehicle.from_scenario(scenario, vehicle, coefficients_override=coefficients,
+                                                          setpoint_source=source)
         self.uplink = LinkModel(uplink or scenario.link, seed=scenario.seed * 7919 + 1)
         self.downlink = LinkModel(downlink or scenario.link, seed=scenario.seed * 7919 + 2)
+        # the heartbeat's own messages ride links of the same parameters (seeded apart)
+        self.hb_up = LinkModel(uplink or scenario.link, seed=scenario.seed * 7919 + 3)
+        self.hb_down = LinkModel(downlink or scenario.link, seed=scenario.seed * 7919 + 4)
+        #: who drives the thrusters (the source of the setpoints in force): "bridge" | "vehicle"
+        self._in_charge = ""
+        self.vehicle_cycles = 0
+        self.bridge_cycles = 0
+        self.hb_answered = 0
+        self._last_cycle_t = -math.inf
+        self._last_nav_t = -math.inf
         self.cycle = ControlCycle(vehicle=vehicle, controller=controller, mission=mission, settings=bridge,
                                   autostart=autostart)
         self.dt = DEFAULT_DT
@@ -148,6 +183,7 @@ class MissionLoop:
         e_true, e_nav, depth_t, depth_err = self.e_true, self.e_nav, self.depth_t, self.depth_err
         series, keep = self.series, self.keep_series
         atan2, sin, cos = math.atan2, math.sin, math.cos
+        side = self.side
         x, tracking, leg, leg_frame = self.x, self._tracking, self._leg, self._leg_frame
         wall0 = time.perf_counter()
         k = self.k
@@ -166,13 +202,24 @@ class MissionLoop:
                     e_nav.append(-(meas.north - n0) * s + (meas.east - e0) * c)  # Eq. 16, navigation
                     depth_t.append(t)
                     depth_err.append(x[2] - d1)
-            if on_arrival is None:
-                for item in down_receive(t):
-                    accept(t, item)
+                if side is not None:
+                    side.navigation_in(t, x)
+            if side is None:
+                if on_arrival is None:
+                    for item in down_receive(t):
+                        accept(t, item)
+                else:
+                    for _arrival, sent, item in down_timed(t):
+                        on_arrival(t, sent, item)
+                        accept(t, item)
             else:
-                for _arrival, sent, item in down_timed(t):
-                    on_arrival(t, sent, item)
-                    accept(t, item)
+                for _arrival, sent, (frame, item) in down_timed(t):
+                    if on_arrival is not None:
+                        on_arrival(t, sent, item)
+                    if side.setpoints_in(t, frame, item) is None:
+                        self._in_charge = "bridge"
+                if (k - 1) % ctrl_every == 0:
+                    self._vehicle_tick(t)
             # --- shore side: the bridge's control cycle -------------------------------------
             for sample in up_receive(t):
                 if tamper is not None:
@@ -180,6 +227,7 @@ class MissionLoop:
                     if sample is None:
                         continue
                 on_navigation(sample, t)
+                self._last_nav_t = t
                 if rec is not None:
                     rec.nav(t, sample)
             if (k - 1) % ctrl_every == 0:
@@ -188,12 +236,13 @@ class MissionLoop:
                     hook(self, t)
                 last = self.last = cycle_step(t)
                 self.cycles += 1
+                self._last_cycle_t = t
                 cmd = last.command
                 self.sat_cycles += bool(cmd.saturated)
                 if on_cycle is not None:
                     self.x, self.k = x, k
                     on_cycle(self, t, last)
-                down_send(t, cmd.setpoints)
+                down_send(t, cmd.setpoints if side is None else (cmd.frame_id, cmd.setpoints))
                 if rec is not None:
                     rec.setpoints(t, cmd)
                     rec.progress(t, last.progress)
@@ -227,6 +276,26 @@ class MissionLoop:
         self.wall += time.perf_counter() - wall0
         return self
 
+    def _vehicle_tick(self, t: float) -> None:
+        """The COLA2 vehicle side's 10 Hz cycle, its heartbeat both ways, and who is in charge."""
+        side = self.side
+        tick = side.tick(t)
+        if tick.emergency_passed or tick.controller_passed:
+            self._in_charge = "vehicle"
+        if tick.heartbeat is not None:
+            self.hb_up.send_unchecked(t, tick.heartbeat)
+        # the bridge side answers while healthy: its cycle ticking, navigation fresh
+        for text in self.hb_up.receive_unchecked(t):
+            if t - self._last_cycle_t <= 0.5 and t - self._last_nav_t <= 1.0:
+                answer = heartbeat_answer(text)
+                if answer is not None:
+                    self.hb_down.send_unchecked(t, answer)
+        for text in self.hb_down.receive_unchecked(t):
+            self.hb_answered += side.heartbeat_in(t, text)
+        self.vehicle_cycles += 1
+        if self._in_charge == "bridge" and not side.selector.stale(t):
+            self.bridge_cycles += 1
+
     def summary(self) -> dict[str, Any]:
         """The run's figures (Table 4 on the true and the navigation cross-track error, depth,
         saturation share, link and filter counters, speed)."""
@@ -246,6 +315,18 @@ class MissionLoop:
         s["saturation_share"] = self.sat_cycles / self.cycles if self.cycles else 0.0
         s["link"] = {"uplink": self.uplink.stats(), "downlink": self.downlink.stats()}
         s["filter"] = self.cycle.filter_health()
+        s["vehicle_side"] = self.scenario.vehicle_side
+        if self.side is not None:
+            side = self.side
+            s["bridge_share"] = self.bridge_cycles / self.vehicle_cycles if self.vehicle_cycles else 0.0
+            s["selector"] = {"passed": dict(side.selector.passed), "dropped": dict(side.selector.dropped),
+                             "refused": side.selector.refused}
+            s["controller_wins"] = dict(side.controller.wins)
+            s["recovery_actions"] = [list(a) for a in side.supervisor.raised]
+            s["heartbeat"] = {"sent": side.heartbeat.sent, "answered": self.hb_answered,
+                              "age": side.heartbeat.age((self.k - 1) * self.dt)}
+            s["disable_calls"] = list(side.disable_calls)
+            s["captain"] = side.captain.state.name
         s["wall_time"] = self.wall
         s["real_time_factor"] = sim_time / self.wall if self.wall > 0 else math.inf
         return s

@@ -3,7 +3,8 @@
 :class:`SimulatedVehicle` is what sits on the far side of the buoy link in the headless loop
 (``sim/loop.py``), in ``sim_vehicle_node`` and in the fault tests' closed loop:
 
-    setpoints received -> COLA2 watchdog (``cola2.py``) -> thruster curves (setpoint -> force,
+    setpoints received -> the vehicle side (COLA2's selector, ``cola2/selector.py``, or the
+    passive vehicle's watchdog, ``cola2/watchdog.py``) -> thruster curves (setpoint -> force,
     ``thrusters.py``) x thrust_scale -> first-order lag of each thruster's force -> wrench
     tau = T f (Eq. 5-6) -> the 4-DOF model with the *plant's* coefficients and the current
     (``model.py``, Eq. 3-11) -> the navigator's output (``sensors.py``).
@@ -21,12 +22,15 @@ model. Nothing here imports ROS or reads a clock; times are passed in.
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from typing import Any, Sequence
 
 from ..params import (NavigationNoise, ParameterError, PlantParams, ScenarioParams, VehicleParams,
                       load_coefficients, resolve_plant_coefficients)
 from ..records import NavSample
-from .cola2 import SETPOINT_TIMEOUT, SetpointWatchdog
+from dataclasses import replace
+
+from ..params import ThrusterPolynomial
+from .cola2.watchdog import SETPOINT_TIMEOUT, SetpointWatchdog
 from .model import Girona500Model
 from .sensors import DEFAULT_ORIGIN, NavigationSensor
 from .thrusters import shared_thruster_model
@@ -37,9 +41,26 @@ __all__ = ["SimulatedVehicle", "plant_vehicle"]
 def plant_vehicle(model: VehicleParams, plant: PlantParams,
                   coefficients_override: str | None = None) -> VehicleParams:
     """The plant's VehicleParams: ``model`` with ``plant.coefficients`` (or the override file,
-    e.g. ``g500 simulate --coefficients FILE``)."""
+    e.g. ``g500 simulate --coefficients FILE``), and where the plant says so (SPEC 10, 12): its
+    thrusters wired with another named matrix (``plant.thrust_matrix``), its buoyancy
+    (``plant.buoyancy_mass`` [kg] -> the displaced volume m_B / rho) and its thrusters'
+    maximum force (``plant.max_thrust`` [N]: each curve stretched along the force axis,
+    c_i' = c_i (f_max / max_thrust)^i, so that setpoint +-1 gives max_thrust both ways)."""
     src = coefficients_override if coefficients_override else plant.coefficients
-    return model.with_coefficients(resolve_plant_coefficients(src))
+    v = model.with_coefficients(resolve_plant_coefficients(src))
+    th = v.thrusters
+    if plant.thrust_matrix:
+        th = th.with_configuration(plant.thrust_matrix, "scenario.plant.thrust_matrix")
+    if plant.max_thrust > 0.0:
+        def stretch(poly: ThrusterPolynomial) -> ThrusterPolynomial:
+            k = poly.max_force / plant.max_thrust
+            return ThrusterPolynomial(tuple(c * k ** i for i, c in enumerate(poly.coefficients)), plant.max_thrust)
+        th = th.with_curves(stretch(th.positive), stretch(th.negative))
+    if th is not v.thrusters:
+        v = replace(v, thrusters=th)
+    if plant.buoyancy_mass > 0.0:
+        v = replace(v, volume=plant.buoyancy_mass / v.water_density)
+    return v
 
 
 class SimulatedVehicle:
@@ -55,7 +76,8 @@ class SimulatedVehicle:
     def __init__(self, vehicle: VehicleParams, plant: PlantParams = PlantParams(),
                  current_ned: Sequence[float] = (0.0, 0.0, 0.0), *, noise: NavigationNoise = NavigationNoise(),
                  seed: int = 1, setpoint_timeout: float = SETPOINT_TIMEOUT,
-                 origin: Sequence[float] = DEFAULT_ORIGIN, seabed_depth: float = 20.0) -> None:
+                 origin: Sequence[float] = DEFAULT_ORIGIN, seabed_depth: float = 20.0,
+                 setpoint_source: Any = None) -> None:
         tc, scale = plant.thruster_time_constant, plant.thrust_scale
         if not (isinstance(tc, (int, float)) and math.isfinite(tc) and tc >= 0.0):
             raise ParameterError("plant.thruster_time_constant", f"must be finite and >= 0, got {tc!r}")
@@ -66,7 +88,10 @@ class SimulatedVehicle:
         self.model = Girona500Model(vehicle, current_ned)
         self.thrusters = shared_thruster_model(vehicle.thrusters)
         self.n_thrusters = vehicle.thrusters.count
-        self.watchdog = SetpointWatchdog(setpoint_timeout, self.n_thrusters)
+        #: what the thrusters follow: ``current(t)`` of the COLA2 selector (``setpoint_source``,
+        #: fed by the vehicle side) or of the passive vehicle's 0.3 s watchdog
+        self.watchdog = setpoint_source if setpoint_source is not None else SetpointWatchdog(
+            setpoint_timeout, self.n_thrusters)
         self.sensor = NavigationSensor(noise, seed=seed, origin_latitude=origin[0], origin_longitude=origin[1],
                                        seabed_depth=seabed_depth)
         self.time_constant = float(tc)

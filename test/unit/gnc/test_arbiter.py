@@ -60,7 +60,7 @@ def test_autonomy_drives_only_after_start():
     assert d.source == "idle" and d.setpoints == (0.0,) * 5 and d.reason == "no mission started"
     a.start()
     d = a.step(0.1, nav=GOOD, autonomy=CMD)
-    assert d.source == "autonomy" and d.setpoints == CMD and d.frame_id == "girona500/base_link"
+    assert d.source == "autonomy" and d.setpoints == CMD and d.frame_id == "girona500/onshore/safety"
     assert d.reason == ""
 
 
@@ -350,7 +350,7 @@ def test_invalid_cycle_time_gives_zero():
 def test_decision_to_command():
     a = running()
     c = a.step(0.0, nav=GOOD, autonomy=CMD).command()
-    assert c.setpoints == CMD and c.frame_id == "girona500/base_link" and c.source == "autonomy"
+    assert c.setpoints == CMD and c.frame_id == "girona500/onshore/safety" and c.source == "autonomy"
 
 
 # ------------------------------------------------------------------ property-based fuzzing

@@ -56,7 +56,7 @@ def test_autonomy_drives_forward_on_the_first_leg() -> None:
     assert sp[0] < 0 and sp[1] < 0
     # buoyancy feed-forward pushes down with the heave pair (negative setpoints, Z > 0)
     assert sp[2] < 0 and sp[3] < 0
-    assert r.command.frame_id == "girona500/base_link"
+    assert r.command.frame_id == "girona500/onshore/safety"
 
 
 def test_without_autostart_the_mission_waits_for_start() -> None:

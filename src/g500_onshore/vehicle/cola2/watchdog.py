@@ -1,8 +1,9 @@
-"""What the vehicle's COLA2 controller does with the setpoints it receives.
+"""The passive vehicle's setpoint rule (the product's vehicle before the COLA2 vehicle side).
 
-COLA2's controller runs at 10 Hz and drops requests older than about 0.3 s, so a setpoint
-stream that stops means zero thrust on the vehicle. The simulated vehicle (headless and the
-ROS node) applies the same rule through :class:`SetpointWatchdog`.
+The passive vehicle (scenario ``vehicle_side: passive``, ``sim_vehicle_node``'s
+``~vehicle_side: passive``) obeys whatever arrives: it applies the newest valid setpoints for
+at most 0.3 s. A COLA2 vehicle does not: it ranks setpoints and zeros them 1 s after the last
+accepted one (:class:`~g500_onshore.vehicle.cola2.selector.SetpointsSelector`, SPEC 12).
 """
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ from typing import Sequence
 
 __all__ = ["SetpointWatchdog", "SETPOINT_TIMEOUT", "N_THRUSTERS"]
 
-#: Age [s] past which COLA2 ignores a thruster setpoint request.
+#: Age [s] past which the passive vehicle ignores a setpoint message.
 SETPOINT_TIMEOUT = 0.3
 N_THRUSTERS = 5
 
