@@ -14,16 +14,18 @@ both directions and the vehicle's side. Time is simulated:
     frame_id) go through COLA2's setpoints selector; the vehicle's own controller co-publishes
     into it at 10 Hz framed ``girona500/base_link`` (its zero-velocity hold below 1 m when no
     request, on the vehicle's own navigation: the true state); the teleoperation heartbeat
-    "N ok" goes up each second on a link of the scenario's parameters and the loop's bridge
-    side answers "N+1 ack" while healthy (a cycle within the last 0.5 s and navigation
+    "N ok" goes up each second, and the supervisor's status (``SafetySample``) every
+    ``safety_status_period`` (1 s, ``config/cola2_girona500.yaml``) to the bridge's cycle
+    (``on_safety``), on a link of the scenario's parameters; the loop's bridge side answers
+    "N+1 ack" while healthy (a cycle within the last 0.5 s and navigation
     received within the last 1 s); the captain and the safety supervisor (the scenario's
     ``safety_events``) act as on the vehicle;
   - ``passive``: the vehicle applies the newest setpoints younger than 0.3 s
     (``vehicle/cola2/watchdog.py``), whatever their frame.
 
-  Summary figures of the vehicle side: ``bridge_share`` (share of the vehicle's control
-  cycles in which the setpoints in force were the bridge's, i.e. the selector passed the
-  bridge's message), ``selector`` (messages passed / dropped by frame_id), ``controller_wins``
+  Summary figures of the vehicle side: ``bridge_share`` (share of the mission's time, hence
+  of its control cycles, in which the setpoints in force were the bridge's: the last message
+  the selector passed was the bridge's), ``selector`` (messages passed / dropped by frame_id), ``controller_wins``
   (cycles won by each requester), ``recovery_actions`` ([t, level, text] raised),
   ``heartbeat`` (sent, answered), ``disable_calls`` (the captain's ``<caller>/disable``).
 
@@ -44,6 +46,7 @@ from ..gnc.coverage import mission_waypoints
 from ..gnc.cycle import ControlCycle
 from ..params import (BridgeSettings, ControllerParams, LinkParams, MissionSpec, ParameterError, ScenarioParams,
                       VehicleParams, load_bridge, load_controller, load_vehicle)
+from ..records import SafetySample
 from ..vehicle.cola2 import Cola2VehicleSide, heartbeat_answer
 from ..vehicle.link import LinkModel
 from ..vehicle.model import DEFAULT_DT
@@ -121,11 +124,13 @@ class MissionLoop:
         self.hb_down = LinkModel(downlink or scenario.link, seed=scenario.seed * 7919 + 4)
         #: who drives the thrusters (the source of the setpoints in force): "bridge" | "vehicle"
         self._in_charge = ""
+        self._charge_t = 0.0
+        self.bridge_time = 0.0
         self.vehicle_cycles = 0
-        self.bridge_cycles = 0
         self.hb_answered = 0
         self._last_cycle_t = -math.inf
         self._last_nav_t = -math.inf
+        self._next_status = 0.0
         self.cycle = ControlCycle(vehicle=vehicle, controller=controller, mission=mission, settings=bridge,
                                   autostart=autostart)
         self.dt = DEFAULT_DT
@@ -217,7 +222,7 @@ class MissionLoop:
                     if on_arrival is not None:
                         on_arrival(t, sent, item)
                     if side.setpoints_in(t, frame, item) is None:
-                        self._in_charge = "bridge"
+                        self._charge(t, "bridge")
                 if (k - 1) % ctrl_every == 0:
                     self._vehicle_tick(t)
             # --- shore side: the bridge's control cycle -------------------------------------
@@ -276,25 +281,42 @@ class MissionLoop:
         self.wall += time.perf_counter() - wall0
         return self
 
+    def _charge(self, t: float, who: str) -> None:
+        """The selector passed ``who``'s message at ``t``: time in charge accrues per source."""
+        if who != self._in_charge:
+            if self._in_charge == "bridge":
+                self.bridge_time += t - self._charge_t
+            self._in_charge, self._charge_t = who, t
+
+    def bridge_share(self, t: float) -> float:
+        """Share of the time up to ``t`` in which the thrusters followed the bridge's setpoints
+        (the selector passed the bridge's message last; zeros by the 1 s timeout aside)."""
+        b = self.bridge_time + (t - self._charge_t if self._in_charge == "bridge" else 0.0)
+        return b / t if t > 0.0 else 0.0
+
     def _vehicle_tick(self, t: float) -> None:
         """The COLA2 vehicle side's 10 Hz cycle, its heartbeat both ways, and who is in charge."""
         side = self.side
+        self.vehicle_cycles += 1
         tick = side.tick(t)
         if tick.emergency_passed or tick.controller_passed:
-            self._in_charge = "vehicle"
+            self._charge(t, "vehicle")
         if tick.heartbeat is not None:
             self.hb_up.send_unchecked(t, tick.heartbeat)
-        # the bridge side answers while healthy: its cycle ticking, navigation fresh
-        for text in self.hb_up.receive_unchecked(t):
-            if t - self._last_cycle_t <= 0.5 and t - self._last_nav_t <= 1.0:
-                answer = heartbeat_answer(text)
+        if t + 1e-9 >= self._next_status:
+            self._next_status = t + side.params.safety_status_period
+            self.hb_up.send_unchecked(t, SafetySample(t, 0, side.supervisor.level, side.supervisor.text))
+        # the bridge side: the supervisor's status to its cycle; the heartbeat answered while
+        # healthy (its cycle ticking, navigation fresh)
+        for item in self.hb_up.receive_unchecked(t):
+            if isinstance(item, SafetySample):
+                self.cycle.on_safety(item, t)
+            elif t - self._last_cycle_t <= 0.5 and t - self._last_nav_t <= 1.0:
+                answer = heartbeat_answer(item)
                 if answer is not None:
                     self.hb_down.send_unchecked(t, answer)
         for text in self.hb_down.receive_unchecked(t):
             self.hb_answered += side.heartbeat_in(t, text)
-        self.vehicle_cycles += 1
-        if self._in_charge == "bridge" and not side.selector.stale(t):
-            self.bridge_cycles += 1
 
     def summary(self) -> dict[str, Any]:
         """The run's figures (Table 4 on the true and the navigation cross-track error, depth,
@@ -318,7 +340,7 @@ class MissionLoop:
         s["vehicle_side"] = self.scenario.vehicle_side
         if self.side is not None:
             side = self.side
-            s["bridge_share"] = self.bridge_cycles / self.vehicle_cycles if self.vehicle_cycles else 0.0
+            s["bridge_share"] = self.bridge_share(sim_time)
             s["selector"] = {"passed": dict(side.selector.passed), "dropped": dict(side.selector.dropped),
                              "refused": side.selector.refused}
             s["controller_wins"] = dict(side.controller.wins)

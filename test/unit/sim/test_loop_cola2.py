@@ -1,0 +1,76 @@
+"""The headless loop against the COLA2 vehicle side (SPEC 12, issue 20)."""
+from __future__ import annotations
+
+import pytest
+
+from g500_onshore.params import ParameterError, load_mission, load_scenario
+from g500_onshore.sim.loop import MissionLoop, simulate_mission
+
+
+@pytest.fixture(scope="module")
+def mission():
+    return load_mission()
+
+
+def fly(mission, scenario="harsh", **overrides):
+    return simulate_mission(mission, load_scenario(scenario, overrides)).summary
+
+
+@pytest.fixture(scope="module")
+def harsh_cola2_plant(mission):
+    return fly(mission, **{"plant.model": "cola2_girona500"})
+
+
+def test_cola2_side_is_the_default_and_the_bridge_is_in_charge(harsh_cola2_plant):
+    s = harsh_cola2_plant
+    assert s["vehicle_side"] == "cola2" and s["completed"]
+    assert s["rmse"] <= 0.10                                   # issue 20 bar on COLA2's model
+    assert s["bridge_share"] >= 0.95
+    assert s["recovery_actions"] == [] and s["captain"] == "IDLE"
+    # COLA2's controller co-published all along, and the selector dropped it for the bridge's
+    assert s["selector"]["dropped"]["girona500/base_link"] > 1000
+    assert s["selector"]["passed"]["girona500/onshore/safety"] > 1000
+    assert s["heartbeat"]["answered"] > 0.8 * s["heartbeat"]["sent"]
+
+
+def test_passive_vehicle_still_available(mission):
+    s = fly(mission, vehicle_side="passive")
+    assert s["vehicle_side"] == "passive" and s["completed"] and "bridge_share" not in s
+
+
+def test_bad_vehicle_side_names_the_key():
+    with pytest.raises(ParameterError, match="scenario.vehicle_side"):
+        load_scenario("harsh", {"vehicle_side": "cola3"})
+
+
+def test_a_stream_framed_like_cola2s_controller_alternates_with_it(mission):
+    from g500_onshore.params import load_bridge
+
+    bridge = load_bridge(overrides={"arbiter.frame_ids.autonomy": "girona500/base_link"})
+    s = simulate_mission(mission, load_scenario("harsh", {"plant.model": "cola2_girona500", "max_time": 120.0}),
+                         bridge=bridge).summary
+    assert s["bridge_share"] < 0.7                              # turn about, message by message
+
+
+def test_plant_with_the_other_matrix_cannot_fly_the_mission(mission):
+    s = fly(mission, **{"plant.thrust_matrix": "article", "max_time": 300.0})
+    assert not s["completed"]
+
+
+def test_an_unhealthy_bridge_lets_the_heartbeat_rule_act(mission):
+    """No navigation reaches shore after 5 s: the bridge stops answering, the vehicle aborts
+    and surfaces 60 s after the last answer."""
+    loop = MissionLoop(mission, load_scenario("paper", {"max_time": 70.0}))
+    loop.run(tamper=lambda sample, t: sample if t < 5.0 else None)
+    s = loop.summary()
+    (t, level, text), = s["recovery_actions"]
+    assert level == 3 and text == "Missing teleoperation link" and 65.0 < t < 66.5
+
+
+def test_emergency_surface_surfaces_the_vehicle(mission):
+    loop = MissionLoop(mission, load_scenario("paper", {"max_time": 120.0,
+                                                        "safety_events": [{"t": 60.0, "level": 4, "text": "leak"}]}))
+    loop.run()
+    s = loop.summary()
+    assert s["recovery_actions"] == [[60.0, 4, "leak"]] and not s["completed"]
+    assert loop.x[2] < 0.2                                      # on the surface
