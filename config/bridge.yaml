@@ -6,8 +6,10 @@
 timeouts:
   navigation: 1.0        # [s] newest accepted fix older than this -> no autonomous thrust (COLA2: 1 s)
   joystick: 0.5          # [s] joystick holding control sends nothing valid for this long -> zero thrust
-  safety_status: 2.5     # [s] a supervisor status seen, then none for this long -> the vehicle's safety is not
-                         # fresh: autonomy stops publishing and latches (COLA2 sends it at 1 Hz; null: never)
+  safety_status: 4.5     # [s] a supervisor status seen, then none for this long -> the vehicle's safety is not
+                         # fresh: autonomy stops publishing and latches (null: never). COLA2 sends it at 1 Hz;
+                         # on the harsh link (5 % loss) two or three in a row go missing (gaps of 3.0 s seen
+                         # in 600 s): 4.5 s needs four lost in a row, so a mission is not ended by the link
   navigation_latch: 5.0  # [s] navigation unusable this long -> autonomy latched off until resume (null: never)
 
 navigation_filter:
@@ -50,13 +52,16 @@ arbiter:
   abort_level: 2             # supervisor recovery_action >= this (RecoveryAction.ABORT) latches autonomy off
   frame_ids:                 # COLA2 setpoint selector key per source (radio_open_loop > open_loop > safety > other)
     joystick: open_loop      # operator teleoperation, incl. its zero when the joystick is lost
-    stop: girona500/onshore/safety   # operator's stop button: zero thrust (output.zero_hold s, then silence)
-    safety: girona500/onshore/safety   # our own zero thrust (output.zero_hold s, then silence)
+    # stop / safety / idle: the frames of the core's command (the headless loop sends them);
+    # the bridge node's output stage (gnc/output.py) sends its stop and safety zeros at the
+    # autonomy frame for output.zero_hold s, then nothing, and nothing when idle
+    stop: open_loop          # operator's stop button: zero thrust on the operator's channel
+    safety: girona500/base_link   # our own "no autonomous thrust": never outranks the vehicle's own safety
     # autonomy contains "safety": it outranks COLA2's controller (girona500/base_link), so the
     # two never alternate, and has the rank of the vehicle's own "safety" emergency surface,
     # which it therefore never outranks (and yields to: README "Output modes")
     autonomy: girona500/onshore/safety
-    idle: girona500/onshore/safety     # never sent: with no autonomy the bridge is silent
+    idle: girona500/base_link
 
 joystick:                    # sensor_msgs/Joy mapping (defaults for a common gamepad)
   axes: {surge: 1, sway: 0, heave: 4, yaw: 3}

@@ -244,7 +244,7 @@ def test_stop_button_latches_until_take_control_or_resume():
     a = running()
     a.step(0.0, joy=joy(0.0), nav=GOOD, autonomy=CMD)
     d = a.step(0.1, joy=joy(0.1, stop=1), nav=GOOD, autonomy=CMD)
-    assert d.source == "stop" and d.setpoints == (0.0,) * 5 and d.frame_id == "girona500/onshore/safety" and d.reason
+    assert d.source == "stop" and d.setpoints == (0.0,) * 5 and d.frame_id == "open_loop" and d.reason
     d = a.step(0.2, joy=joy(0.2), nav=GOOD, autonomy=CMD)                 # released: still stopped
     assert d.source == "stop"
     d = a.step(0.3, joy=joy(0.3, tc=1), nav=GOOD, autonomy=CMD)           # take control clears it
