@@ -15,3 +15,13 @@ markers: /girona500/onshore/markers                     # visualization_msgs/Mar
 track: /girona500/onshore/track                         # nav_msgs/Path: the estimated track flown, decimated
 tf: /tf                                                 # tf2_msgs/TFMessage: world_ned -> girona500/onshore/base_link
 navigator_odometry: /girona500/navigator/odometry      # nav_msgs/Odometry of COLA2's own navigator (vehicle side; shown in RViz)
+# COLA2 vehicle side (SPEC 12): what the vehicle's own software publishes and takes
+body_force_req: /girona500/controller/body_force_req    # cola2_msgs/BodyForceReq (in to the vehicle's controller)
+teleoperation_ack: /girona500/teleoperation/ack         # std_msgs/String "N ok" each second (vehicle -> shore)
+teleoperation_answer: /girona500/input_to_teleoperation/ack  # std_msgs/String "N+1 ack" (shore -> vehicle)
+captain_status: /girona500/captain/captain_status       # cola2_msgs/CaptainStatus (~2 Hz)
+# COLA2 services (std_srvs/Trigger) on the vehicle
+enable_thrusters: /girona500/controller/enable_thrusters
+disable_thrusters: /girona500/controller/disable_thrusters
+enable_external_mission: /girona500/captain/enable_external_mission
+disable_external_mission: /girona500/captain/disable_external_mission

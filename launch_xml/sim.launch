@@ -11,6 +11,8 @@
   <arg name="link" default="true" doc="route navigation and setpoints through the link emulator"/>
   <arg name="initial_state" default="" doc="[N, E, D, psi] at t = 0 (empty: the scenario's start, else the mission's first waypoint facing the first leg)"/>
   <arg name="seed" default="1"/>
+  <arg name="vehicle_side" default="cola2" doc="cola2: the vehicle's COLA2 software (selector, co-publishing controller, heartbeat, captain, safety; SPEC 12) | passive: obeys whatever arrives"/>
+  <arg name="heartbeat_rule" default="false" doc="the vehicle's 60 s no-answer heartbeat rule (ABORT_AND_SURFACE); false until the bridge answers the heartbeat (branch cola2-bridge): then true"/>
   <arg name="autostart" default="true"/>
   <arg name="exit_when_done" default="false" doc="the bridge ends the launch once the mission is done"/>
   <arg name="max_mission_time" default="0" doc="bridge ends the launch after this much time (0: never)"/>
@@ -33,6 +35,8 @@
     <param name="clock_step" value="$(arg clock_step)"/>
     <param name="initial_state" value="$(arg initial_state)"/>
     <param name="mission_file" value="$(arg mission)"/>
+    <param name="vehicle_side" value="$(arg vehicle_side)"/>
+    <param name="heartbeat_rule" value="$(arg heartbeat_rule)"/>
   </node>
 
   <node if="$(arg link)" pkg="g500_onshore" type="link_emulator_node" name="link_emulator" output="log">

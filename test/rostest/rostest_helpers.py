@@ -36,8 +36,9 @@ class Recorder:
             self.cond.notify_all()
 
     def add(self, topic: str, cls: type, key: str | None = None,
-            transform: Callable[[Any], Any] | None = None) -> str:
-        """Record ``topic``; ``transform`` (e.g. JSON parsing) is applied once, on receipt."""
+            transform: Callable[[Any], Any] | None = None, skip_callers: tuple[str, ...] = ()) -> str:
+        """Record ``topic``; ``transform`` (e.g. JSON parsing) is applied once, on receipt;
+        messages published by a node of ``skip_callers`` are not recorded."""
         key = key or topic
         self.data.setdefault(key, [])
         self.times.setdefault(key, [])
@@ -45,6 +46,8 @@ class Recorder:
         def cb(msg: Any, key: str = key) -> None:
             t = rospy.get_time()
             hdr = getattr(msg, "_connection_header", None)
+            if skip_callers and hdr and hdr.get("callerid") in skip_callers:
+                return
             item = transform(msg) if transform is not None else msg
             with self.cond:
                 self.data[key].append((t, item))
@@ -147,7 +150,9 @@ class BridgeGraph:
         from g500_onshore.interfaces import rospy_class
 
         self.rec = Recorder()
-        self.rec.add(setpoints_topic, rospy_class("Setpoints"), "sp")
+        # the bridge's setpoints only: the COLA2 vehicle side's own controller co-publishes on the
+        # vehicle's topic (SPEC 12; ros/sim_vehicle_node.py)
+        self.rec.add(setpoints_topic, rospy_class("Setpoints"), "sp", skip_callers=("/sim_vehicle",))
         self.rec.add("/girona500/onshore/mission_progress", String, "progress", lambda m: json.loads(m.data))
         self.rec.add(navigation_topic, rospy_class("NavSts"), "nav")
         self.rec.add("/girona500/sim/ground_truth", rospy_class("NavSts"), "truth")

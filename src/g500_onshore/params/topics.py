@@ -34,6 +34,15 @@ class Topics:
     track: str
     tf: str
     navigator_odometry: str
+    # the COLA2 vehicle side (SPEC 12): topics, then the Trigger services
+    body_force_req: str = "/girona500/controller/body_force_req"
+    teleoperation_ack: str = "/girona500/teleoperation/ack"
+    teleoperation_answer: str = "/girona500/input_to_teleoperation/ack"
+    captain_status: str = "/girona500/captain/captain_status"
+    enable_thrusters: str = "/girona500/controller/enable_thrusters"
+    disable_thrusters: str = "/girona500/controller/disable_thrusters"
+    enable_external_mission: str = "/girona500/captain/enable_external_mission"
+    disable_external_mission: str = "/girona500/captain/disable_external_mission"
 
     def as_dict(self) -> dict[str, str]:
         return asdict(self)

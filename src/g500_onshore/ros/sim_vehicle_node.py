@@ -6,10 +6,40 @@ curves, thrust scale and lag, the model with the plant's coefficients) in fixed 
 ``cola2_msgs/NavSts`` through :class:`~g500_onshore.vehicle.sensors.NavigationSensor` at
 ``~nav_rate`` (20 Hz) and the true state on ``~topics/ground_truth``.
 
-As on COLA2 (:class:`~g500_onshore.vehicle.cola2.SetpointWatchdog`), a setpoint message is
-applied for at most ``~setpoint_timeout`` (0.3 s) after it arrived: with no newer one, thrust
-is zero. Messages with the wrong number of values, a non-finite value or a value outside
-[-1, 1] are ignored (throttled warning) and do not replace the previous one.
+The vehicle side (``~vehicle_side``, default: the scenario's ``vehicle_side``, ``cola2``):
+
+* ``cola2``: COLA2's vehicle software, :class:`~g500_onshore.vehicle.cola2.Cola2VehicleSide`
+  (SPEC 12), the headless loop's classes. Topics and services (``config/topics.yaml``,
+  relative to ``/girona500``):
+
+  - subscribes ``controller/thruster_setpoints`` (``cola2_msgs/Setpoints``) -> the setpoints
+    selector (ranks by frame_id, 1 s window, zeros 1 s after the last accepted; 5 values,
+    clipped); this node's own messages on that topic are recognised by the connection
+    header's callerid and not fed twice (its controller's output enters the selector
+    directly, as on COLA2), nor counted by the lockstep; ``controller/body_force_req``
+    (``cola2_msgs/BodyForceReq``) -> COLA2's controller (newest per requester, 0.3 s after
+    ``header.stamp`` in this node's clock, priority merge); ``input_to_teleoperation/ack``
+    (``std_msgs/String`` "N+1 ack");
+  - publishes its controller's setpoints on ``controller/thruster_setpoints`` at 10 Hz of
+    simulated time framed ``girona500/base_link`` (zeros while the thrusters are disabled,
+    the zero-velocity hold below 1 m with no request), the emergency surface framed
+    ``safety`` while EMERGENCY_SURFACE is in force, ``teleoperation/ack`` "N ok" each second,
+    ``safety_supervisor/status`` (``cola2_msgs/SafetySupervisorStatus``) every
+    ``safety_status_period`` (1 s, ``config/cola2_girona500.yaml``) and
+    ``captain/captain_status`` (``cola2_msgs/CaptainStatus``) every 0.5 s;
+  - services (``std_srvs/Trigger``): ``controller/enable_thrusters``,
+    ``controller/disable_thrusters``, ``captain/enable_external_mission``,
+    ``captain/disable_external_mission`` (the caller's node name from the request's
+    connection header); when the captain ends an external mission itself (ABORT and above)
+    it calls ``<caller>/disable`` (Trigger, in a thread, 2 s timeout, logged);
+  - ``~thrusters_enabled_at_start`` (default true for the simulation; COLA2's Girona500
+    starts disabled), ``~safety_events`` (``[{t, level, text}]``: recovery actions raised at
+    those simulated times, for tests; default the scenario's), ``~heartbeat_rule`` (true: the
+    60 s no-answer rule raises ABORT_AND_SURFACE; false switches only that rule off).
+* ``passive``: the product's earlier vehicle (:class:`~g500_onshore.vehicle.cola2.SetpointWatchdog`):
+  a setpoint message is applied for at most ``~setpoint_timeout`` (0.3 s) after it arrived,
+  whatever its frame. Messages with the wrong number of values, a non-finite value or a value
+  outside [-1, 1] are ignored (throttled warning) and do not replace the previous one.
 
 Time. With ``~publish_clock`` (default: the value of ``/use_sim_time``) this node is the
 graph's clock: it publishes ``/clock`` every ``~clock_step`` of simulated time, advancing
@@ -57,7 +87,8 @@ the first leg, as the headless simulator), ``dt`` (0.01 s), ``nav_rate`` (20 Hz)
 seconds at t = start_time before time starts moving, so that the graph can connect),
 ``start_time`` (0.0), ``origin`` ([lat, lon] of the NED origin), ``topics``, ``lockstep``
 (false), ``lockstep_period`` (the bridge's control period), ``lockstep_guard`` (2.0 s wall),
-``lockstep_start_timeout`` (30 s wall), ``ledger_topic``.
+``lockstep_start_timeout`` (30 s wall), ``ledger_topic``, ``vehicle_side`` (cola2 | passive),
+``thrusters_enabled_at_start`` (true), ``safety_events``, ``heartbeat_rule`` (true).
 """
 from __future__ import annotations
 
@@ -68,7 +99,8 @@ import time
 from typing import Any
 
 from .. import params as P
-from ..vehicle.cola2 import SETPOINT_TIMEOUT
+from ..params.scenario import VEHICLE_SIDES
+from ..vehicle.cola2 import SETPOINT_TIMEOUT, BodyForceRequest, Cola2VehicleSide
 from ..vehicle.plant import SimulatedVehicle, plant_vehicle
 from ..vehicle.sensors import DEFAULT_ORIGIN
 from . import params as RP
@@ -79,6 +111,7 @@ from .lockstep import LockstepGate
 __all__ = ["SimVehicleNode", "main"]
 
 NODE_NAME = "sim_vehicle"
+MISSING_EVENTS = object()
 FIRST_GUARD = 0.25      # wall seconds the clock waits for the bridge's very first answer
 NUDGE_EVERY = 0.1       # wall seconds between two /clock messages of the same time while holding
 
@@ -96,7 +129,15 @@ class SimVehicleNode:
         get = rospy.get_param
         self.scenario = RP.load_scenario_params(get)
         self.vehicle = RP.load_vehicle_params(get)
-        self.topics = RP.topic_names(get, ["navigation", "thruster_setpoints", "ground_truth", "mission_progress"])
+        self.topics = RP.topic_names(get, ["navigation", "thruster_setpoints", "ground_truth", "mission_progress",
+                                           "safety_status", "body_force_req", "teleoperation_ack",
+                                           "teleoperation_answer", "captain_status", "enable_thrusters",
+                                           "disable_thrusters", "enable_external_mission",
+                                           "disable_external_mission"])
+        self.vehicle_side = RP.get_str(get, "vehicle_side", self.scenario.vehicle_side)
+        if self.vehicle_side not in VEHICLE_SIDES:
+            raise P.ParameterError("vehicle_side", f"must be one of {', '.join(VEHICLE_SIDES)}, "
+                                                   f"got {self.vehicle_side!r}")
         self.dt = RP.get_number(get, "dt", 0.01, positive=True, hi=0.1)
         nav_rate = RP.get_number(get, "nav_rate", 20.0, positive=True)
         self.nav_every = self._ratio("nav_rate", 1.0 / nav_rate, self.dt)
@@ -115,6 +156,22 @@ class SimVehicleNode:
             rospy.logwarn("sim_vehicle: publish_clock is set but /use_sim_time is false: the other nodes "
                           "will not follow this node's clock")
 
+        self.side: Cola2VehicleSide | None = None
+        if self.vehicle_side == "cola2":
+            # the vehicle's software knows config/'s vehicle (its tables, its own matrix), not the plant
+            events = get("~safety_events", MISSING_EVENTS)
+            self.side = Cola2VehicleSide(
+                self.vehicle, thrusters_enabled=RP.get_bool(get, "thrusters_enabled_at_start",
+                                                            self.scenario.thrusters_enabled_at_start),
+                safety_events=self.scenario.safety_events if events is MISSING_EVENTS else
+                self._events(events), t0=self.start_time)
+            self.heartbeat_rule = RP.get_bool(get, "heartbeat_rule", True)
+            if not self.heartbeat_rule:
+                self.side.heartbeat.timeout = math.inf
+            self.tick_every = self._ratio("controller period", self.side.period, self.dt)
+            self.safety_every = self._ratio("safety_status_period", self.side.params.safety_status_period, self.dt)
+            self.captain_every = self._ratio("captain_status_period", self.side.params.captain_status_period,
+                                             self.dt)
         if get("~coefficients", "") in ("", None):
             # no ~coefficients: the plant's coefficients are the scenario's plant.coefficients
             self.vehicle = plant_vehicle(self.vehicle, self.scenario.plant)
@@ -123,7 +180,8 @@ class SimVehicleNode:
             self.plant = SimulatedVehicle(self.vehicle, self.scenario.plant, self.scenario.current_ned,
                                           noise=self.scenario.navigation_noise, seed=self.scenario.seed,
                                           setpoint_timeout=self.setpoint_timeout, origin=origin,
-                                          seabed_depth=seabed)
+                                          seabed_depth=seabed,
+                                          setpoint_source=self.side.selector if self.side is not None else None)
         except P.ParameterError as exc:
             raise P.ParameterError("origin" if "origin" in exc.name else exc.name,
                                    str(exc).split(": ", 1)[-1]) from None
@@ -155,6 +213,9 @@ class SimVehicleNode:
         self.pub_clock = rospy.Publisher("/clock", Clock, queue_size=20) if self.publish_clock else None
         self.sub = rospy.Subscriber(self.topics["thruster_setpoints"], Setpoints, self._on_setpoints,
                                     queue_size=20, tcp_nodelay=True)
+        self._me = rospy.get_name()
+        if self.side is not None:
+            self._setup_cola2(Setpoints)
         pl = self.scenario.plant
         rospy.loginfo("sim_vehicle: plant coefficients %s, thruster time constant %.3g s, thrust scale %.3g",
                       self.vehicle.coefficients, pl.thruster_time_constant, pl.thrust_scale)
@@ -172,6 +233,140 @@ class SimVehicleNode:
             (f"publishing /clock at up to x{self.time_factor:g}"
              + (f", in lockstep with the bridge's {period:g} s cycle" if self.lockstep else ""))
             if self.publish_clock else "following ROS time")
+
+    @staticmethod
+    def _events(value: Any) -> tuple:
+        from ..vehicle.cola2 import parse_safety_events
+
+        try:
+            return parse_safety_events(value, "safety_events")
+        except ValueError as exc:
+            raise P.ParameterError("safety_events", str(exc)) from None
+
+    def _setup_cola2(self, Setpoints: type) -> None:
+        """The COLA2 vehicle side's topics and services (module docstring)."""
+        rospy = self.rospy
+        from std_msgs.msg import String
+        from std_srvs.srv import Trigger, TriggerResponse
+
+        from ..interfaces import rospy_class
+
+        self._String, self._Setpoints = String, Setpoints
+        self._Trigger, self._TriggerResponse = Trigger, TriggerResponse
+        self._SafetyStatus = rospy_class("SafetySupervisorStatus")
+        self._CaptainStatus = rospy_class("CaptainStatus")
+        t = self.topics
+        # the controller's output goes on the same topic the bridge writes (SPEC 12)
+        self.pub_sp = rospy.Publisher(t["thruster_setpoints"], Setpoints, queue_size=20, tcp_nodelay=True)
+        self.pub_ack = rospy.Publisher(t["teleoperation_ack"], String, queue_size=10)
+        self.pub_safety = (rospy.Publisher(t["safety_status"], self._SafetyStatus, queue_size=10)
+                           if t["safety_status"] else None)
+        self.pub_captain = rospy.Publisher(t["captain_status"], self._CaptainStatus, queue_size=10)
+        self.sub_bfr = rospy.Subscriber(t["body_force_req"], rospy_class("BodyForceReq"), self._on_body_force,
+                                        queue_size=20, tcp_nodelay=True)
+        self.sub_answer = rospy.Subscriber(t["teleoperation_answer"], String, self._on_answer, queue_size=10)
+        side = self.side
+        self.services = [
+            rospy.Service(t["enable_thrusters"], Trigger, self._trigger(lambda caller: side.enable_thrusters())),
+            rospy.Service(t["disable_thrusters"], Trigger, self._trigger(lambda caller: side.disable_thrusters())),
+            rospy.Service(t["enable_external_mission"], Trigger, self._trigger(side.enable_external_mission)),
+            rospy.Service(t["disable_external_mission"], Trigger, self._trigger(side.disable_external_mission)),
+        ]
+        rospy.loginfo("sim_vehicle: COLA2 vehicle side: selector, controller at 10 Hz on %s (framed "
+                      "girona500/base_link), heartbeat on %s%s, thrusters %s", t["thruster_setpoints"],
+                      t["teleoperation_ack"], "" if self.heartbeat_rule else " (60 s rule off)",
+                      "enabled" if side.switch.enabled else "disabled (call enable_thrusters)")
+
+    def _trigger(self, fn):
+        def handle(req: Any) -> Any:
+            caller = ""
+            try:
+                caller = req._connection_header.get("callerid", "")
+            except AttributeError:
+                pass
+            with self._lock:
+                ok, message = fn(caller)
+            self.rospy.loginfo("sim_vehicle: %s from %s: %s", "granted" if ok else "refused", caller or "?", message)
+            return self._TriggerResponse(success=bool(ok), message=str(message))
+        return handle
+
+    def _on_body_force(self, msg: Any) -> None:
+        try:
+            w, d = msg.wrench, msg.disable_axis
+            req = BodyForceRequest(to_sec(msg.header.stamp), str(msg.goal.requester), int(msg.goal.priority),
+                                   (w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z),
+                                   (bool(d.x), bool(d.y), bool(d.z), bool(d.roll), bool(d.pitch), bool(d.yaw)))
+            now = self.now()
+            with self._lock:
+                self.side.body_force_in(now, req)
+        except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
+            self.rospy.logwarn_throttle(5.0, f"sim_vehicle: body force request ignored: {exc!r}")
+
+    def _on_answer(self, msg: Any) -> None:
+        try:
+            now = self.now()
+            with self._lock:
+                ok = self.side.heartbeat_in(now, str(msg.data))
+            if not ok:
+                self.rospy.logwarn_throttle(10.0, f"sim_vehicle: teleoperation answer {msg.data!r} ignored "
+                                                  f"(expected 'N+1 ack' for a sent 'N ok')")
+        except Exception as exc:  # noqa: BLE001
+            self.rospy.logwarn_throttle(5.0, f"sim_vehicle: teleoperation answer callback failed: {exc!r}")
+
+    def _call_disable(self, service: str) -> None:
+        """The captain ended ``<caller>``'s external mission: call ``<caller>/disable`` (SPEC 12)."""
+        rospy = self.rospy
+
+        def call() -> None:
+            try:
+                rospy.wait_for_service(service, timeout=2.0)
+                res = rospy.ServiceProxy(service, self._Trigger)()
+                rospy.loginfo("sim_vehicle: captain called %s: %s %s", service, res.success, res.message)
+            except Exception as exc:  # noqa: BLE001 - the caller gone: say so, go on
+                rospy.logwarn("sim_vehicle: captain could not call %s: %s", service, exc)
+
+        threading.Thread(target=call, name="captain-disable", daemon=True).start()
+
+    def _cola2_tick(self, t: float, k: int, x: tuple[float, ...]) -> None:
+        """The vehicle side's share of one model step at ``t`` (step ``k``): its 10 Hz cycle
+        and what it publishes."""
+        side = self.side
+        with self._lock:
+            if k % self.nav_every == 0:
+                side.navigation_in(t, x)
+            tick = side.tick(t) if k % self.tick_every == 0 else None
+            status = (side.supervisor.level, side.supervisor.text) if k % self.safety_every == 0 else None
+            captain = (int(side.captain.state), side.captain.message) if k % self.captain_every == 0 else None
+        stamp = to_stamp(t)
+        if tick is not None:
+            if tick.emergency is not None:
+                self._publish_setpoints(stamp, *tick.emergency)
+            self._publish_setpoints(stamp, tick.controller.frame_id, tick.controller.setpoints)
+            if tick.heartbeat is not None:
+                self.pub_ack.publish(self._String(data=tick.heartbeat))
+            for at, level, text in tick.actions:
+                self.rospy.logwarn("sim_vehicle: recovery action %d (%s) at t = %.1f s", level, text, at)
+            for service in tick.disable_calls:
+                self._call_disable(service)
+        if status is not None and self.pub_safety is not None:
+            msg = self._SafetyStatus()
+            msg.header.stamp = stamp
+            msg.status_code = 0
+            msg.recovery_action.header.stamp = stamp
+            msg.recovery_action.error_level, msg.recovery_action.error_string = status
+            self.pub_safety.publish(msg)
+        if captain is not None:
+            msg = self._CaptainStatus()
+            msg.header.stamp = stamp
+            msg.state, msg.message = captain
+            self.pub_captain.publish(msg)
+
+    def _publish_setpoints(self, stamp: Any, frame_id: str, values: tuple[float, ...]) -> None:
+        msg = self._Setpoints()
+        msg.header.stamp = stamp
+        msg.header.frame_id = frame_id
+        msg.setpoints = list(values)
+        self.pub_sp.publish(msg)
 
     @staticmethod
     def _ratio(name: str, period: float, dt: float) -> int:
@@ -193,6 +388,8 @@ class SimVehicleNode:
     def _on_setpoints(self, msg: Any) -> None:
         try:
             arrival = self.now()
+            if self.side is not None and getattr(msg, "_connection_header", {}).get("callerid") == self._me:
+                return          # this node's own controller output: already in the selector
             if self.gate is not None:
                 try:
                     stamp = to_sec(msg.header.stamp)
@@ -204,7 +401,12 @@ class SimVehicleNode:
             values, reason = safely(setpoints_to_values, msg, None, limit=None)
             if reason is None:
                 with self._lock:
-                    reason = self.watchdog.accept(arrival, values)   # COLA2's rules (vehicle/cola2.py)
+                    if self.side is not None:         # COLA2's selector (vehicle/cola2/selector.py)
+                        reason = self.side.setpoints_in(arrival, str(msg.header.frame_id), values)
+                        if reason is not None and reason.startswith("dropped"):
+                            return                    # outranked: the selector's rule, not a fault
+                    else:                             # the passive vehicle (vehicle/cola2/watchdog.py)
+                        reason = self.watchdog.accept(arrival, values)
             if reason is not None:
                 self.rejected += 1
                 self.rospy.logwarn_throttle(5.0, f"sim_vehicle: ignored setpoints ({reason}); "
@@ -271,6 +473,8 @@ class SimVehicleNode:
             self._t = self.start_time + self._step * self.dt
             self.x = x
             t, k = self._t, self._step
+        if self.side is not None:
+            self._cola2_tick(t, k, x)
         self._publish(t, x, nav=(k % self.nav_every == 0), clock=(k % self.clock_every == 0))
         return t
 
