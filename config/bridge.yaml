@@ -82,9 +82,10 @@ viz:                         # the operator's view in RViz (config/onshore.rviz;
   track_period: 1.0          # [s] the track topic is re-published at most this often
 
 output:                      # what the bridge sends the vehicle (gnc/output.py; node: ~output_mode)
-  mode: setpoints            # setpoints: our allocation, cola2_msgs/Setpoints (the article's mode);
-                             # body_force: the controller's body wrench as a BodyForceReq (COLA2 allocates)
-  fallback: none             # body_force refused (the link too slow): setpoints, or none (refuse autonomy)
+  mode: body_force           # body_force: the controller's body wrench as a BodyForceReq (COLA2 allocates:
+                             # the default for a COLA2 24 vehicle, README "Output modes");
+                             # setpoints: our allocation, cola2_msgs/Setpoints (the article's mode)
+  fallback: setpoints        # body_force refused (the link too slow): setpoints, or none (refuse autonomy)
   zero_hold: 2.0             # [s] our own safety zeros / operator stop: sent this long, then silence
   body_force:
     requester: /onshore_bridge   # goal.requester (COLA2 keeps the newest request per requester)

@@ -12,13 +12,13 @@
   <arg name="initial_state" default="" doc="[N, E, D, psi] at t = 0 (empty: the scenario's start, else the mission's first waypoint facing the first leg)"/>
   <arg name="seed" default="1"/>
   <arg name="vehicle_side" default="cola2" doc="cola2: the vehicle's COLA2 software (selector, co-publishing controller, heartbeat, captain, safety; SPEC 12) | passive: obeys whatever arrives"/>
-  <arg name="heartbeat_rule" default="false" doc="the vehicle's 60 s no-answer heartbeat rule (ABORT_AND_SURFACE); false until the bridge answers the heartbeat (branch cola2-bridge): then true"/>
+  <arg name="heartbeat_rule" default="true" doc="the vehicle's 60 s no-answer heartbeat rule (ABORT_AND_SURFACE); the bridge answers the heartbeat while healthy"/>
   <arg name="autostart" default="true"/>
   <arg name="exit_when_done" default="false" doc="the bridge ends the launch once the mission is done"/>
   <arg name="max_mission_time" default="0" doc="bridge ends the launch after this much time (0: never)"/>
   <arg name="state_file" default="" doc="bridge state file ('' = no persistence: every run starts afresh)"/>
   <arg name="bridge_output" default="screen"/>
-  <arg name="output_mode" default="" doc="setpoints | body_force (empty: config/bridge.yaml's output.mode)"/>
+  <arg name="output_mode" default="setpoints" doc="setpoints | body_force (empty: config/bridge.yaml's, body_force). setpoints by default here: the lockstep keys on the bridge's setpoints (body_force: lockstep:=false)"/>
   <arg name="thruster_check_required" default="false" doc="the simulated vehicle starts without the pre-dive check"/>
 
   <!-- shore-side topic names when the link emulator sits in between -->

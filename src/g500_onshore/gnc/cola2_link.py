@@ -25,19 +25,8 @@ from typing import Iterable
 
 from ..params import CAPTAIN_STATES, Cola2Settings
 
-__all__ = ["Cola2Link", "heartbeat_reply", "other_stations", "captain_state_name", "COLA2_NAMES"]
+__all__ = ["Cola2Link", "heartbeat_reply", "other_stations", "captain_state_name"]
 
-#: COLA2's topic and service names the bridge uses, relative to the vehicle's namespace
-#: (``/girona500``; the node's ``~vehicle_namespace``), SPEC 12
-COLA2_NAMES = {
-    "body_force_req": "controller/body_force_req",             # cola2_msgs/BodyForceReq (out)
-    "heartbeat": "teleoperation/ack",                         # std_msgs/String "N ok" (in)
-    "heartbeat_answer": "input_to_teleoperation/ack",         # std_msgs/String "N+1 ack" (out)
-    "captain_status": "captain/captain_status",               # cola2_msgs/CaptainStatus (in)
-    "enable_thrusters": "controller/enable_thrusters",        # std_srvs/Trigger
-    "enable_external_mission": "captain/enable_external_mission",
-    "disable_external_mission": "captain/disable_external_mission",
-}
 
 _OK = re.compile(r"^\s*(\d+)\s+ok\s*$")
 #: [s] a captain status older than this is not believed (COLA2 sends it at about 2 Hz)

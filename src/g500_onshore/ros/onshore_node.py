@@ -41,11 +41,11 @@ never run twice (``rospy.Timer`` would fire twice at once, doubling a setpoint m
 
 A COLA2 vehicle (issue 20, SPEC 12; :mod:`..gnc.output`, :mod:`..gnc.cola2_link`,
 :mod:`..gnc.thruster_check`): ``~output_mode`` (setpoints | body_force, over ``output.mode``)
-chooses ``cola2_msgs/Setpoints`` or a ``BodyForceReq`` on ``<ns>/controller/body_force_req``
-(``~vehicle_namespace``, default ``/girona500``), stamped in the vehicle's clock (now minus
-the measured clock correction); the bridge is silent while the vehicle's safety acts and
-while no autonomy drives. It answers the teleoperation heartbeat ``<ns>/teleoperation/ack``
-on ``<ns>/input_to_teleoperation/ack`` while healthy and the station (``cola2.station``),
+chooses ``cola2_msgs/Setpoints`` or a ``BodyForceReq`` on ``controller/body_force_req``
+(names: ``config/topics.yaml``), stamped in the vehicle's clock (now minus the measured clock
+correction); the bridge is silent while the vehicle's safety acts and while no autonomy
+drives. It answers the teleoperation heartbeat ``teleoperation/ack`` on
+``input_to_teleoperation/ack`` while healthy and the station (``cola2.station``),
 names a second station (publishers on that topic, from the master), reads the captain's
 status (a start is refused while it runs a mission of its own), may enable the thrusters and
 run as the captain's external mission on start (``cola2``), and offers ``~disable`` (the
@@ -78,7 +78,7 @@ from ..gnc.schedule import TickSchedule
 from . import params as RP
 from .admission import InputAdmission
 from .bridge_inputs import BridgeInputs
-from ..gnc.cola2_link import COLA2_NAMES, Cola2Link
+from ..gnc.cola2_link import Cola2Link
 from ..gnc.output import OutputStage
 from ..gnc.thruster_check import ThrusterCheck
 from .convert import diagnostics_to_msg, values_to_setpoints, waypoints_to_path, wrench_to_body_force_req
@@ -138,8 +138,12 @@ class OnshoreNode:
         self.exit_when_done = RP.get_bool(get, "exit_when_done", False)
         self.max_mission_time = RP.get_number(get, "max_mission_time", 0.0, nonneg=True)
         self.restore_state = RP.get_bool(get, "restore_state", True)
-        ns = RP.get_str(get, "vehicle_namespace", "/girona500").rstrip("/")
-        self.vehicle_names = {k: f"{ns}/{v}" for k, v in COLA2_NAMES.items()}
+        t = self.topics     # the vehicle's topic and service names (config/topics.yaml, SPEC 12)
+        self.vehicle_names = {"body_force_req": t["body_force_req"], "heartbeat": t["teleoperation_ack"],
+                              "heartbeat_answer": t["teleoperation_answer"], "captain_status": t["captain_status"],
+                              "enable_thrusters": t["enable_thrusters"],
+                              "enable_external_mission": t["enable_external_mission"],
+                              "disable_external_mission": t["disable_external_mission"]}
         self.output = OutputStage(self.settings.output, self.settings.arbiter.frame_ids)
         self.link = Cola2Link(self.settings.cola2)
         self.check = ThrusterCheck(self.settings.thruster_check)

@@ -1,0 +1,180 @@
+#!/usr/bin/env python3
+"""rostest (issue 20, the bridge's side): the bridge against sim_vehicle_node's COLA2 vehicle
+side, in the output mode ``~mode`` (setpoints | body_force).
+
+Mission (``~emergency_at`` < 0): the default mission completes; cross-track RMSE of the TRUE
+position within ``~rmse_bar``; no recovery action on ``safety_supervisor/status``; the bridge
+answered the heartbeat (its progress' ``heartbeat_age`` stays below 1.5 s: the vehicle's 60 s
+rule never fires); the bridge in charge for at least ``~share_bar`` of the vehicle's control
+cycles during the mission:
+
+* setpoints: at each of the vehicle controller's 10 Hz messages, the setpoints in force
+  (a replica of COLA2's selector, ``vehicle/cola2/selector.py``, fed every message seen on
+  the vehicle's topic: the bridge's at their arrival, the vehicle's at their stamp) are the
+  bridge's;
+* body_force: at each of those instants a request of the bridge's requester, arrived on the
+  vehicle's ``controller/body_force_req``, is younger than 0.3 s by its stamp (it is then the
+  merged request: nothing else asks at NORMAL or above in this graph).
+
+Emergency (``~emergency_at`` = t): the vehicle raises EMERGENCY_SURFACE at t (its
+``~safety_events``). Take-over: the first vehicle cycle from which on the setpoints in force
+(the selector replica, sampled just before each vehicle cycle) are the vehicle's "safety"
+ones; it must come within ``~takeover_bar`` of t and last to the end of the test; the bridge
+reports it (``vehicle_recovery`` on its progress), never drives autonomy again, and its
+resume service is refused while the action stands. Prints ``COLA2_RESULT ...`` figures.
+"""
+from __future__ import annotations
+
+import math
+import sys
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+
+from rostest_helpers import BridgeGraph, call_trigger
+
+from g500_onshore.interfaces import rospy_class
+from g500_onshore.ros.convert import to_sec
+from g500_onshore.trials.indicators import table4
+from g500_onshore.vehicle.cola2.selector import SetpointsSelector
+
+VEHICLE_SP = "/girona500/controller/thruster_setpoints"
+VEHICLE_BF = "/girona500/controller/body_force_req"
+BRIDGE_FRAMES = ("girona500/onshore/safety", "open_loop")
+
+
+def selector_trace(messages, since: float = -math.inf):
+    """Replay the vehicle's topic through a selector replica: [(vehicle cycle time, frame in
+    force just before it)] for the vehicle controller's messages after ``since``."""
+    events = []
+    for t_rx, m in messages:
+        f = m.header.frame_id
+        t = to_sec(m.header.stamp) if f not in BRIDGE_FRAMES else t_rx
+        events.append((t, f, tuple(m.setpoints)))
+    events.sort(key=lambda e: e[0])
+    sel, trace = SetpointsSelector(), []
+    for t, f, v in events:
+        if f == "girona500/base_link" and t >= since:
+            trace.append((t, sel.frame_in_force(t - 1e-6)))
+        sel.accept(t, f, v)
+    return trace
+
+
+class Cola2Bridge(unittest.TestCase):
+    def test_cola2_bridge(self) -> None:
+        rospy.init_node("cola2_bridge_test")
+        mode = rospy.get_param("~mode")
+        emergency_at = float(rospy.get_param("~emergency_at", -1.0))
+        wall = float(rospy.get_param("~wall_timeout", 150.0))
+        g = BridgeGraph(setpoints_topic=rospy.get_param("~setpoints_topic", VEHICLE_SP))
+        g.rec.add(VEHICLE_SP, rospy_class("Setpoints"), "vehicle_sp")
+        g.rec.add(VEHICLE_BF, rospy_class("BodyForceReq"), "bf")
+        g.rec.add("/girona500/safety_supervisor/status", rospy_class("SafetySupervisorStatus"), "safety")
+        if emergency_at >= 0.0:
+            self._emergency(g, mode, emergency_at, wall)
+        else:
+            self._mission(g, mode, wall)
+
+    # ------------------------------------------------------------------ the mission
+    def _mission(self, g: BridgeGraph, mode: str, wall: float) -> None:
+        max_time = float(rospy.get_param("~max_mission_time", 400.0))
+
+        def done():
+            p = g.last_progress()
+            return p is not None and p.get("phase") == "done"
+
+        g.rec.wait_for(done, max_time + 60.0, wall, what="the mission to complete")
+        progress = g.progress()
+        auto = [p for _, p in progress if p.get("source") == "autonomy"]
+        self.assertTrue(auto, "autonomy drove")
+        t0 = auto[0]["t"]
+        t1 = next(p["t"] for _, p in progress if p.get("phase") == "done")
+        self.assertTrue(all(p.get("output_mode") == mode for p in auto), "the mode flown")
+        # cross-track error of the true position to the leg in force (as mission_test.py)
+        recs = [(p["t"], p) for _, p in progress]
+        times = np.array([t for t, _ in recs])
+        e = []
+        for _, m in g.rec.messages("truth"):
+            t = to_sec(m.header.stamp)
+            i = int(np.searchsorted(times, t, side="right")) - 1
+            if i < 0 or t - times[i] > 0.2:
+                continue
+            p = recs[i][1]
+            if p.get("source") != "autonomy" or p.get("phase") == "done" or not p.get("start"):
+                continue
+            (n0, e0, _), (n1, e1, _) = p["start"], p["target"]
+            chi = math.atan2(e1 - e0, n1 - n0)
+            e.append(-(m.position.north - n0) * math.sin(chi) + (m.position.east - e0) * math.cos(chi))
+        ind = table4(np.array(e))
+        # who was in charge at the vehicle's control cycles during the mission
+        if mode == "setpoints":
+            trace = [(t, f) for t, f in selector_trace(g.rec.messages("vehicle_sp"), t0) if t <= t1]
+            share = sum(f in BRIDGE_FRAMES for _, f in trace) / max(1, len(trace))
+            n_cycles = len(trace)
+        else:
+            ticks = [to_sec(m.header.stamp) for _, m in g.rec.messages("vehicle_sp")
+                     if m.header.frame_id == "girona500/base_link"]
+            ticks = [t for t in ticks if t0 <= t <= t1]
+            reqs = sorted((t_rx, to_sec(m.header.stamp)) for t_rx, m in g.rec.messages("bf"))
+            rx = np.array([r for r, _ in reqs])
+            stamps = np.maximum.accumulate(np.array([s for _, s in reqs])) if reqs else np.array([])
+            fresh = 0
+            for t in ticks:
+                i = int(np.searchsorted(rx, t, side="right")) - 1
+                fresh += i >= 0 and t - stamps[i] <= 0.3
+            share = fresh / max(1, len(ticks))
+            n_cycles = len(ticks)
+            self.assertTrue(reqs, "the bridge sent BodyForceReq")
+            m = g.rec.messages("bf")[-1][1]
+            self.assertEqual((m.goal.priority, m.disable_axis.roll, m.disable_axis.pitch), (10, True, True))
+        levels = [m.recovery_action.error_level for _, m in g.rec.messages("safety")]
+        hb = [p.get("heartbeat_age") for _, p in progress if t0 <= p["t"] <= t1]
+        hb_max = max((h for h in hb if isinstance(h, (int, float))), default=math.inf)
+        print(f"COLA2_RESULT mode={mode} mission_time={t1 - t0:.1f} rmse={ind['rmse']:.4f} "
+              f"max_abs={ind['max_abs']:.3f} samples={ind['samples']} bridge_share={share:.4f} "
+              f"cycles={n_cycles} max_recovery={max(levels) if levels else None} heartbeat_age_max={hb_max:.2f}",
+              flush=True)
+        rospy.loginfo(f"cola2_bridge_test: {mode}: rmse {ind['rmse']:.4f} m, in charge {share:.1%} of "
+                      f"{n_cycles} vehicle cycles, mission {t1 - t0:.1f} s")
+        self.assertTrue(levels, "safety_supervisor/status published")
+        self.assertEqual(max(levels), 0, "no recovery action raised")
+        self.assertLess(hb_max, 1.5, "the bridge answered the heartbeat all along")
+        self.assertGreater(ind["samples"], 100)
+        self.assertLessEqual(ind["rmse"], float(rospy.get_param("~rmse_bar")), f"RMSE {ind['rmse']:.4f} m")
+        self.assertGreaterEqual(share, float(rospy.get_param("~share_bar", 0.95)), f"bridge share {share:.3f}")
+
+    # ------------------------------------------------------------------ the emergency surface
+    def _emergency(self, g: BridgeGraph, mode: str, t_ev: float, wall: float) -> None:
+        bar = float(rospy.get_param("~takeover_bar"))
+        g.rec.wait_for(lambda: g.autonomy_active() or bool(g.rec.messages("bf")), t_ev, wall,
+                       what="autonomy driving before the emergency")
+        g.rec.wait_for(lambda: rospy.get_time() >= t_ev + 10.0, t_ev + 20.0, wall, what="10 s of emergency")
+        ok, msg = call_trigger("/onshore/resume")
+        g.rec.wait_for(lambda: rospy.get_time() >= t_ev + 13.0, t_ev + 20.0, wall, what="3 s more")
+        t_end = rospy.get_time()
+        before = [p for _, p in g.progress() if p["t"] < t_ev and p.get("source") == "autonomy"]
+        self.assertTrue(before, "autonomy drove before the emergency")
+        trace = selector_trace(g.rec.messages("vehicle_sp"), t_ev)
+        not_safety = [t for t, f in trace if f != "safety"]
+        after = [t for t, _ in trace if not not_safety or t > not_safety[-1]]
+        self.assertTrue(after, "the vehicle's safety setpoints took the thrusters")
+        takeover = after[0] - t_ev
+        progress = [p for _, p in g.progress() if p["t"] > t_ev + bar]
+        drove = [p for p in progress if p.get("source") == "autonomy" or p.get("sent") not in ("nothing", None)]
+        reported = [p for p in progress if "EMERGENCY_SURFACE" in (p.get("vehicle_recovery") or "")]
+        print(f"COLA2_RESULT mode={mode} emergency_takeover={takeover:.2f} held_until={trace[-1][0]:.1f} "
+              f"resume_refused={not ok} ({msg})", flush=True)
+        rospy.loginfo(f"cola2_bridge_test: {mode}: emergency surface took the thrusters {takeover:.2f} s after "
+                      f"it was raised; resume: {msg}")
+        self.assertLessEqual(takeover, bar, f"take-over {takeover:.2f} s")
+        self.assertGreater(trace[-1][0], t_end - 1.0, "held for as long as it lasts")
+        self.assertFalse(drove, f"the bridge drove after the emergency: {drove[:1]}")
+        self.assertTrue(reported and len(reported) > 0.9 * len(progress), "the bridge reports it")
+        self.assertFalse(ok, f"resume refused while the action stands ({msg})")
+        self.assertIn("abort", msg)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("g500_onshore", "cola2_bridge_check", Cola2Bridge, sys.argv)
