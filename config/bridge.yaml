@@ -90,10 +90,14 @@ output:                      # what the bridge sends the vehicle (gnc/output.py;
   body_force:
     requester: /onshore_bridge   # goal.requester (COLA2 keeps the newest request per requester)
     priority: 10             # goal.priority: PRIORITY_NORMAL (below the vehicle's SAFETY = 30)
-    max_transit: 0.25        # [s] COLA2 drops a request 0.3 s after its stamp: a measured one-way
+    max_transit: 0.27        # [s] COLA2 drops a request 0.3 s after its stamp: a measured one-way
                              # delay (90th percentile of navigation ages) above this refuses body_force
+                             # (the harsh link, 150 +/- 50 ms, measures 0.22-0.26 s through ROS)
     transit_window: 100      # navigation ages the percentile is taken over
     min_samples: 20          # ... at least this many before body_force may drive
+    resend: 2                # the cycle's request sent again this many times between two cycles (evenly,
+                             # each stamped at its own send time): at 10 Hz alone, the harsh link's jitter and
+                             # loss let 11 % of COLA2's cycles find our request expired (rostest figure)
 
 cola2:                       # the vehicle's own software (SPEC section 12)
   station: true              # answer the teleoperation heartbeat "N ok" with "N+1 ack" (while healthy)

@@ -91,7 +91,8 @@ class Cola2Bridge(unittest.TestCase):
         self.assertTrue(auto, "autonomy drove")
         t0 = auto[0]["t"]
         t1 = next(p["t"] for _, p in progress if p.get("phase") == "done")
-        self.assertTrue(all(p.get("output_mode") == mode for p in auto), "the mode flown")
+        modes = {p.get("output_mode") for p in auto}
+        self.assertEqual(modes, {mode}, "the mode flown")
         # cross-track error of the true position to the leg in force (as mission_test.py)
         recs = [(p["t"], p) for _, p in progress]
         times = np.array([t for t, _ in recs])

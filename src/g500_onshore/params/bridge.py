@@ -226,13 +226,15 @@ CAPTAIN_STATES = ("IDLE", "GOTO", "MISSION", "KEEPPOSITION", "SAFETYKEEPPOSITION
 class BodyForceSettings:
     """``output.body_force``: the ``BodyForceReq``'s ``requester`` and ``priority``, and the
     transit guard: body_force drives only while the 90th percentile of the newest
-    ``transit_window`` navigation ages (at least ``min_samples``) is at most ``max_transit`` [s]."""
+    ``transit_window`` navigation ages (at least ``min_samples``) is at most ``max_transit`` [s];
+    ``resend``: the cycle's request sent again this many times between two cycles."""
 
     requester: str
     priority: int
     max_transit: float
     transit_window: int
     min_samples: int
+    resend: int = 0
 
 
 @dataclass(frozen=True)
@@ -457,14 +459,15 @@ def parse_output(m: Any, name: str = f"{_P}.output") -> OutputSettings:
         raise ParameterError(f"{name}.fallback", f"must be setpoints or none, got {fb!r}")
     bn = f"{name}.body_force"
     b = mapping(bn, m["body_force"])
-    _all_keys(bn, b, ("requester", "priority", "max_transit", "transit_window", "min_samples"))
+    _all_keys(bn, b, ("requester", "priority", "max_transit", "transit_window", "min_samples", "resend"))
     req = b["requester"]
     if not isinstance(req, str) or not req.strip():
         raise ParameterError(f"{bn}.requester", f"must be a non-empty string, got {req!r}")
     window = integer(f"{bn}.transit_window", b["transit_window"], lo=1)
     body = BodyForceSettings(req.strip(), integer(f"{bn}.priority", b["priority"], lo=0),
                              number(f"{bn}.max_transit", b["max_transit"], positive=True, hi=0.3),
-                             window, integer(f"{bn}.min_samples", b["min_samples"], lo=1, hi=window))
+                             window, integer(f"{bn}.min_samples", b["min_samples"], lo=1, hi=window),
+                             integer(f"{bn}.resend", b["resend"], lo=0, hi=4))
     return OutputSettings(mode, fb, number(f"{name}.zero_hold", m["zero_hold"], nonneg=True), body)
 
 

@@ -211,6 +211,8 @@ class OnshoreNode:
         self._check_state = self.check.state
         self._last_note = ""
         self._external_active = False
+        self._resend: list[float] = []        # times the newest BodyForceReq goes out again
+        self._resend_wrench: tuple | None = None
 
     def _advertise(self) -> None:
         from diagnostic_msgs.msg import DiagnosticArray
@@ -444,9 +446,15 @@ class OnshoreNode:
                 if now <= 0.0:                      # simulated time not started yet
                     time.sleep(0.01)
                     continue
+                if self._resend and now >= self._resend[0]:
+                    self._resend_body_force(now)
                 wait = ticks.wait(now)
+                if self._resend:
+                    wait = min(wait, self._resend[0] - now)
                 if wait > 0.0:
                     rospy.sleep(wait)
+                    continue
+                if ticks.wait(now) > 0.0:
                     continue
                 self._on_tick(now)
                 ticks.ran(now)
@@ -523,12 +531,25 @@ class OnshoreNode:
         return max(0.0, now - float(self.admission.clock.correction))
 
     def _send(self, now: float, out: Any) -> None:
+        if out.source != "resend":
+            n = self.settings.output.body_force.resend if out.kind == "body_force" else 0
+            self._resend = [now + k * self.period / (n + 1) for k in range(1, n + 1)]
+            self._resend_wrench = out.wrench if n else None
         if out.kind == "setpoints":
             self.pub_sp.publish(values_to_setpoints(out.setpoints, now, out.frame_id))
         elif out.kind == "body_force":
             bf = self.settings.output.body_force
             self.pub_bf.publish(wrench_to_body_force_req(out.wrench, self._vehicle_time(now), bf.requester,
                                                          bf.priority))
+
+    def _resend_body_force(self, now: float) -> None:
+        """The cycle's request again, stamped at this send time (``output.body_force.resend``)."""
+        from ..gnc.output import Output
+
+        self._resend.pop(0)
+        with self._pub_lock:
+            if not self._shutdown_done and self._resend_wrench is not None:
+                self._send(now, Output("body_force", "resend", wrench=self._resend_wrench))
 
     def _send_zeros(self, now: float) -> None:
         """Zero thrust in the mode that flies (the failsafe and the shutdown)."""

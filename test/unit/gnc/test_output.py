@@ -15,7 +15,7 @@ B = load_bridge()
 
 
 def stage(mode: str, fallback: str | None = None) -> OutputStage:
-    out = B.output if fallback is None else replace(B.output, fallback=fallback)
+    out = replace(B.output, fallback=fallback)          # None: refuse
     return OutputStage(out, B.arbiter.frame_ids, mode)
 
 
@@ -45,15 +45,15 @@ def test_body_force_sends_the_controller_wrench_once_the_transit_is_measured() -
 
 def test_body_force_refused_on_a_slow_link_with_a_plain_reason() -> None:
     s = stage(BODY_FORCE)
-    fast_link(s, 0.28)
+    fast_link(s, 0.29)
     o = s.select(1.0, cmd("autonomy"), W)
-    assert o.kind == NOTHING and "280 ms" in o.note and "0.3 s" in o.note
+    assert o.kind == NOTHING and "290 ms" in o.note and "0.3 s" in o.note
     assert s.refusal()
 
 
 def test_body_force_falls_back_to_setpoints_when_configured() -> None:
     s = stage(BODY_FORCE, fallback="setpoints")
-    fast_link(s, 0.28)
+    fast_link(s, 0.29)
     o = s.select(1.0, cmd("autonomy"), W)
     assert o.kind == SETPOINTS and o.setpoints == SP and "fallback" in o.note
     fast_link(s, 0.1)                                    # the fallback stays for the run
