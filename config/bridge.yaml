@@ -94,7 +94,7 @@ output:                      # what the bridge sends the vehicle (gnc/output.py;
                              # delay (90th percentile of navigation ages) above this refuses body_force
                              # (the harsh link, 150 +/- 50 ms, measures 0.22-0.26 s through ROS)
     transit_window: 100      # navigation ages the percentile is taken over
-    min_samples: 20          # ... at least this many before body_force may drive
+    min_samples: 20          # the first this-many are not counted (the graph connecting), then this many needed
     resend: 2                # the cycle's request sent again this many times between two cycles (evenly,
                              # each stamped at its own send time): at 10 Hz alone, the harsh link's jitter and
                              # loss let 11 % of COLA2's cycles find our request expired (rostest figure)

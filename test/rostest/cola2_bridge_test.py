@@ -47,7 +47,7 @@ BRIDGE_FRAMES = ("girona500/onshore/safety", "open_loop")
 
 def selector_trace(messages, since: float = -math.inf):
     """Replay the vehicle's topic through a selector replica: [(vehicle cycle time, frame in
-    force just before it)] for the vehicle controller's messages after ``since``."""
+    force just before the cycle's own messages)] for the vehicle's cycles after ``since``."""
     events = []
     for t_rx, m in messages:
         f = m.header.frame_id
@@ -56,7 +56,9 @@ def selector_trace(messages, since: float = -math.inf):
     events.sort(key=lambda e: e[0])
     sel, trace = SetpointsSelector(), []
     for t, f, v in events:
-        if f == "girona500/base_link" and t >= since:
+        # at each vehicle cycle, before its own messages (controller, emergency surface) enter:
+        # what held the thrusters since the previous cycle
+        if f not in BRIDGE_FRAMES and t >= since and (not trace or t > trace[-1][0]):
             trace.append((t, sel.frame_in_force(t - 1e-6)))
         sel.accept(t, f, v)
     return trace
@@ -157,6 +159,7 @@ class Cola2Bridge(unittest.TestCase):
         t_end = rospy.get_time()
         before = [p for _, p in g.progress() if p["t"] < t_ev and p.get("source") == "autonomy"]
         self.assertTrue(before, "autonomy drove before the emergency")
+        self.assertEqual({p.get("output_mode") for p in before}, {mode}, "the mode flown")
         trace = selector_trace(g.rec.messages("vehicle_sp"), t_ev)
         not_safety = [t for t, f in trace if f != "safety"]
         after = [t for t, _ in trace if not not_safety or t > not_safety[-1]]

@@ -70,14 +70,20 @@ class Output:
 
 class TransitGuard:
     """The one-way delay of the link, from the navigation's age on arrival (``now -
-    header.stamp``, after the clock correction), over the newest ``transit_window`` fixes."""
+    header.stamp``, after the clock correction), over the newest ``transit_window`` fixes;
+    the first ``min_samples`` fixes are not counted (the ROS graph still connecting delays
+    them: 345 ms seen at 1 s on a 150 ms link), and ``min_samples`` more are needed."""
 
     def __init__(self, settings: BodyForceSettings) -> None:
         self.settings = settings
         self._ages: deque[float] = deque(maxlen=settings.transit_window)
+        self._skipped = 0
 
     def observe(self, age: float) -> None:
         if math.isfinite(age) and age >= 0.0:
+            if self._skipped < self.settings.min_samples:
+                self._skipped += 1
+                return
             self._ages.append(float(age))
 
     @property

@@ -24,8 +24,18 @@ def cmd(source: str, sp=SP, frame: str = "x", reason: str = "") -> Command:
 
 
 def fast_link(s: OutputStage, age: float = 0.15) -> None:
-    for _ in range(30):
+    for _ in range(60):
         s.transit.observe(age)
+
+
+def test_the_first_fixes_do_not_count() -> None:
+    s = stage(BODY_FORCE)
+    n = B.output.body_force.min_samples
+    for _ in range(n):
+        s.transit.observe(0.9)              # the graph connecting
+    for _ in range(n):
+        s.transit.observe(0.15)
+    assert s.refusal() == "" and s.transit.p90 == pytest.approx(0.15)
 
 
 def test_setpoints_autonomy_is_framed_to_outrank_the_controller_not_the_vehicle_safety() -> None:
