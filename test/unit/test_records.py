@@ -111,3 +111,12 @@ def test_bag_progress_round_trip_old_and_new(tmp_path) -> None:
     assert "NaN" not in (tmp_path / "p.bag").read_bytes().decode("latin-1")
     again = ProgressSeries.from_records([1.0], [new.as_dict()])
     assert list(again.source) == ["autonomy"]
+
+
+def test_progress_carries_the_cola2_vehicle_fields() -> None:
+    p = Progress(t=1.0, output_mode="body_force", sent="body_force", heartbeat_age=0.7, captain="IDLE",
+                 vehicle_recovery="NONE")
+    back = Progress.from_json(p.to_json())
+    assert back == p
+    old = Progress.from_json('{"t": 1.0, "source": "autonomy"}')       # a record written before them
+    assert old.output_mode == "" and math.isnan(old.heartbeat_age)

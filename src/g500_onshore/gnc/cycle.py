@@ -281,7 +281,7 @@ class ControlCycle:
                 reason=decision.reason, saturated=cmd.saturated)
         self._last = (est, decision)
         return CycleResult(cmd, progress, xte, psi_d, g, est, decision,
-                           wrench if auto is not None else None)
+                           wrench if auto is not None and decision.source == "autonomy" else None)
 
     def diagnostics(self) -> list[tuple[str, int, str, dict[str, str]]]:
         """(name, level 0/1/2, message, values) of the filter and the arbiter after the last

@@ -189,3 +189,27 @@ def test_update_values_is_update():
             args = (0.1 * k, 1.0 + 0.01 * k, -2.0, 3.9, 0.4 - 0.01 * k, 0.3, 0.1, -0.02, 0.01,
                     (0.0, 0.0, 4.0), (10.0, 5.0, 4.0), 0.5, k % 7 == 0)
             assert ControlOutput(*b.update_values(*args)) == a.update(ControlInput(*args))
+
+
+def test_latches_survive_a_restart_through_the_snapshot() -> None:
+    c = make_cycle()
+    feed(c, 0.0, 1.0)
+    c.step(1.0)
+    c.on_safety(SafetySample(1.05, 0, 3, "Missing teleoperation link"), 1.05)
+    r = c.step(1.1)
+    assert r.command.source == "safety" and c.arbiter.vehicle_safety
+    assert r.wrench is None
+    saved = c.snapshot()
+    c2 = make_cycle(autostart=False)
+    c2.restore(saved)
+    assert c2.arbiter.mode == "paused" and "Missing teleoperation link" in c2.arbiter.vehicle_safety
+    feed(c2, 1.0, 2.0)
+    assert c2.step(2.0).command.source == "safety"
+
+
+def test_the_controller_wrench_comes_with_an_autonomy_command() -> None:
+    c = make_cycle()
+    feed(c, 0.0, 1.0)
+    r = c.step(1.0)
+    assert r.command.source == "autonomy" and r.wrench is not None and len(r.wrench) == 4
+    assert r.wrench[0] > 0.0                      # forward along the first leg

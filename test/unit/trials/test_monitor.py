@@ -68,3 +68,15 @@ def test_fraction() -> None:
     m.on_navigation(math.nan, 1.0)
     m.on_estimate(1.0, math.inf)
     assert m.summary(2.0).nav_rate is None
+
+
+def test_cola2_vehicle_line_output_mode_heartbeat_captain_recovery() -> None:
+    m = LiveMonitor()
+    m.on_progress(1.0, dict(_progress(1.0), output_mode="body_force", heartbeat_age=0.4, captain="IDLE",
+                            vehicle_recovery="EMERGENCY_SURFACE (test)"))
+    s = m.summary(1.0)
+    assert (s.output_mode, s.heartbeat_age, s.captain) == ("body_force", 0.4, "IDLE")
+    text = render(s)
+    assert "output body_force" in text and "0.4 s ago" in text and "captain IDLE" in text
+    assert "EMERGENCY_SURFACE" in text
+    assert "vehicle:" not in render(LiveMonitor().summary(0.0))     # not shown against other vehicles
