@@ -6,8 +6,9 @@
 timeouts:
   navigation: 1.0        # [s] newest accepted fix older than this -> no autonomous thrust (COLA2: 1 s)
   joystick: 0.5          # [s] joystick holding control sends nothing valid for this long -> zero thrust
-  safety_status: 4.5     # [s] a supervisor status seen, then none for this long -> the vehicle's safety is not
-                         # fresh: autonomy stops publishing and latches (null: never). COLA2 sends it at 1 Hz;
+  safety_status: 4.5     # [s] a supervisor status seen, then none for this long while navigation arrives ->
+                         # the vehicle's safety is not fresh: autonomy stops publishing and latches (null:
+                         # never; a whole link outage is navigation's: stale, then navigation_latch). COLA2 sends it at 1 Hz;
                          # on the harsh link (5 % loss) two or three in a row go missing (gaps of 3.0 s seen
                          # in 600 s): 4.5 s needs four lost in a row, so a mission is not ended by the link
   navigation_latch: 5.0  # [s] navigation unusable this long -> autonomy latched off until resume (null: never)

@@ -146,6 +146,7 @@ class PriorityArbiter:
         self._abort_latch = ""          # supervisor abort reason, latched until resume()
         self._nav_latch = ""            # navigation lost for too long, latched until resume()
         self._nav_bad_since: float | None = None
+        self._nav_good_since: float | None = None     # navigation usable since (None: it is not)
         self._joy = JoystickInput(self.settings.joystick)
         self._safety: SafetySample | None = None
         self._safety_seen_at: float | None = None
@@ -381,10 +382,18 @@ class PriorityArbiter:
             if (s.nav_latch_after is not None and self._mode == "running" and not self._nav_latch
                     and now - self._nav_bad_since > s.nav_latch_after):
                 self._nav_latch = f"{nav_reason} for more than {s.nav_latch_after:g} s"
+            self._nav_good_since = None
         else:
             self._nav_bad_since = None
+            if self._nav_good_since is None:
+                self._nav_good_since = now
         if s.safety_timeout is not None and self._safety_seen_at is not None:
-            stale = now - self._safety_seen_at > s.safety_timeout
+            # the status counts as lost only while navigation arrives (the link is up, the
+            # supervisor's stream is gone): a whole link outage is the navigation's rules'
+            # (stale, then latched after navigation_latch), and the first status after the
+            # link returns has time to arrive
+            stale = (now - self._safety_seen_at > s.safety_timeout and self._nav_good_since is not None
+                     and now - self._nav_good_since > s.safety_timeout)
             if stale and not self._safety_stale:
                 # the vehicle's safety is not fresh: latched like an abort (SPEC 12, issue 20)
                 self._abort_latch = f"safety supervisor status lost (none for more than {s.safety_timeout:g} s)"
