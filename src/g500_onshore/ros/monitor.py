@@ -36,6 +36,7 @@ def run_monitor(*, json_lines: bool = False, period: float = 1.0, count: int | N
     from std_msgs.msg import String
 
     from ..interfaces import rospy_class
+    from ..vehicle.cola2.constants import CONTROLLER_FRAME
     from ..params import load_topics
     from .convert import to_sec
 
@@ -58,8 +59,11 @@ def run_monitor(*, json_lines: bool = False, period: float = 1.0, count: int | N
                          safe(lambda m: mon.on_progress(rospy.get_time(), json.loads(m.data))), queue_size=50),
         rospy.Subscriber(navigation_topic or topics.navigation, rospy_class("NavSts"),
                          safe(lambda m: mon.on_navigation(rospy.get_time(), to_sec(m.header.stamp))), queue_size=50),
+        # the bridge's setpoints: not the vehicle's own COLA2 controller, which co-publishes on
+        # that topic framed girona500/base_link (SPEC 12)
         rospy.Subscriber(setpoints_topic or topics.thruster_setpoints, rospy_class("Setpoints"),
-                         safe(lambda m: mon.on_setpoints(rospy.get_time())), queue_size=50),
+                         safe(lambda m: m.header.frame_id == CONTROLLER_FRAME or mon.on_setpoints(rospy.get_time())),
+                         queue_size=50),
         rospy.Subscriber(topics.odometry, Odometry,
                          safe(lambda m: mon.on_estimate(rospy.get_time(), m.pose.pose.position.z)), queue_size=10),
     ]

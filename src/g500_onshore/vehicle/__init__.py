@@ -3,7 +3,10 @@
 * :mod:`.model`     -- the 4-DOF Girona500 model (Eq. 2-11) and its RK4 integrator;
 * :mod:`.thrusters` -- Eq. 5-6, allocation with saturation, force <-> setpoint polynomials;
 * :mod:`.sensors`   -- the COLA2 navigator's output (NavSts) from the true state, with noise;
-* :mod:`.link`      -- the WiFi buoy link (delay, jitter, loss, outages, in order).
+* :mod:`.link`      -- the WiFi buoy link (delay, jitter, loss, outages, in order);
+* :mod:`.plant`     -- the simulated plant (other coefficients, lag, scale, matrix, buoyancy);
+* :mod:`.cola2`     -- the vehicle's COLA2 software (SPEC 12): selector, controller, heartbeat,
+  captain, safety supervisor.
 
 Nothing here imports ROS.
 """

@@ -107,3 +107,20 @@ def test_hold_priority_is_safety_low(thrusters):
     c = Cola2Controller(thrusters)
     r = c.hold.request(0.0, (0.1, 0.0, 0.0, 0.0))
     assert r.priority == Priority.SAFETY_LOW == 5
+
+
+def test_vehicle_allocates_with_its_own_matrix_whatever_the_bridge_believes():
+    bridge_believes = load_vehicle(overrides={"thrusters.configuration": "article"})
+    th = vehicle_thrusters(bridge_believes, load_cola2_side())
+    assert th.T[3].tolist() == [-0.2432, 0.2432, 0.0, 0.0, 0.0]           # COLA2's, from cola2_girona500.yaml
+
+
+def test_cola2_side_file_is_validated():
+    from g500_onshore.params import ParameterError
+
+    s = load_cola2_side()
+    assert s.thrust_matrix == "cola2" and s.thrusters_enabled_at_start is False    # COLA2's Girona500
+    with pytest.raises(ParameterError, match="cola2.thrust_matrix"):
+        load_cola2_side(overrides={"thrust_matrix": "mirror"})
+    with pytest.raises(ParameterError, match="cola2.safety_status_period"):
+        load_cola2_side(overrides={"safety_status_period": 5.0})
