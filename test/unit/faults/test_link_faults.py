@@ -144,11 +144,13 @@ def test_outage_longer_than_nav_latch_needs_resume():
 
 
 def test_downlink_outage_vehicle_watchdog_stops_thrusters():
-    """Only the setpoint direction fails for 5 s: the bridge cannot know, but the vehicle's
-    COLA2 watchdog drops requests older than 0.3 s, so the thrusters stop within 0.3 s + one
-    plant step; they start again when setpoints come back."""
+    """Only the setpoint direction fails for 5 s: the bridge cannot know, but the passive
+    vehicle's watchdog drops setpoints older than 0.3 s, so the thrusters stop within 0.3 s + one
+    plant step; they start again when setpoints come back. (A COLA2 vehicle's own controller
+    takes over instead: test/unit/sim/test_loop_cola2.py.)"""
     start, dur = 40.0, 5.0
-    loop = ClosedLoop(PAPER, uplink_params=LinkParams(), downlink_params=LinkParams(outages=((start, dur),)))
+    loop = ClosedLoop(replace(PAPER, vehicle_side="passive"), uplink_params=LinkParams(),
+                      downlink_params=LinkParams(outages=((start, dur),)))
     loop.run(start + dur + 2.0)
     last_arrival = max(a for a, _ in loop.arrivals if a < start + dur)
     off = next(t for t, on in loop.thrust_on if t >= last_arrival and not on)

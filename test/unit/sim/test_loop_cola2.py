@@ -74,3 +74,24 @@ def test_emergency_surface_surfaces_the_vehicle(mission):
     s = loop.summary()
     assert s["recovery_actions"] == [[60.0, 4, "leak"]] and not s["completed"]
     assert loop.x[2] < 0.2                                      # on the surface
+
+
+def test_downlink_outage_hands_the_thrusters_to_the_vehicles_controller(mission):
+    """The bridge's setpoints stop arriving: 1 s after the last one (the selector's window),
+    COLA2's controller output passes (its zero-velocity hold below 1 m); the bridge's take over
+    again at its first message after the outage."""
+    from g500_onshore.params import LinkParams
+
+    start, dur = 40.0, 5.0
+    loop = MissionLoop(mission, load_scenario("paper", {"max_time": start + dur + 3.0}),
+                       downlink=LinkParams(outages=((start, dur),)))
+    frames, arrivals = [], []
+    loop.run(on_step=lambda lp, t: frames.append((t, lp.side.selector.frame_in_force(t))),
+             on_arrival=lambda t, sent, sp: arrivals.append(t))
+    bridge = "girona500/onshore/safety"
+    last_arrival = max(t for t in arrivals if t < start + dur)
+    took = next(t for t, f in frames if t > last_arrival and f == "girona500/base_link")
+    assert 1.0 - 1e-6 <= took - last_arrival <= 1.0 + 0.1 + 1e-6     # the 1 s window, then the next cycle
+    back = next(t for t, f in frames if t >= start + dur and f == bridge)
+    assert back - (start + dur) <= 0.1 + 1e-9
+    assert loop.side.controller.wins["controller/zero_velocity_hold"] > 0
