@@ -92,8 +92,13 @@ class Cola2VehicleSide:
         self.controller.request(request, t)
 
     def heartbeat_in(self, t: float, text: str) -> bool:
-        """An answer on ``input_to_teleoperation/ack`` (True: valid, the rule refreshed)."""
-        return self.heartbeat.answer(t, text)
+        """An answer on ``input_to_teleoperation/ack`` (True: valid, the rule refreshed). A valid
+        answer clears a "Missing teleoperation link" in force (its cause is gone); the captain
+        keeps position on the surface until a mission is enabled again."""
+        ok = self.heartbeat.answer(t, text)
+        if ok and self.supervisor.text == MISSING_TELEOPERATION:
+            self.supervisor.raise_action(t, RecoveryLevel.NONE, "")
+        return ok
 
     def navigation_in(self, t: float, x: Sequence[float]) -> None:
         """The vehicle's own navigation (north, east, depth, yaw, u, v, w, r) at ``t``."""

@@ -135,3 +135,12 @@ def test_controller_output_enters_the_selector_once_per_tick(side):
     side.tick(0.0)
     side.tick(0.1)
     assert side.selector.passed["girona500/base_link"] == 2
+
+
+def test_an_answer_after_the_rule_fired_clears_the_action_not_the_surface_hold(side):
+    run_side(side, 61.0, answer=lambda t: False)
+    assert side.supervisor.level == RecoveryLevel.ABORT_AND_SURFACE
+    run_side(side, 63.0, t0=61.1)
+    assert side.supervisor.level == RecoveryLevel.NONE and side.supervisor.text == ""
+    assert side.captain.surface_hold is not None                 # until a mission is enabled again
+    assert side.enable_external_mission("/bridge")[0] and side.captain.surface_hold is None
