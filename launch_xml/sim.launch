@@ -11,11 +11,15 @@
   <arg name="link" default="true" doc="route navigation and setpoints through the link emulator"/>
   <arg name="initial_state" default="" doc="[N, E, D, psi] at t = 0 (empty: the scenario's start, else the mission's first waypoint facing the first leg)"/>
   <arg name="seed" default="1"/>
+  <arg name="vehicle_side" default="cola2" doc="cola2: the vehicle's COLA2 software (selector, co-publishing controller, heartbeat, captain, safety; SPEC 12) | passive: obeys whatever arrives"/>
+  <arg name="heartbeat_rule" default="true" doc="the vehicle's 60 s no-answer heartbeat rule (ABORT_AND_SURFACE); the bridge answers the heartbeat while healthy"/>
   <arg name="autostart" default="true"/>
   <arg name="exit_when_done" default="false" doc="the bridge ends the launch once the mission is done"/>
   <arg name="max_mission_time" default="0" doc="bridge ends the launch after this much time (0: never)"/>
   <arg name="state_file" default="" doc="bridge state file ('' = no persistence: every run starts afresh)"/>
   <arg name="bridge_output" default="screen"/>
+  <arg name="output_mode" default="setpoints" doc="setpoints | body_force (empty: config/bridge.yaml's, body_force). setpoints by default here: the lockstep keys on the bridge's setpoints (body_force: lockstep:=false)"/>
+  <arg name="thruster_check_required" default="false" doc="the simulated vehicle starts without the pre-dive check"/>
 
   <!-- shore-side topic names when the link emulator sits in between -->
   <arg name="shore_nav" value="/shore/girona500/navigator/navigation"/>
@@ -33,6 +37,8 @@
     <param name="clock_step" value="$(arg clock_step)"/>
     <param name="initial_state" value="$(arg initial_state)"/>
     <param name="mission_file" value="$(arg mission)"/>
+    <param name="vehicle_side" value="$(arg vehicle_side)"/>
+    <param name="heartbeat_rule" value="$(arg heartbeat_rule)"/>
   </node>
 
   <node if="$(arg link)" pkg="g500_onshore" type="link_emulator_node" name="link_emulator" output="log">
@@ -54,5 +60,9 @@
     <param name="restore_state" value="false"/>
     <param name="exit_when_done" value="$(arg exit_when_done)"/>
     <param name="max_mission_time" value="$(arg max_mission_time)"/>
+    <param name="output_mode" value="$(arg output_mode)"/>
+    <!-- the simulated vehicle: thrusters enabled on start (COLA2 starts them disabled) -->
+    <param name="bridge/cola2/enable_thrusters" value="true"/>
+    <param name="bridge/thruster_check/required" value="$(arg thruster_check_required)"/>
   </node>
 </launch>

@@ -22,7 +22,8 @@ Nothing here imports ROS.
 """
 from __future__ import annotations
 
-from .bridge import (AccessSettings, ArbiterSettings, BridgeSettings, ClockSettings, JoystickSettings,
+from .bridge import (CAPTAIN_STATES, OUTPUT_MODES, BodyForceSettings, Cola2Settings, OutputSettings, ThrusterCheckSettings,
+                     AccessSettings, ArbiterSettings, BridgeSettings, ClockSettings, JoystickSettings,
                      NavFilterSettings, ProcessNoise, SigmaFloors, VizSettings, load_bridge, parse_access,
                      parse_bridge, parse_clock, parse_viz)
 from .control import (CONTROL_MODES, ControllerParams, PathframeSettings, PidGains, PredictionSettings,
@@ -34,7 +35,7 @@ from .mission import CoverageSpec, MissionSpec, load_mission, mission_to_mapping
 from .scenario import (BUILTIN_SCENARIOS, LinkParams, NavigationNoise, PlantParams, ScenarioParams, load_scenario,
                        parse_scenario, resolve_plant_coefficients, scenario_from_mapping, scenario_path)
 from .topics import Topics, load_topics
-from .vehicle import (HydroCoefficients, ThrusterParams, ThrusterPolynomial, VehicleParams, load_coefficients,
+from .vehicle import (Cola2SideParams, HydroCoefficients, load_cola2_side, ThrusterParams, ThrusterPolynomial, VehicleParams, load_coefficients,
                       load_vehicle, parse_vehicle)
 
 __all__ = [
@@ -44,6 +45,8 @@ __all__ = [
     "ThrusterPolynomial",
     "ThrusterParams",
     "VehicleParams",
+    "Cola2SideParams",
+    "load_cola2_side",
     "PidGains",
     "PathframeSettings",
     "PredictionSettings",
@@ -92,6 +95,12 @@ __all__ = [
     "parse_access",
     "parse_bridge",
     "load_bridge",
+    "OUTPUT_MODES",
+    "CAPTAIN_STATES",
+    "BodyForceSettings",
+    "Cola2Settings",
+    "OutputSettings",
+    "ThrusterCheckSettings",
     "load_topics",
     "Limits",
     "load_limits",

@@ -12,7 +12,7 @@ from g500_onshore.records import JoySample, NavSample, SafetySample
 
 PROGRESS_KEYS = {"t", "segment", "start", "target", "active_waypoint", "n_waypoints", "phase", "source",
                  "mission_state", "reason", "cross_track", "along_track", "psi_d", "saturated", "frame_id",
-                 "clock"}
+                 "clock", "output_mode", "sent", "heartbeat_age", "captain", "vehicle_recovery"}
 
 
 def make_cycle(mode: str = "pathframe", autostart: bool = True, mission=None) -> ControlCycle:
@@ -56,7 +56,7 @@ def test_autonomy_drives_forward_on_the_first_leg() -> None:
     assert sp[0] < 0 and sp[1] < 0
     # buoyancy feed-forward pushes down with the heave pair (negative setpoints, Z > 0)
     assert sp[2] < 0 and sp[3] < 0
-    assert r.command.frame_id == "girona500/base_link"
+    assert r.command.frame_id == "girona500/onshore/safety"
 
 
 def test_without_autostart_the_mission_waits_for_start() -> None:
@@ -189,3 +189,27 @@ def test_update_values_is_update():
             args = (0.1 * k, 1.0 + 0.01 * k, -2.0, 3.9, 0.4 - 0.01 * k, 0.3, 0.1, -0.02, 0.01,
                     (0.0, 0.0, 4.0), (10.0, 5.0, 4.0), 0.5, k % 7 == 0)
             assert ControlOutput(*b.update_values(*args)) == a.update(ControlInput(*args))
+
+
+def test_latches_survive_a_restart_through_the_snapshot() -> None:
+    c = make_cycle()
+    feed(c, 0.0, 1.0)
+    c.step(1.0)
+    c.on_safety(SafetySample(1.05, 0, 3, "Missing teleoperation link"), 1.05)
+    r = c.step(1.1)
+    assert r.command.source == "safety" and c.arbiter.vehicle_safety
+    assert r.wrench is None
+    saved = c.snapshot()
+    c2 = make_cycle(autostart=False)
+    c2.restore(saved)
+    assert c2.arbiter.mode == "paused" and "Missing teleoperation link" in c2.arbiter.vehicle_safety
+    feed(c2, 1.0, 2.0)
+    assert c2.step(2.0).command.source == "safety"
+
+
+def test_the_controller_wrench_comes_with_an_autonomy_command() -> None:
+    c = make_cycle()
+    feed(c, 0.0, 1.0)
+    r = c.step(1.0)
+    assert r.command.source == "autonomy" and r.wrench is not None and len(r.wrench) == 4
+    assert r.wrench[0] > 0.0                      # forward along the first leg
