@@ -12,6 +12,7 @@ import os
 import shutil
 import signal
 import subprocess
+import sys
 import time
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -25,7 +26,12 @@ ROSTEST_DIR = ROOT / "test" / "rostest"
 TESTS = sorted(ROSTEST_DIR.glob("*.test"))
 PACKAGE = "g500_onshore"
 
-#: Wall-clock limit per rostest [s] (the graphs run 10x faster than real time).
+#: Busy processes beside each rostest (``G500_CPU_HOG=2``: two ``while 1: pass`` loops, issue
+#: 21's "quay laptop is busy"; each ends by itself after the rostest's timeout at the latest).
+#: ``tools/mission_repeat.py`` runs the mission rostests this way ten times over.
+CPU_HOG = int(os.environ.get("G500_CPU_HOG", "0") or 0)
+
+#: Wall-clock limit per rostest [s] (the graphs run 10-20x faster than real time).
 DEFAULT_TIMEOUT = 150.0
 TIMEOUTS = {"mission_paper": 180.0, "mission_harsh": 200.0, "robust_plant": 200.0}
 
@@ -60,7 +66,18 @@ def test_rostest(test_file: Path, tmp_path: Path) -> None:
     ros_home = tmp_path / "ros_home"
     ros_home.mkdir()
     timeout = TIMEOUTS.get(test_file.stem, DEFAULT_TIMEOUT)
+    hogs = [subprocess.Popen([sys.executable, "-c", "import time\nend = time.monotonic() + %f\n"
+                              "while time.monotonic() < end: pass" % timeout]) for _ in range(CPU_HOG)]
     t0 = time.monotonic()
+    try:
+        _run_rostest(rostest, test_file, ros_home, timeout, t0)
+    finally:
+        for h in hogs:
+            h.kill()
+            h.wait()
+
+
+def _run_rostest(rostest: str, test_file: Path, ros_home: Path, timeout: float, t0: float) -> None:
     proc = subprocess.Popen([rostest, str(test_file)], cwd=str(ROOT), env=ros_env(ros_home),
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             start_new_session=True)
@@ -82,6 +99,11 @@ def test_rostest(test_file: Path, tmp_path: Path) -> None:
         out, _ = proc.communicate()
     wall = time.monotonic() - t0
     print(f"rostest {test_file.name}: {wall:.1f} s wall, exit {proc.returncode}")
+    # mission_test.py's figures (tools/mission_repeat.py reads them), from the JUnit files' output
+    for f in sorted((ros_home / "test_results" / PACKAGE).glob("*.xml")):
+        for line in f.read_text(errors="replace").splitlines():
+            if "MISSION_RESULT" in line:
+                print(line[line.index("MISSION_RESULT"):])
     cases, problems = _results(ros_home)
     ok = not timed_out and proc.returncode == 0 and cases > 0 and not problems
     if not ok:

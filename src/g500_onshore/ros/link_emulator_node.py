@@ -35,6 +35,16 @@ subscriber is connected yet. The
 simulated vehicle holds its clock on that ledger (``sim_vehicle_node``, lockstep): it knows
 that the bridge answered a cycle as soon as the setpoints leave the shore, waits for
 delivered setpoints only when they are due, and never waits for a lost one.
+``cola2_msgs/BodyForceReq`` (COLA2's request output mode) is reported on the same ledger:
+a request answers the bridge's cycle as a setpoint message does.
+
+Navigation in lockstep (issue 21). For every ``cola2_msgs/NavSts`` message received the node
+publishes ``[stamp, arrival]`` on ``~nav_ledger_topic`` (``/girona500/sim/link_nav_ledger``;
+arrival NaN: lost), and after each delivery round on a ``/clock`` message the time it
+delivered everything up to on ``~delivered_topic`` (``/girona500/sim/link_delivered``,
+``std_msgs/Float64``). The simulated vehicle then holds the clock until the navigation due
+ashore has left the emulator, so a starved emulator cannot make a fix stale in simulated time.
+A message due on receipt is delivered before it is reported.
 """
 from __future__ import annotations
 
@@ -54,6 +64,12 @@ NODE_NAME = "link_emulator"
 #: Where the emulator reports each setpoint message's fate ([stamp, arrival or NaN]).
 LEDGER_TOPIC = "/girona500/sim/link_ledger"
 SETPOINTS_TYPE = "cola2_msgs/Setpoints"
+#: The bridge's outputs: each message answers its cycle (the setpoint ledger).
+ANSWER_TYPES = (SETPOINTS_TYPE, "cola2_msgs/BodyForceReq")
+NAVIGATION_TYPE = "cola2_msgs/NavSts"
+#: Where the emulator reports each navigation message's fate, and how far it has delivered.
+NAV_LEDGER_TOPIC = "/girona500/sim/link_nav_ledger"
+DELIVERED_TOPIC = "/girona500/sim/link_delivered"
 SHORE_PREFIX = "/shore"
 
 DEFAULT_RELAYS = (
@@ -61,6 +77,8 @@ DEFAULT_RELAYS = (
      "to": SHORE_PREFIX + "/girona500/navigator/navigation"},
     {"name": "setpoints", "from": SHORE_PREFIX + "/girona500/controller/thruster_setpoints",
      "to": "/girona500/controller/thruster_setpoints"},
+    {"name": "body_force_req", "from": SHORE_PREFIX + "/girona500/controller/body_force_req",
+     "to": "/girona500/controller/body_force_req"},
 )
 
 
@@ -128,12 +146,14 @@ class Relay:
             t = max(now, stamp) if stamp is not None and math.isfinite(stamp) else now
             with self._lock:
                 arrival = self.link.send(t, msg)
-            if stamp is not None and self.type == SETPOINTS_TYPE:
+            if arrival is not None and arrival <= self.node.clock_now():
+                self.deliver(self.node.clock_now())     # due already: delivered, then reported
+            if stamp is not None and self.type in ANSWER_TYPES:
                 # a message sent before anyone subscribed reaches no one: lost, for the ledger
                 reaches = arrival is not None and self.pub.get_num_connections() > 0
                 self.node.report(stamp, arrival if reaches else None)
-            if arrival is not None and arrival <= self.node.clock_now():
-                self.deliver(self.node.clock_now())
+            elif stamp is not None and self.type == NAVIGATION_TYPE:
+                self.node.report_navigation(stamp, arrival)
         except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
             self.rospy.logwarn_throttle(5.0, f"link_emulator: {self.name}: message dropped: {exc!r}")
 
@@ -204,6 +224,13 @@ class LinkEmulatorNode:
         self.pub_ledger = rospy.Publisher(RP.get_str(get, "ledger_topic", LEDGER_TOPIC), Float64MultiArray,
                                           queue_size=100, tcp_nodelay=True)
         self._ledger_msg = Float64MultiArray
+        from std_msgs.msg import Float64
+
+        self.pub_nav_ledger = rospy.Publisher(RP.get_str(get, "nav_ledger_topic", NAV_LEDGER_TOPIC),
+                                              Float64MultiArray, queue_size=200, tcp_nodelay=True)
+        self.pub_delivered = rospy.Publisher(RP.get_str(get, "delivered_topic", DELIVERED_TOPIC), Float64,
+                                             queue_size=200, tcp_nodelay=True)
+        self._delivered_msg = Float64
         if bool(get("/use_sim_time", False)):
             from rosgraph_msgs.msg import Clock
 
@@ -226,12 +253,23 @@ class LinkEmulatorNode:
         except Exception as exc:  # noqa: BLE001 - e.g. publish during shutdown
             self.rospy.logwarn_throttle(5.0, f"link_emulator: ledger publish failed: {exc!r}")
 
+    def report_navigation(self, stamp: float, arrival: float | None) -> None:
+        """Navigation ledger: the fix stamped ``stamp`` reaches the shore at ``arrival`` (None: lost)."""
+        try:
+            self.pub_nav_ledger.publish(self._ledger_msg(data=[stamp, math.nan if arrival is None else arrival]))
+        except Exception as exc:  # noqa: BLE001 - e.g. publish during shutdown
+            self.rospy.logwarn_throttle(5.0, f"link_emulator: navigation ledger publish failed: {exc!r}")
+
     def _on_clock(self, msg: Any) -> None:
         t = msg.clock.secs + 1e-9 * msg.clock.nsecs
         if t < self._clock_t - 1.0:
             self.rospy.logwarn("link_emulator: /clock jumped back %.1f s", self._clock_t - t)
         self._clock_t = t
         self._poll(None, t)
+        try:
+            self.pub_delivered.publish(self._delivered_msg(data=t))
+        except Exception as exc:  # noqa: BLE001 - e.g. publish during shutdown
+            self.rospy.logwarn_throttle(5.0, f"link_emulator: delivered publish failed: {exc!r}")
 
     def _poll(self, _event: Any, t: float | None = None) -> None:
         try:

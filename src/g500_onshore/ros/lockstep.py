@@ -15,8 +15,20 @@ It may not while
    emulator delivers on the ``/clock`` message of that time; a process starved of CPU delays
    it in wall time only).
 
-A setpoint the link model lost (random loss, outage) is reported as lost: it answers the
-cycle and is never waited for, so loss never stalls the clock. When a wait lasts longer than
+3. **navigation the link emulator holds is due and not delivered** (issue 21): the emulator
+   reported a navigation message (stamp, arrival time) and its arrival is ``<= t``, but the
+   emulator has not said yet that it delivered everything due up to that arrival (its
+   ``delivered`` watermark, published after each delivery round, is below it);
+4. **navigation the vehicle published has not reached the emulator**: a fix stamped half a
+   control period or more before ``t`` that the emulator has not reported yet (a starved
+   emulator would otherwise relay it late, and the bridge would see it stale in simulated
+   time only). Conditions 3 and 4 hold only while an emulator reports navigation (the first
+   report turns them on; a guard expiry turns them off until the next report: a dead
+   emulator must not cost a guard per fix).
+
+A setpoint (or body force request) the link model lost (random loss, outage) is reported as
+lost: it answers the cycle and is never waited for, so loss never stalls the clock; a lost
+navigation message is reported as lost too and never waited for. When a wait lasts longer than
 the caller's wall-clock guard, :meth:`expire` releases it: the cycle counts as answered and what
 was overdue is forgotten, so the clock advances to the next control tick and waits there again
 (a bridge that was stopped, restarted, or never started does not freeze the simulation, and
@@ -35,6 +47,12 @@ def stamp_key(stamp: float) -> int:
     """A stamp as whole nanoseconds (what a ROS time holds): the key matching a setpoint the
     link emulator reported with the one that arrives."""
     return int(round(float(stamp) * 1e9))
+
+
+def _nav_key(stamp: float) -> int:
+    """A navigation stamp to the microsecond (the vehicle's float time and the ROS time it
+    became may differ by a nanosecond of rounding)."""
+    return int(round(float(stamp) * 1e6))
 
 
 class LockstepGate:
@@ -59,6 +77,12 @@ class LockstepGate:
         self.answers = 0
         self.lost = 0
         self.expired = 0
+        # navigation through the link emulator (conditions 3 and 4)
+        self.nav_active = False             # an emulator reports navigation
+        self._nav_published: dict[int, float] = {}   # stamp key -> stamp, not reported yet
+        self._nav_in_flight: list[float] = []        # arrival times not delivered yet
+        self.delivered = -math.inf          # the emulator delivered everything due up to this
+        self.nav_lost = 0
 
     # ------------------------------------------------------------------ what happened
     def answer(self, stamp: float, now: float) -> None:
@@ -98,6 +122,31 @@ class LockstepGate:
         elif len(self._early) < 1000:       # the report may come after the message itself
             self._early[key] = self._early.get(key, 0) + 1
 
+    def nav_published(self, stamp: float) -> None:
+        """The vehicle published a navigation message stamped ``stamp`` (awaited by the emulator
+        only while it reports navigation)."""
+        if self.nav_active and math.isfinite(stamp) and len(self._nav_published) < 10000:
+            self._nav_published[_nav_key(stamp)] = float(stamp)
+
+    def nav_in_flight(self, stamp: float, arrival: float | None) -> None:
+        """The link emulator received the navigation message stamped ``stamp``: it reaches the
+        shore at ``arrival`` (None or NaN: the link lost it)."""
+        self.nav_active = True
+        self._nav_published.pop(_nav_key(stamp), None)
+        if arrival is None or not math.isfinite(arrival):
+            self.nav_lost += 1
+            return
+        if arrival > self.delivered:
+            self._nav_in_flight.append(float(arrival))
+
+    def nav_delivered(self, until: float) -> None:
+        """The link emulator delivered every message due up to ``until`` (its clock)."""
+        if not math.isfinite(until):
+            return
+        self.delivered = max(self.delivered, float(until))
+        if self._nav_in_flight:
+            self._nav_in_flight = [a for a in self._nav_in_flight if a > self.delivered]
+
     # ------------------------------------------------------------------ the decision
     def blocked(self, t: float) -> str | None:
         """Why the clock may not advance beyond ``t`` yet (None: it may)."""
@@ -106,6 +155,14 @@ class LockstepGate:
         due = self._due(t)
         if due is not None:
             return f"the setpoints due at t = {due:.3f} s"
+        if self.nav_active:
+            nav = min((a for a in self._nav_in_flight if a <= t), default=None)
+            if nav is not None:
+                return f"the navigation due ashore at t = {nav:.3f} s"
+            late = t - 0.5 * self.period + 0.5 * self.dt
+            sent = min((s for s in self._nav_published.values() if s <= late), default=None)
+            if sent is not None:
+                return f"the link emulator's receipt of the navigation stamped {sent:.3f} s"
         return None
 
     def _due(self, t: float) -> float | None:
@@ -127,7 +184,16 @@ class LockstepGate:
                 self._in_flight[key] = kept
             else:
                 del self._in_flight[key]
+        if self._nav_in_flight or self._nav_published:
+            # an emulator that stopped answering: stop waiting on it until it reports again
+            self.nav_active = False
+            self._nav_in_flight = [a for a in self._nav_in_flight if a > t]
+            self._nav_published.clear()
 
     def pending(self) -> int:
         """Setpoints reported in flight and not arrived yet."""
         return sum(len(a) for a in self._in_flight.values())
+
+    def nav_pending(self) -> int:
+        """Navigation messages reported in flight and not delivered yet."""
+        return len(self._nav_in_flight)

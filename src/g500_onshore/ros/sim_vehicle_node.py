@@ -28,6 +28,13 @@ holds ``/clock`` (see :class:`~g500_onshore.ros.lockstep.LockstepGate`) while
 * a setpoint the link emulator reported in flight is due (its arrival time, after the link's
   delay and jitter, is not later than the clock) and has not reached the vehicle yet.
 
+* navigation is due ashore and the link emulator has not delivered it yet, or a fix this node
+  published half a control period ago has not reached the emulator yet (issue 21: the
+  emulator's ``~nav_ledger_topic`` and ``~delivered_topic``; only while an emulator reports).
+
+Body force requests (``~lockstep_request_topic``, ``/girona500/controller/body_force_req``:
+COLA2's request output mode) answer the bridge's cycle as setpoints do.
+
 The link emulator reports every setpoint it receives on ``~ledger_topic``
 (``std_msgs/Float64MultiArray`` ``[stamp, arrival]``, arrival NaN when the link model lost it):
 a lost setpoint answers its cycle and is not waited for, so loss and outages never stall the
@@ -73,7 +80,7 @@ from ..vehicle.plant import SimulatedVehicle, plant_vehicle
 from ..vehicle.sensors import DEFAULT_ORIGIN
 from . import params as RP
 from .convert import ConversionError, safely, sample_to_navsts, setpoints_to_values, to_sec, to_stamp
-from .link_emulator_node import LEDGER_TOPIC
+from .link_emulator_node import DELIVERED_TOPIC, LEDGER_TOPIC, NAV_LEDGER_TOPIC, header_stamp
 from .lockstep import LockstepGate
 
 __all__ = ["SimVehicleNode", "main"]
@@ -164,6 +171,7 @@ class SimVehicleNode:
 
             self.sub_ledger = rospy.Subscriber(RP.get_str(get, "ledger_topic", LEDGER_TOPIC), Float64MultiArray,
                                                self._on_ledger, queue_size=100, tcp_nodelay=True)
+            self._lockstep_subscribers(get)
         rospy.loginfo(
             "sim_vehicle: scenario %s (current %.2f m/s towards %.0f deg, noise %s), dt %.3f s, NavSts at "
             "%.1f Hz on %s, %s", self.scenario.name, self.scenario.current_speed,
@@ -227,6 +235,53 @@ class SimVehicleNode:
         except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
             self.rospy.logwarn_throttle(5.0, f"sim_vehicle: link ledger callback failed: {exc!r}")
 
+    def _lockstep_subscribers(self, get: RP.Getter) -> None:
+        """Lockstep over the whole loop (issue 21): the emulator's navigation ledger and delivery
+        watermark, and the bridge's body force requests (they answer its cycle)."""
+        from std_msgs.msg import Float64, Float64MultiArray
+
+        rospy = self.rospy
+        self.sub_nav_ledger = rospy.Subscriber(RP.get_str(get, "nav_ledger_topic", NAV_LEDGER_TOPIC),
+                                               Float64MultiArray, self._on_nav_ledger, queue_size=200,
+                                               tcp_nodelay=True)
+        self.sub_delivered = rospy.Subscriber(RP.get_str(get, "delivered_topic", DELIVERED_TOPIC), Float64,
+                                              self._on_delivered, queue_size=200, tcp_nodelay=True)
+        req = RP.get_str(get, "lockstep_request_topic", "/girona500/controller/body_force_req")
+        self.sub_requests = rospy.Subscriber(req, rospy.AnyMsg, self._on_request, queue_size=20,
+                                             tcp_nodelay=True) if req else None
+
+    def _on_nav_ledger(self, msg: Any) -> None:
+        """The link emulator received a fix: [stamp, arrival ashore (NaN: lost)]."""
+        try:
+            data = list(msg.data)
+            if len(data) != 2 or not math.isfinite(data[0]):
+                return
+            with self._cond:
+                self.gate.nav_in_flight(float(data[0]), float(data[1]))
+                self._cond.notify_all()
+        except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
+            self.rospy.logwarn_throttle(5.0, f"sim_vehicle: navigation ledger callback failed: {exc!r}")
+
+    def _on_delivered(self, msg: Any) -> None:
+        try:
+            with self._cond:
+                self.gate.nav_delivered(float(msg.data))
+                self._cond.notify_all()
+        except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
+            self.rospy.logwarn_throttle(5.0, f"sim_vehicle: delivery watermark callback failed: {exc!r}")
+
+    def _on_request(self, msg: Any) -> None:
+        """A body force request reached the vehicle: it answers the cycle it is stamped for."""
+        try:
+            stamp = header_stamp(getattr(msg, "_buff", None))
+            if stamp is None:
+                return
+            with self._cond:
+                self.gate.arrived(stamp, self.now())
+                self._cond.notify_all()
+        except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
+            self.rospy.logwarn_throttle(5.0, f"sim_vehicle: request callback failed: {exc!r}")
+
     def _initial_state(self, get: RP.Getter) -> tuple[float, ...]:
         """``~initial_state`` ([N, E, D, psi] or 8 states); else the scenario's ``start``; else,
         as the headless simulator, at the first waypoint of ``~mission_file`` facing the first
@@ -258,6 +313,9 @@ class SimVehicleNode:
             self.pub_clock.publish(self._clock_msg(clock=to_stamp(t)))
             self._clock_t = t
         if nav:
+            if self.gate is not None:
+                with self._cond:
+                    self.gate.nav_published(t)
             self.pub_nav.publish(sample_to_navsts(self.sensor.measure(t, x)))
             self.pub_truth.publish(sample_to_navsts(self.sensor.truth(t, x)))
 

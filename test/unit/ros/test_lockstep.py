@@ -91,3 +91,62 @@ def test_stamp_key_matches_ros_nanoseconds() -> None:
 def test_bad_period_is_refused(bad: float) -> None:
     with pytest.raises(ValueError, match="period"):
         LockstepGate(bad, DT)
+
+
+# ---------------------------------------------------------------- navigation (issue 21)
+def _answered(g: LockstepGate, upto: float) -> None:
+    k = 1
+    while k * P <= upto + 1e-9:
+        g.answer(k * P, now=k * P)
+        k += 1
+
+
+def test_navigation_is_not_waited_for_until_an_emulator_reports_it() -> None:
+    g = LockstepGate(P, DT)
+    _answered(g, 1.0)
+    g.nav_published(0.05)
+    assert g.blocked(0.5) is None and not g.nav_active
+
+
+def test_holds_until_the_navigation_due_ashore_is_delivered() -> None:
+    g = LockstepGate(P, DT)
+    _answered(g, 1.0)
+    g.nav_in_flight(0.05, 0.21)                 # the emulator holds it until t = 0.21
+    g.nav_delivered(0.20)
+    assert g.blocked(0.20) is None
+    assert "navigation due ashore at t = 0.210" in g.blocked(0.21)
+    g.nav_delivered(0.21)
+    assert g.blocked(0.21) is None and g.nav_pending() == 0
+
+
+def test_a_fix_reported_after_its_delivery_is_not_waited_for() -> None:
+    g = LockstepGate(P, DT)
+    _answered(g, 1.0)
+    g.nav_delivered(0.30)
+    g.nav_in_flight(0.10, 0.25)                 # delivered on receipt, reported afterwards
+    assert g.nav_pending() == 0 and g.blocked(0.3) is None
+
+
+def test_holds_for_a_fix_the_emulator_has_not_received() -> None:
+    g = LockstepGate(P, DT)
+    _answered(g, 2.0)
+    g.nav_in_flight(0.0, math.nan)              # a lost fix: counted, never waited for
+    assert g.nav_lost == 1 and g.nav_active
+    g.nav_published(1.0)
+    assert g.blocked(1.04) is None              # less than half a period ago: no hold
+    assert "receipt of the navigation stamped 1.000" in g.blocked(1.05)
+    g.nav_in_flight(1.0, 1.2)
+    assert g.blocked(1.05) is None
+
+
+def test_expiry_stops_waiting_on_a_silent_emulator_until_it_reports_again() -> None:
+    g = LockstepGate(P, DT)
+    _answered(g, 2.0)
+    g.nav_in_flight(0.5, 0.6)
+    assert g.blocked(0.7) is not None
+    g.expire(0.7)
+    assert not g.nav_active and g.blocked(0.75) is None
+    g.nav_published(0.75)                       # not awaited while inactive
+    assert g.blocked(0.95) is None
+    g.nav_in_flight(0.8, 0.9)
+    assert g.nav_active and g.blocked(0.95) is not None
