@@ -44,6 +44,9 @@ clock:                       # navigation stamps against this computer's clock (
 access:                      # who may drive (gnc/access.py): ROS node names (node: ~joystick_publishers, ~service_callers)
   joystick_publishers: []    # joystick messages only from these (empty: the first publisher seen; others reported)
   service_callers: []        # start/pause/resume/abort only from these (empty: anyone)
+  # navigation fused only from these (empty: the first publisher seen); anyone else's is
+  # ignored, named in a warning, on /diagnostics and in the monitor (issue 21)
+  navigation_publishers: [/girona500/navigator]   # COLA2's navigator node
 
 arbiter:
   abort_level: 2             # supervisor recovery_action >= this (RecoveryAction.ABORT) latches autonomy off

@@ -16,6 +16,10 @@
   <arg name="max_mission_time" default="0" doc="bridge ends the launch after this much time (0: never)"/>
   <arg name="state_file" default="" doc="bridge state file ('' = no persistence: every run starts afresh)"/>
   <arg name="bridge_output" default="screen"/>
+  <arg name="bridge_prefix" default="" doc="launch-prefix of the bridge (tests: start it late)"/>
+  <arg name="bridge_respawn" default="false" doc="roslaunch restarts the bridge when it dies (the crash test)"/>
+  <arg name="navigation_publishers" default="$(eval '[/link_emulator]' if arg('link') else '[/girona500/navigator]')"
+       doc="the nodes whose navigation the bridge fuses (issue 21): the simulated vehicle publishes as COLA2's navigator /girona500/navigator; through the link emulator the shore side hears it from /link_emulator"/>
 
   <!-- shore-side topic names when the link emulator sits in between -->
   <arg name="shore_nav" value="/shore/girona500/navigator/navigation"/>
@@ -23,7 +27,7 @@
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
 
-  <node pkg="g500_onshore" type="sim_vehicle_node" name="sim_vehicle" output="log" required="true">
+  <node pkg="g500_onshore" type="sim_vehicle_node" ns="girona500" name="navigator" output="log" required="true">
     <rosparam command="load" file="$(find g500_onshore)/config/topics.yaml" ns="topics"/>
     <param name="scenario" value="$(arg scenario)"/>
     <param name="seed" value="$(arg seed)"/>
@@ -40,7 +44,9 @@
     <param name="seed" value="$(arg seed)"/>
   </node>
 
-  <node pkg="g500_onshore" type="onshore_node" name="onshore" output="$(arg bridge_output)" required="true">
+  <node pkg="g500_onshore" type="onshore_node" name="onshore" output="$(arg bridge_output)"
+        required="$(eval not arg('bridge_respawn'))" respawn="$(arg bridge_respawn)" respawn_delay="0.5"
+        launch-prefix="$(arg bridge_prefix)">
     <rosparam command="load" file="$(find g500_onshore)/config/controller.yaml" ns="controller"/>
     <rosparam command="load" file="$(find g500_onshore)/config/topics.yaml" ns="topics"/>
     <rosparam command="load" file="$(arg mission)" ns="mission"/>
@@ -54,5 +60,6 @@
     <param name="restore_state" value="false"/>
     <param name="exit_when_done" value="$(arg exit_when_done)"/>
     <param name="max_mission_time" value="$(arg max_mission_time)"/>
+    <rosparam param="navigation_publishers" subst_value="true">$(arg navigation_publishers)</rosparam>
   </node>
 </launch>

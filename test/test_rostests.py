@@ -102,8 +102,9 @@ def _run_rostest(rostest: str, test_file: Path, ros_home: Path, timeout: float, 
     # mission_test.py's figures (tools/mission_repeat.py reads them), from the JUnit files' output
     for f in sorted((ros_home / "test_results" / PACKAGE).glob("*.xml")):
         for line in f.read_text(errors="replace").splitlines():
-            if "MISSION_RESULT" in line:
-                print(line[line.index("MISSION_RESULT"):])
+            for tag in ("MISSION_RESULT", "SPOOF_RESULT", "CRASH_RESULT"):
+                if tag in line:
+                    print(line[line.index(tag):])
     cases, problems = _results(ros_home)
     ok = not timed_out and proc.returncode == 0 and cases > 0 and not problems
     if not ok:

@@ -239,6 +239,12 @@ class Progress:
     ``mission_state`` the mission's state, ``reason`` why autonomy did not drive (or "").
     ``frame_id`` is the COLA2 setpoint frame of the command sent and ``clock`` the bridge's
     measured clock offset in plain words ("" when fine); both are "" in the core.
+    ``mission_start`` is the time the mission's first leg began, as the bridge knows it (kept
+    across a bridge restart; NaN: not started), ``path_remaining`` and ``path_length`` the
+    horizontal path left (from the vehicle's estimate to the active waypoint, then the legs
+    after it) and in all [m], ``eta`` the time left [s] as the bridge estimates it
+    (:mod:`~g500_onshore.gnc.eta`; NaN: not known yet): the monitor's elapsed time and ETA
+    (issue 21).
 
     JSON (:meth:`to_json` / :meth:`from_json`): NaN <-> ``null``, enums as their value.
     Records written before this type (a ``mode`` key meaning who drives or the mission
@@ -261,6 +267,10 @@ class Progress:
     saturated: bool = False
     frame_id: str = ""
     clock: str = ""
+    mission_start: float = math.nan
+    path_remaining: float = math.nan
+    path_length: float = math.nan
+    eta: float = math.nan
 
     def as_dict(self) -> dict[str, Any]:
         """The record as a mapping of plain values (NaN kept; enums as strings)."""
@@ -272,6 +282,8 @@ class Progress:
             "active_waypoint": self.active_waypoint, "n_waypoints": self.n_waypoints,
             "reason": self.reason, "cross_track": self.cross_track, "along_track": self.along_track,
             "psi_d": self.psi_d, "saturated": self.saturated, "frame_id": self.frame_id, "clock": self.clock,
+            "mission_start": self.mission_start, "path_remaining": self.path_remaining,
+            "path_length": self.path_length, "eta": self.eta,
         }
 
     def to_json(self) -> str:
@@ -325,6 +337,10 @@ class Progress:
             saturated=data.get("saturated") is True,
             frame_id=frame if isinstance(frame, str) else "",
             clock=clock if isinstance(clock, str) else "",
+            mission_start=_num(data.get("mission_start")),
+            path_remaining=_num(data.get("path_remaining")),
+            path_length=_num(data.get("path_length")),
+            eta=_num(data.get("eta")),
         )
 
     @classmethod

@@ -160,7 +160,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         m = rosgraph.Master(rospy.get_name())
         res["onshore_uri"] = m.lookupNode("/onshore")
-        res["sim_vehicle_uri"] = m.lookupNode("/sim_vehicle")
+        res["sim_vehicle_uri"] = m.lookupNode("/girona500/navigator")
     except Exception as exc:  # noqa: BLE001 - reported, the test judges
         res["uri_error"] = repr(exc)
     with open(a.out, "w", encoding="utf-8") as f:

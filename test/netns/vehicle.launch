@@ -12,7 +12,7 @@
   <arg name="time_factor" default="2.0" doc="fastest simulated time runs (lockstep slows it down as needed)"/>
 
   <param name="/use_sim_time" value="true"/>
-  <node pkg="g500_onshore" type="sim_vehicle_node" name="sim_vehicle" output="log" required="true">
+  <node pkg="g500_onshore" type="sim_vehicle_node" ns="girona500" name="navigator" output="log" required="true">
     <rosparam command="load" file="$(find g500_onshore)/config/topics.yaml" ns="topics"/>
     <param name="scenario" value="$(arg scenario)"/>
     <param name="seed" value="$(arg seed)"/>

@@ -64,10 +64,10 @@ class Malformed(unittest.TestCase):
         nav_w = ("navigation message ignored", "non-finite")
         sp_w = ("ignored setpoints",)
         g.rec.wait_for(lambda: warned("onshore", *joy_w) and warned("onshore", *nav_w)
-                       and warned("sim_vehicle", *sp_w), 5.0, what="warnings on /rosout")
+                       and warned("navigator", *sp_w), 5.0, what="warnings on /rosout")
         self.assertTrue(warned("onshore", *joy_w), log.find("onshore", ""))
         self.assertTrue(warned("onshore", *nav_w), log.find("onshore", ""))
-        self.assertTrue(warned("sim_vehicle", *sp_w), log.find("sim_vehicle", ""))
+        self.assertTrue(warned("navigator", *sp_w), log.find("navigator", ""))
         # the nodes keep running: the stream goes on, autonomy still drives, NavSts still flows
         t1 = rospy.get_time()
         g.rec.wait_sim(3.0)

@@ -88,9 +88,33 @@ class Mission(unittest.TestCase):
         self.assertGreater(ind["samples"], 100)
         self.assertLessEqual(mission_time, max_time, f"mission time {mission_time:.1f} s")
         self.assertLessEqual(ind["rmse"], rmse_bar, f"cross-track RMSE {ind['rmse']:.4f} m")
+        self._check_spoofers(g, list(rospy.get_param("~spoofers", [])))
         if depth_bar > 0:
             self.assertTrue(dep["depth_reached"], "mission depth reached")
             self.assertLessEqual(dep["depth_rmse"], depth_bar, f"depth RMS {dep['depth_rmse']:.3f} m")
+
+    def _check_spoofers(self, g: "BridgeGraph", spoofers: list) -> None:
+        """Issue 21: every fix of each stranger was ignored (the bridge's count of its messages
+        against what this node saw of them), and the stranger is named on /diagnostics."""
+        if not spoofers:
+            return
+        seen: dict = {}
+        for _, m in g.rec.messages("nav"):
+            who = (getattr(m, "_connection_header", None) or {}).get("callerid", "")
+            seen[who] = seen.get(who, 0) + 1
+        access = [{kv.key: kv.value for kv in st.values} for _, m in g.rec.messages("diag") for st in m.status
+                  if st.name == "g500_onshore: navigation access"]
+        self.assertTrue(access, "a navigation access status on /diagnostics")
+        last = access[-1]
+        print(f"SPOOF_RESULT seen {seen} bridge {last}", flush=True)
+        for s in spoofers:
+            self.assertGreater(seen.get(s, 0), 100, f"{s} published (this node saw {seen})")
+            ignored = int(float(last.get(f"ignored {s}", 0)))
+            # the bridge's last status is up to a second older than this node's count
+            self.assertGreaterEqual(ignored, seen[s] - 40, f"{s}: {ignored} ignored of {seen[s]} seen")
+        self.assertEqual(last.get("allowed"), "/girona500/navigator")
+        # the filter took nothing but the navigator's fixes
+        self.assertLessEqual(int(float(last.get("admitted", 0))), seen.get("/girona500/navigator", 0))
 
 
 if __name__ == "__main__":

@@ -12,6 +12,17 @@ service call counts:
 
 Every ignored caller is counted and reported (:meth:`CallerFilter.status` for
 ``/diagnostics``); the first message ignored from a caller gives a warning to log.
+
+Navigation (issue 21) goes through the same filter: ``access.navigation_publishers`` (COLA2's
+navigator node ``/girona500/navigator`` by default; empty: the first publisher seen), so a
+replayed bag or a misconfigured laptop publishing ``NavSts`` is never fused, whoever started
+first.
+
+Strangers on the bridge's own outputs (issue 21): :func:`output_publishers` sorts the other
+publishers of the setpoints and body force request topics (the ROS adapter asks the master
+who they are) into those a COLA2 vehicle is expected to have there (its controller, its
+teleoperation and its safety nodes: SPEC section 12) and strangers, for ``/diagnostics`` and
+the monitor.
 """
 from __future__ import annotations
 
@@ -19,7 +30,14 @@ from typing import NamedTuple, Sequence
 
 from ..params.bridge import AccessSettings, node_name, parse_access
 
-__all__ = ["AccessSettings", "CallerFilter", "Admission", "parse_access", "node_name"]
+__all__ = ["AccessSettings", "CallerFilter", "Admission", "parse_access", "node_name", "EXPECTED_COLA2",
+           "OutputPublishers", "output_publishers", "output_status"]
+
+#: COLA2 nodes expected to publish on the vehicle's setpoints / request topics (SPEC section 12):
+#: the controller co-publishes setpoints at 10 Hz, teleoperation and the safety supervisor
+#: (emergency surface) send their own. Matched on the last part of the node name.
+EXPECTED_COLA2 = ("controller", "teleoperation", "safety_supervisor", "safety", "setpoints_selector",
+                  "captain", "pilot")
 
 
 class Admission(NamedTuple):
@@ -66,3 +84,39 @@ class CallerFilter:
         values = {"allowed": allowed, "admitted": str(self.admitted)}
         values.update({f"ignored {k}": str(v) for k, v in sorted(self.ignored.items())})
         return (f"g500_onshore: {self.what} access", 1 if self.ignored else 0, msg, values)
+
+
+class OutputPublishers(NamedTuple):
+    """Who else publishes on one of the bridge's output topics."""
+
+    topic: str
+    expected: tuple[str, ...]       # COLA2's own nodes, expected there
+    strangers: tuple[str, ...]      # anyone else
+
+
+def output_publishers(topic: str, publishers: Sequence[str], own: Sequence[str],
+                      expected: Sequence[str] = EXPECTED_COLA2) -> OutputPublishers:
+    """Sort the publishers of ``topic`` (node names, as the master lists them) other than the
+    bridge's own (``own``: the bridge, and in simulation the link emulator relaying it)."""
+    mine = {node_name(o) for o in own}
+    exp, strange = [], []
+    for p in sorted({node_name(p) for p in publishers} - mine):
+        (exp if p.rstrip("/").rsplit("/", 1)[-1] in expected else strange).append(p)
+    return OutputPublishers(topic, tuple(exp), tuple(strange))
+
+
+def output_status(found: Sequence[OutputPublishers]) -> tuple[str, int, str, dict[str, str]]:
+    """(name, level 0/1, message, values) for ``/diagnostics``: strangers warn, COLA2's own
+    nodes are named as expected."""
+    strangers = [(f.topic, s) for f in found for s in f.strangers]
+    expected = [(f.topic, e) for f in found for e in f.expected]
+    if strangers:
+        msg = "other publishers on the bridge's outputs: " + ", ".join(f"{s} on {t}" for t, s in strangers)
+    elif expected:
+        msg = "only COLA2's own nodes beside the bridge (expected): " + ", ".join(sorted({e for _, e in expected}))
+    else:
+        msg = "no other publisher on the bridge's outputs"
+    values = {f"stranger {s}": t for t, s in strangers}
+    values.update({f"expected {e}": t for t, e in expected})
+    values["strangers"] = str(len(strangers))
+    return ("g500_onshore: output topics", 1 if strangers else 0, msg, values)

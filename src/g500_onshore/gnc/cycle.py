@@ -36,6 +36,7 @@ from ..vehicle.thrusters import shared_thruster_model
 from .arbiter import Decision, PriorityArbiter
 from .control import Controller
 from .coverage import mission_tolerances, mission_waypoints
+from .eta import MissionClock
 from .guidance import GuidanceOutput, PathGuidance, along_track, cross_track_error
 from .navigation import Estimate, NavigationFilter, Verdict
 from .prediction import LoopPredictor, predictor_settings
@@ -96,6 +97,10 @@ class ControlCycle:
         self._needs_start = True
         self._last_g: GuidanceOutput | None = None
         self._last: tuple[Estimate | None, Decision | None] = (None, None)
+        # the mission's own clock (issue 21): horizontal leg lengths, what follows each waypoint
+        legs = [math.dist(a[:2], b[:2]) for a, b in zip(self.waypoints, self.waypoints[1:])]
+        self._after = [sum(legs[k:]) for k in range(len(self.waypoints))]
+        self.clock = MissionClock(len(self.waypoints), sum(legs))
         if autostart:
             self.arbiter.start()
 
@@ -152,12 +157,14 @@ class ControlCycle:
 
     def snapshot(self) -> dict[str, Any]:
         """Mission progress to persist (survives a bridge restart)."""
-        return {"guidance": self.guidance.snapshot(), "waypoints": [list(w) for w in self.waypoints]}
+        return {"guidance": self.guidance.snapshot(), "waypoints": [list(w) for w in self.waypoints],
+                "mission_clock": self.clock.snapshot()}
 
     def restore(self, state: dict[str, Any]) -> None:
         """Restore persisted progress: the mission is paused on the saved waypoint (whether or
         not it had been started) and autonomy stays off until the resume service."""
         self.guidance.restore(state["guidance"])
+        self.clock.restore(state.get("mission_clock"))
         self._needs_start = False
         self._resume_pending = True
         if self.arbiter.mode != "running":
@@ -195,6 +202,7 @@ class ControlCycle:
             if self._needs_start:
                 # a new mission: the first leg runs from where the vehicle is
                 self.guidance.start(est.position, now)
+                self.clock.started(now)
                 self._needs_start = self._resume_pending = False
                 self.control.reset()
             elif self._resume_pending:
@@ -267,8 +275,23 @@ class ControlCycle:
                 t=now, source=source, mission_state=state, phase=Phase(self.guidance.phase),
                 active_waypoint=self.guidance.active_waypoint, n_waypoints=len(self.waypoints),
                 reason=decision.reason, saturated=cmd.saturated)
+        remaining = self._remaining(est, progress)
+        self.clock.update(now, source is Driver.AUTONOMY, progress.phase.value)
+        progress = replace(progress, mission_start=self.clock.start, path_length=self.clock.path_length,
+                           path_remaining=remaining,
+                           eta=self.clock.eta(remaining, progress.active_waypoint, progress.phase.value))
         self._last = (est, decision)
         return CycleResult(cmd, progress, xte, psi_d, g, est, decision)
+
+    def _remaining(self, est: Estimate | None, progress: Progress) -> float:
+        """Horizontal path left [m]: estimate -> active waypoint, then the legs after it (NaN
+        before the mission started or without an estimate; 0 when done)."""
+        if progress.phase is Phase.DONE:
+            return 0.0
+        k = progress.active_waypoint
+        if not self.guidance.started or est is None or not 0 <= k < len(self.waypoints):
+            return math.nan
+        return math.dist((est.north, est.east), self.waypoints[k][:2]) + self._after[k]
 
     def diagnostics(self) -> list[tuple[str, int, str, dict[str, str]]]:
         """(name, level 0/1/2, message, values) of the filter and the arbiter after the last

@@ -204,10 +204,13 @@ class ClockSettings:
 @dataclass(frozen=True)
 class AccessSettings:
     """``access`` section (``gnc/access.py``): ``joystick_publishers`` (empty: the first
-    publisher seen) and ``service_callers`` (empty: anyone), node names."""
+    publisher seen), ``service_callers`` (empty: anyone) and ``navigation_publishers`` (issue
+    21; COLA2's navigator ``/girona500/navigator`` in ``config/bridge.yaml``; empty: the first
+    publisher seen), node names."""
 
     joystick_publishers: tuple[str, ...]
     service_callers: tuple[str, ...]
+    navigation_publishers: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -369,11 +372,12 @@ def _names(name: str, value: Any) -> tuple[str, ...]:
 
 
 def parse_access(m: Mapping[str, Any], name: str = f"{_P}.access") -> AccessSettings:
-    """The ``access`` section (both keys required)."""
+    """The ``access`` section (every key required)."""
     m = mapping(name, m)
-    _all_keys(name, m, ("joystick_publishers", "service_callers"))
+    _all_keys(name, m, ("joystick_publishers", "service_callers", "navigation_publishers"))
     return AccessSettings(_names(f"{name}.joystick_publishers", m["joystick_publishers"]),
-                          _names(f"{name}.service_callers", m["service_callers"]))
+                          _names(f"{name}.service_callers", m["service_callers"]),
+                          _names(f"{name}.navigation_publishers", m["navigation_publishers"]))
 
 
 def _parse(data: Mapping[str, Any], origin: str) -> BridgeSettings:

@@ -4,8 +4,8 @@ drive, item 4). The decisions are theirs; this module reads the parameters and t
 node names from the messages.
 
 Parameters: the ``clock`` and ``access`` sections of the bridge configuration, with the
-private parameters ``~clock_offset``, ``~joystick_publishers`` and ``~service_callers`` over
-them; a bad one is a :class:`~g500_onshore.params.ParameterError` naming the private
+private parameters ``~clock_offset``, ``~joystick_publishers``, ``~service_callers`` and
+``~navigation_publishers`` (issue 21: whose ``NavSts`` is fused) over them; a bad one is a :class:`~g500_onshore.params.ParameterError` naming the private
 parameter when it was the one given.
 """
 from __future__ import annotations
@@ -23,7 +23,8 @@ __all__ = ["InputAdmission", "caller_of"]
 #: private parameter -> (bridge section, key)
 _PRIVATE = (("clock_offset", "clock", "offset"),
             ("joystick_publishers", "access", "joystick_publishers"),
-            ("service_callers", "access", "service_callers"))
+            ("service_callers", "access", "service_callers"),
+            ("navigation_publishers", "access", "navigation_publishers"))
 
 
 def caller_of(msg: Any) -> str:
@@ -38,10 +39,12 @@ class InputAdmission:
     Not thread-safe: the node calls it under its own lock (the callbacks update it).
     """
 
-    def __init__(self, clock: ClockOffset, joystick: CallerFilter, services: CallerFilter) -> None:
+    def __init__(self, clock: ClockOffset, joystick: CallerFilter, services: CallerFilter,
+                 navigation: CallerFilter | None = None) -> None:
         self.clock = clock
         self.joystick = joystick
         self.services = services
+        self.navigation = navigation if navigation is not None else CallerFilter("navigation", first_seen=True)
 
     @classmethod
     def from_params(cls, get: RP.Getter) -> "InputAdmission":
@@ -62,7 +65,8 @@ class InputAdmission:
             raise P.ParameterError(given[exc.name], str(exc).split(": ", 1)[-1]) from None
         return cls(ClockOffset(clock_settings),
                    CallerFilter("joystick messages", acc.joystick_publishers, first_seen=True),
-                   CallerFilter("mission service calls", acc.service_callers))
+                   CallerFilter("mission service calls", acc.service_callers),
+                   CallerFilter("navigation", acc.navigation_publishers, first_seen=True))
 
     def correct(self, sample: Any, now: float) -> Any:
         """Measure a navigation sample's stamp offset and correct it (``clock.offset``: auto or a
@@ -83,6 +87,10 @@ class InputAdmission:
     def admit_service(self, req: Any) -> Admission:
         return self.services.admit(caller_of(req))
 
+    def admit_navigation(self, msg: Any) -> Admission:
+        return self.navigation.admit(caller_of(msg))
+
     def status(self) -> list:
-        """The three ``/diagnostics`` statuses: clock offset, joystick and service callers."""
-        return [self.clock.status(), self.joystick.status(), self.services.status()]
+        """The ``/diagnostics`` statuses: clock offset, joystick, service callers, navigation
+        publishers."""
+        return [self.clock.status(), self.joystick.status(), self.services.status(), self.navigation.status()]

@@ -14,7 +14,10 @@ from typing import Any, Callable
 from .admission import InputAdmission
 from .convert import joy_to_sample, navsts_to_sample, rejection, safely, safety_to_sample
 
-__all__ = ["BridgeInputs"]
+__all__ = ["BridgeInputs", "FOREIGN"]
+
+#: The rejection reason of navigation from a publisher not in ``~navigation_publishers``.
+FOREIGN = "foreign publisher"
 
 
 class BridgeInputs:
@@ -74,6 +77,10 @@ class BridgeInputs:
 
     def on_nav(self, msg: Any) -> None:
         try:
+            if not self.admitted(self.admission.admit_navigation, msg):
+                # a stranger's navigation (issue 21): never fused, counted, named once in a warning
+                self.nav_rejects[FOREIGN] = self.nav_rejects.get(FOREIGN, 0) + 1
+                return
             now = self._now()
             sample, reason = safely(navsts_to_sample, msg)
             if reason is None:

@@ -1,7 +1,7 @@
 """``g500 monitor``: the live one-screen summary of a running bridge, from the ROS graph.
 
 A thin rospy shell around :class:`g500_onshore.trials.monitor.LiveMonitor`: it subscribes the
-bridge's ``mission_progress`` and odometry, the navigation the bridge receives and the
+bridge's ``mission_progress``, odometry and ``/diagnostics`` (strangers on its topics), the navigation the bridge receives and the
 setpoints it sends (topic names from ``config/topics.yaml``, overridable), and once per
 ``period`` of wall time prints the summary — as one screen (redrawn in place on a terminal)
 or, with ``json_lines``, one JSON object per line. Times are the graph's ROS time (simulated
@@ -32,6 +32,7 @@ def run_monitor(*, json_lines: bool = False, period: float = 1.0, count: int | N
 
     import rosgraph
     import rospy
+    from diagnostic_msgs.msg import DiagnosticArray
     from nav_msgs.msg import Odometry
     from std_msgs.msg import String
 
@@ -60,6 +61,9 @@ def run_monitor(*, json_lines: bool = False, period: float = 1.0, count: int | N
                          safe(lambda m: mon.on_navigation(rospy.get_time(), to_sec(m.header.stamp))), queue_size=50),
         rospy.Subscriber(setpoints_topic or topics.thruster_setpoints, rospy_class("Setpoints"),
                          safe(lambda m: mon.on_setpoints(rospy.get_time())), queue_size=50),
+        rospy.Subscriber("/diagnostics", DiagnosticArray,
+                         safe(lambda m: mon.on_diagnostics([(st.name, {kv.key: kv.value for kv in st.values})
+                                                            for st in m.status])), queue_size=10),
         rospy.Subscriber(topics.odometry, Odometry,
                          safe(lambda m: mon.on_estimate(rospy.get_time(), m.pose.pose.position.z)), queue_size=10),
     ]

@@ -92,6 +92,7 @@ class OnshoreNode:
         self.inputs.subscribe(self.topics)
         self.services = [rospy.Service(f"~{what}", Trigger, functools.partial(self._trigger, what))
                          for what in SERVICES]
+        self.outputs = self._watch_outputs()     # strangers on our output topics (issue 21)
         self.viz = VizPublisher.for_mission(rospy.Publisher, self.topics, self.settings.viz, self.mission,
                                             self.waypoints)
         self._start()
@@ -163,6 +164,13 @@ class OnshoreNode:
         self._end_at: float | None = None
         self._end_reason = ""
         self.cycles = 0
+
+    def _watch_outputs(self) -> Any:
+        from .publishers import BODY_FORCE_REQ, OutputWatch
+
+        t = self.topics
+        own = [self.name, RP.get_str(self.rospy.get_param, "link_emulator_node", "/link_emulator")]
+        return OutputWatch(self.rospy, [t["thruster_setpoints"], t.get("body_force_req", BODY_FORCE_REQ)], own)
 
     def _advertise(self) -> None:
         from diagnostic_msgs.msg import DiagnosticArray
@@ -293,6 +301,7 @@ class OnshoreNode:
             with self._lock:
                 items = list(diag()) if callable(diag) else list(getattr(result, "diagnostics", []))
                 items += self.admission.status()       # the callbacks update these: under the lock
+            items.append(self.outputs.status())
             self.pub_diag.publish(diagnostics_to_msg(items + [self._own_status()], now, self.hardware_id))
 
     def _own_status(self) -> tuple:

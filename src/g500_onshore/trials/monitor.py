@@ -7,7 +7,11 @@ arrived, and :meth:`LiveMonitor.summary` answers, at any time ``now``:
 * who drives (joystick, stop, safety, autonomy, idle) and the mission state; waypoint k of n
   (counted from 1, as the operator does) and the phase;
 * cross-track error (Eq. 16) and depth error (estimate depth − target depth);
-* elapsed mission time and ETA (legs behind plus the along-track part of the active one);
+* elapsed mission time and ETA: from the mission's start as the bridge knows it and the path
+  remaining it reports (``mission_start``, ``path_remaining``, ``path_length`` of the progress
+  record, issue 21), so a monitor started mid-mission is right at once: the bridge's ETA
+  (path remaining at its mean tracking speed plus the turns to come, ``gnc/eta.py``). Records without them (an older bridge): from the first
+  autonomy record seen and the share of legs behind plus the along-track part of the active one;
 * navigation age (now − the newest fix's ``header.stamp``) and rate, setpoint rate, over the
   last ``window`` seconds;
 * link loss estimate: the share of navigation fixes missing from the stream, from their
@@ -27,7 +31,7 @@ from typing import Any, Mapping, Sequence
 
 from ..records import Progress
 
-__all__ = ["LiveMonitor", "MonitorSummary", "mission_fraction", "render"]
+__all__ = ["LiveMonitor", "MonitorSummary", "mission_clock", "mission_fraction", "render"]
 
 _SAFETY_DRIVERS = ("safety", "stop")
 
@@ -57,6 +61,39 @@ def mission_fraction(progress: Any) -> float:
     return min(1.0, (k - 1 + part) / (n - 1))
 
 
+def mission_clock(p: Mapping[str, Any], t_first_auto: float | None = None) -> tuple[float | None, float | None]:
+    """(elapsed, ETA) [s] of the mission from a progress record's mapping.
+
+    With the bridge's ``mission_start``: elapsed = t - mission_start, and ETA the bridge's
+    ``eta`` (:mod:`~g500_onshore.gnc.eta`), else path remaining x elapsed / path flown (the
+    mean speed along the path so far; None until 2 % of the path is flown). Otherwise (older records) elapsed counts from ``t_first_auto``,
+    the first autonomy record seen, and ETA from :func:`mission_fraction`."""
+    t_rec = _finite(p.get("t"))
+    done = p.get("phase") == "done"
+    start = _finite(p.get("mission_start"))
+    remaining, length = _finite(p.get("path_remaining")), _finite(p.get("path_length"))
+    if t_rec is not None and start is not None:
+        elapsed = max(0.0, t_rec - start)
+        if done:
+            return elapsed, 0.0
+        eta = _finite(p.get("eta"))
+        if eta is not None:                    # the bridge's own (gnc/eta.py: speed and turns)
+            return elapsed, eta
+        if remaining is None or length is None or length <= 0.0:
+            return elapsed, None
+        flown = length - remaining
+        if flown < 0.02 * length or elapsed <= 0.0:
+            return elapsed, None
+        return elapsed, remaining * elapsed / flown
+    elapsed = (t_rec - t_first_auto) if (t_rec is not None and t_first_auto is not None) else None
+    if done:
+        return elapsed, 0.0
+    frac = mission_fraction(p) if p else 0.0
+    if elapsed is not None and frac > 0.05:
+        return elapsed, elapsed / frac - elapsed
+    return elapsed, None
+
+
 @dataclass(frozen=True)
 class MonitorSummary:
     """One refresh of ``g500 monitor`` (``--json`` prints it as one object per line)."""
@@ -79,6 +116,11 @@ class MonitorSummary:
     safety_reason: str | None
     safety_at: float | None       # [s] when that reason was last seen
     reason: str | None            # the bridge's current reason for withholding thrust, if any
+    # strangers on our topics (issue 21, from the bridge's /diagnostics): navigation ignored per
+    # publisher, and the other publishers on the bridge's output topics
+    navigation_ignored: dict[str, int] | None = None
+    output_strangers: tuple[str, ...] | None = None
+    output_expected: tuple[str, ...] | None = None
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -106,6 +148,8 @@ class LiveMonitor:
         self._depth: float | None = None
         self._t_auto: float | None = None
         self._safety: tuple[str, float] | None = None
+        self._nav_ignored: dict[str, int] | None = None
+        self._outputs: tuple[tuple[str, ...], tuple[str, ...]] | None = None
 
     def _trim(self, q: deque, now: float, key: Any = None) -> None:
         lo = now - self.window
@@ -127,6 +171,24 @@ class LiveMonitor:
         reason = rec.get("reason") or ""
         if driver in _SAFETY_DRIVERS and reason:
             self._safety = (str(reason), now)
+
+    def on_diagnostics(self, statuses: Sequence[tuple[str, Mapping[str, str]]]) -> None:
+        """The bridge's ``/diagnostics`` statuses as (name, values): its navigation access
+        (``ignored <node>`` counts) and its output topics (``stranger <node>`` /
+        ``expected <node>``)."""
+        for name, values in statuses:
+            if name.endswith(": navigation access"):
+                ignored = {}
+                for k, v in values.items():
+                    if k.startswith("ignored "):
+                        try:
+                            ignored[k[len("ignored "):]] = int(float(v))
+                        except ValueError:
+                            continue
+                self._nav_ignored = ignored
+            elif name.endswith(": output topics"):
+                self._outputs = (tuple(sorted(k[len("stranger "):] for k in values if k.startswith("stranger "))),
+                                 tuple(sorted(k[len("expected "):] for k in values if k.startswith("expected "))))
 
     def on_navigation(self, now: float, stamp: float) -> None:
         """A navigation fix arrived at ``now`` with ``header.stamp`` = ``stamp``."""
@@ -184,14 +246,7 @@ class LiveMonitor:
         if self._depth is not None and isinstance(target, (list, tuple)) and len(target) >= 3:
             t3 = _finite(target[2])
             depth_err = None if t3 is None else self._depth - t3
-        t_rec = _finite(p.get("t"))
-        elapsed = (t_rec - self._t_auto) if (t_rec is not None and self._t_auto is not None) else None
-        frac = mission_fraction(p) if p else 0.0
-        eta = None
-        if p.get("phase") == "done":
-            eta = 0.0
-        elif elapsed is not None and frac > 0.05:
-            eta = elapsed / frac - elapsed
+        elapsed, eta = mission_clock(p, self._t_auto)
         nav_age = (now - self._nav[-1][1]) if self._nav else None
         sats = [s for _, s in self._progress_times]
         driver = state = None
@@ -208,6 +263,9 @@ class LiveMonitor:
             safety_reason=self._safety[0] if self._safety else None,
             safety_at=self._safety[1] if self._safety else None,
             reason=p.get("reason") or None,
+            navigation_ignored=None if self._nav_ignored is None else dict(self._nav_ignored),
+            output_strangers=None if self._outputs is None else self._outputs[0],
+            output_expected=None if self._outputs is None else self._outputs[1],
         )
 
 
@@ -228,6 +286,12 @@ def render(s: MonitorSummary) -> str:
         f"   saturated {_f(None if s.saturation is None else 100 * s.saturation, '.0f', ' %'):>5s}",
         f"  last safety: {s.safety_reason or 'none'}" + (f" (at t = {s.safety_at:.1f} s)" if s.safety_at is not None else ""),
     ]
+    if s.navigation_ignored:
+        lines.append("  navigation ignored from " + ", ".join(f"{k} ({v})" for k, v in sorted(s.navigation_ignored.items())))
+    if s.output_strangers:
+        lines.append("  other publishers on our outputs: " + ", ".join(s.output_strangers))
+    if s.output_expected:
+        lines.append("  COLA2 nodes on our outputs (expected): " + ", ".join(s.output_expected))
     if s.reason and s.reason != s.safety_reason:
         lines.append(f"  now: {s.reason}")
     return "\n".join(lines)

@@ -54,7 +54,7 @@ def test_unknown_caller_is_not_obeyed_once_a_publisher_is_known():
                                             ("service_callers", [""], "bridge.access.service_callers"),
                                             ("drivers", [], "bridge.access.drivers")])
 def test_bad_access_parameter_is_named(key, value, name):
-    data = {"joystick_publishers": [], "service_callers": []}
+    data = {"joystick_publishers": [], "service_callers": [], "navigation_publishers": []}
     data[key] = value
     with pytest.raises(ParameterError) as exc:
         parse_access(data)
@@ -62,5 +62,33 @@ def test_bad_access_parameter_is_named(key, value, name):
 
 
 def test_names_from_a_string_list():
-    assert parse_access({"joystick_publishers": "joy_node, /b", "service_callers": []}).joystick_publishers == (
+    assert parse_access({"joystick_publishers": "joy_node, /b", "service_callers": [],
+                         "navigation_publishers": []}).joystick_publishers == (
         "/joy_node", "/b")
+
+
+# ---------------------------------------------------------------- issue 21: strangers on our topics
+def test_navigation_is_fused_only_from_colas_navigator_by_default():
+    assert CONFIG.navigation_publishers == ("/girona500/navigator",)
+    f = CallerFilter("navigation", CONFIG.navigation_publishers, first_seen=True)
+    first = f.admit("/spoofer")                 # started first: still not obeyed
+    assert not first.admitted and "/spoofer" in first.warning and "/girona500/navigator" in first.warning
+    assert f.admit("/girona500/navigator").admitted
+    assert not f.admit("/spoofer").admitted and f.ignored == {"/spoofer": 2}
+    name, level, msg, values = f.status()
+    assert level == 1 and "/spoofer (2)" in msg and values["ignored /spoofer"] == "2"
+
+
+def test_output_publishers_sorted_into_colas_own_and_strangers():
+    from g500_onshore.gnc.access import output_publishers, output_status
+
+    found = output_publishers("/girona500/controller/thruster_setpoints",
+                              ["/onshore", "/link_emulator", "/girona500/controller", "/girona500/teleoperation",
+                               "/girona500/safety_supervisor", "/laptop_test"], own=["/onshore", "link_emulator"])
+    assert found.expected == ("/girona500/controller", "/girona500/safety_supervisor", "/girona500/teleoperation")
+    assert found.strangers == ("/laptop_test",)
+    name, level, msg, values = output_status([found])
+    assert level == 1 and "/laptop_test on /girona500/controller/thruster_setpoints" in msg
+    assert values["strangers"] == "1" and "expected /girona500/controller" in values
+    quiet = output_status([output_publishers("/t", ["/onshore", "/girona500/controller"], own=["/onshore"])])
+    assert quiet[1] == 0 and "expected" in quiet[2] and "/girona500/controller" in quiet[2]

@@ -12,7 +12,7 @@ from g500_onshore.records import JoySample, NavSample, SafetySample
 
 PROGRESS_KEYS = {"t", "segment", "start", "target", "active_waypoint", "n_waypoints", "phase", "source",
                  "mission_state", "reason", "cross_track", "along_track", "psi_d", "saturated", "frame_id",
-                 "clock"}
+                 "clock", "mission_start", "path_remaining", "path_length", "eta"}
 
 
 def make_cycle(mode: str = "pathframe", autostart: bool = True, mission=None) -> ControlCycle:

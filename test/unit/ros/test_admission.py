@@ -34,7 +34,7 @@ def test_defaults_obey_the_first_joystick_and_any_service_caller() -> None:
     assert not verdict.admitted and "/joy_b" in verdict.warning
     assert adm.admit_service(_msg("/anyone")).admitted
     names = [s[0] for s in adm.status()]
-    assert len(names) == 3 and "access" in names[1] and "access" in names[2]
+    assert len(names) == 4 and "access" in names[1] and "access" in names[2] and "navigation" in names[3]
 
 
 def test_private_parameters_override_the_bridge_file() -> None:

@@ -56,9 +56,11 @@ def _inputs(t: float, verdict: Verdict = Verdict(True, "accepted"), **params) ->
     return BridgeInputs(rospy, cycle, threading.RLock(), InputAdmission.from_params(get)), rospy, cycle
 
 
-def _navsts(stamp: float):
-    return C.sample_to_navsts(NavSample(stamp=stamp, north=1.0, east=2.0, depth=4.0, yaw=0.1, u=0.5,
-                                        latitude=41.98, longitude=3.21))
+def _navsts(stamp: float, caller: str = "/girona500/navigator"):
+    msg = C.sample_to_navsts(NavSample(stamp=stamp, north=1.0, east=2.0, depth=4.0, yaw=0.1, u=0.5,
+                                       latitude=41.98, longitude=3.21))
+    msg._connection_header = {"callerid": caller}
+    return msg
 
 
 def _joy(caller: str) -> Joy:
@@ -76,6 +78,18 @@ def test_navigation_goes_to_the_cycle_and_a_rejection_is_counted_with_the_clock_
     assert "ahead" in rospy.warnings[-1] and "1 so far" in rospy.warnings[-1]
     inputs.on_nav(object())                    # not a NavSts: counted, never raised
     assert sum(inputs.navigation_rejected().values()) == 2 and len(cycle.navigation) == 1
+
+
+def test_navigation_from_a_stranger_is_never_fused_and_is_named() -> None:
+    inputs, rospy, cycle = _inputs(100.1)
+    inputs.on_nav(_navsts(100.0, caller="/spoofer"))      # before the navigator: still a stranger
+    inputs.on_nav(_navsts(100.05))
+    inputs.on_nav(_navsts(100.06, caller="/spoofer"))
+    assert len(cycle.navigation) == 1 and cycle.navigation[0][0].stamp == pytest.approx(100.05)
+    assert inputs.navigation_rejected() == {"navigation_rejected_foreign publisher": 2}
+    assert sum("/spoofer" in w for w in rospy.warnings) == 1     # named once
+    name, level, msg, values = inputs.admission.status()[-1]
+    assert "navigation" in name and level == 1 and values["ignored /spoofer"] == "2"
 
 
 def test_the_joystick_of_an_intruder_is_ignored_and_receive_times_increase() -> None:

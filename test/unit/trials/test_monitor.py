@@ -68,3 +68,71 @@ def test_fraction() -> None:
     m.on_navigation(math.nan, 1.0)
     m.on_estimate(1.0, math.inf)
     assert m.summary(2.0).nav_rate is None
+
+
+# ---------------------------------------------------------------- issue 21: the mission's own time
+class _ProgressTap:
+    """A recorder for the headless loop that keeps the progress records only."""
+
+    def __init__(self) -> None:
+        self.records: list[dict] = []
+
+    def progress(self, t, p) -> None:
+        self.records.append(p.as_dict())
+
+    def __getattr__(self, name):
+        return lambda *a, **k: None
+
+
+@pytest.fixture(scope="module")
+def harsh_progress() -> list[dict]:
+    from g500_onshore import params as P
+    from g500_onshore.sim.loop import simulate_mission
+
+    tap = _ProgressTap()
+    simulate_mission(P.load_mission(P.config_path("mission_harbour.yaml")), P.load_scenario("harsh"), recorder=tap)
+    return tap.records
+
+
+def test_monitor_started_at_60_percent_knows_the_time_left(harsh_progress) -> None:
+    recs = harsh_progress
+    t_done = next(r["t"] for r in recs if r["phase"] == "done")
+    t0 = next(r["mission_start"] for r in recs if math.isfinite(r["mission_start"] or math.nan))
+    t60 = t0 + 0.6 * (t_done - t0)
+    later = [r for r in recs if t60 <= r["t"] < t_done]
+    m = LiveMonitor()                                # started at 60 %: it saw nothing before
+    m.on_progress(later[0]["t"], later[0])
+    s = m.summary(later[0]["t"])
+    left = t_done - later[0]["t"]
+    assert s.elapsed == pytest.approx(later[0]["t"] - t0)
+    assert s.eta == pytest.approx(left, rel=0.15), (s.eta, left)
+    # and the ETA decreases as the vehicle advances (sampled every 10 s)
+    etas = []
+    for r in later[::100]:
+        m.on_progress(r["t"], r)
+        etas.append(m.summary(r["t"]).eta)
+    assert all(b < a for a, b in zip(etas, etas[1:])), etas
+
+
+def test_mission_start_survives_the_json_and_old_records_still_count() -> None:
+    from g500_onshore.records import Progress
+    from g500_onshore.trials.monitor import mission_clock
+
+    p = Progress(t=50.0, mission_start=10.0, path_remaining=30.0, path_length=90.0, active_waypoint=1,
+                 n_waypoints=3)
+    back = Progress.from_json(p.to_json())
+    assert (back.mission_start, back.path_remaining, back.path_length) == (10.0, 30.0, 90.0)
+    assert mission_clock(back.as_dict()) == (pytest.approx(40.0), pytest.approx(20.0))
+    assert mission_clock(_progress(20.0), t_first_auto=10.0)[0] == pytest.approx(10.0)
+
+
+def test_strangers_from_the_diagnostics_are_shown() -> None:
+    m = LiveMonitor()
+    m.on_diagnostics([("g500_onshore: navigation access", {"allowed": "/girona500/navigator", "ignored /spoofer": "12"}),
+                      ("g500_onshore: output topics", {"stranger /laptop": "/x", "expected /girona500/controller": "/x",
+                                                       "strangers": "1"})])
+    s = m.summary(1.0)
+    assert s.navigation_ignored == {"/spoofer": 12}
+    assert s.output_strangers == ("/laptop",) and s.output_expected == ("/girona500/controller",)
+    text = render(s)
+    assert "/spoofer (12)" in text and "/laptop" in text and "expected" in text
