@@ -110,8 +110,8 @@ class Mission(unittest.TestCase):
         for s in spoofers:
             self.assertGreater(seen.get(s, 0), 100, f"{s} published (this node saw {seen})")
             ignored = int(float(last.get(f"ignored {s}", 0)))
-            # the bridge's last status is up to a second older than this node's count
-            self.assertGreaterEqual(ignored, seen[s] - 40, f"{s}: {ignored} ignored of {seen[s]} seen")
+            # the bridge hears none before it starts, and its last status is a second old
+            self.assertGreaterEqual(ignored, 0.9 * seen[s], f"{s}: {ignored} ignored of {seen[s]} seen")
         self.assertEqual(last.get("allowed"), "/girona500/navigator")
         # the filter took nothing but the navigator's fixes
         self.assertLessEqual(int(float(last.get("admitted", 0))), seen.get("/girona500/navigator", 0))
