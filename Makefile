@@ -64,7 +64,7 @@ test-ros: setup
 	$(PY) -m pytest $(ROS_TESTS)
 
 SCENARIO ?= harsh
-TIME_FACTOR ?= 10
+TIME_FACTOR ?= 20
 
 demo: setup
 	$(PY) -m g500_onshore.cli demo --scenario $(SCENARIO) --time-factor $(TIME_FACTOR)

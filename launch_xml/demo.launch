@@ -5,7 +5,7 @@
   <arg name="scenario" default="paper"/>
   <arg name="mission" default="$(find g500_onshore)/config/mission_harbour.yaml"/>
   <arg name="mode" default=""/>
-  <arg name="time_factor" default="10.0"/>
+  <arg name="time_factor" default="20.0"/>
   <arg name="link" default="true"/>
   <arg name="seed" default="1"/>
   <arg name="max_mission_time" default="900"/>

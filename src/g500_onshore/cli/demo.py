@@ -10,7 +10,7 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     m.add_argument("--scenario", default="harsh", metavar="NAME|FILE",
                    help="built-in scenario (paper, harsh) or a scenario YAML (default harsh)")
     m.add_argument("--out", metavar="DIR", help="run folder (default runs/<timestamp>)")
-    m.add_argument("--time-factor", type=float, default=10.0, help="simulated seconds per wall second")
+    m.add_argument("--time-factor", type=float, default=20.0, help="simulated seconds per wall second")
     m.set_defaults(run=run)
     return m
 

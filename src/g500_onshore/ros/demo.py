@@ -6,7 +6,9 @@
 2. follows ``mission_progress`` and shows waypoint k/n, elapsed mission time and an ETA;
 3. the bridge ends the launch when the mission is done (or after ``max_mission_time``);
    rosbag closes the bag cleanly on the launch's shutdown;
-4. analyses the bag (``trials/analysis/``) and writes the report into the run folder
+4. leaves an MCAP copy of the bag beside it (``demo.mcap``, issue 21: for Foxglove and
+   PlotJuggler; ``trials/bagio/convert.py``);
+5. analyses the bag (``trials/analysis/``) and writes the report into the run folder
    ``runs/<timestamp>/``, then prints the Table 4 indicators beside the article's.
 """
 from __future__ import annotations
@@ -24,7 +26,7 @@ from typing import Any
 from ..params import CONFIG_DIR, load_mission, load_topics
 from ..records import Progress
 from ..trials.indicators import ARTICLE_TABLE4
-from ..trials.monitor import mission_fraction
+from ..trials.monitor import mission_clock
 from .processes import free_port, ros_env, stop_group
 
 __all__ = ["run_demo"]
@@ -57,9 +59,10 @@ class _Monitor:
         self.last = p
         k, n = p.active_waypoint, p.n_waypoints
         driver, phase = str(p.source), str(p.phase)
-        elapsed = t - self.t0 if self.t0 is not None else 0.0
-        frac = mission_fraction(p)
-        eta = (elapsed / frac - elapsed) if frac > 0.05 else math.nan
+        # the mission's own clock, as the bridge knows it (issue 21; trials/monitor.py)
+        el, et = mission_clock(p.as_dict(), self.t0)
+        elapsed = el if el is not None else 0.0
+        eta = et if et is not None else math.nan
         key = (k, driver if phase != "done" else "done")
         now = time.monotonic()
         if key != self._printed or now - self._last_print > self.PRINT_EVERY:
@@ -77,7 +80,26 @@ class _Monitor:
                 f"elapsed {elapsed:6.1f} s  {eta_s}  e = {e_s}{reason}")
 
 
-def run_demo(scenario: str = "paper", out: str | None = None, time_factor: float = 10.0,
+def _mcap_copy(bag: Path) -> Path | None:
+    """``demo.mcap`` beside the ROS 1 bag (issue 21): ROS 2 profile (rosbags' converter), else
+    the ROS 1 profile with the bytes unchanged; None (with a line saying why) if neither works."""
+    from ..trials.bagio.convert import bag_to_ros1_mcap, convert_bag
+
+    dst = bag.with_name(bag.name.split(".bag")[0] + ".mcap")
+    try:
+        return convert_bag(bag, dst, overwrite=True)
+    except Exception as exc:  # noqa: BLE001 - the ROS 1 bag is the record; the copy is a convenience
+        first = exc
+    try:
+        if dst.exists():
+            dst.unlink()
+        return bag_to_ros1_mcap(bag, dst)
+    except Exception as exc:  # noqa: BLE001
+        print(f"g500 demo: no MCAP copy ({first}; {exc})", flush=True)
+        return None
+
+
+def run_demo(scenario: str = "paper", out: str | None = None, time_factor: float = 20.0,
              wall_timeout: float = 900.0) -> int:
     """Run the demo; returns the exit status (0: mission completed and analysed)."""
     import rospy
@@ -148,6 +170,7 @@ def run_demo(scenario: str = "paper", out: str | None = None, time_factor: float
         else:
             print(f"g500 demo: error: no bag was recorded (see {run_dir / 'roslaunch.log'})", file=sys.stderr)
             return 2
+    mcap = _mcap_copy(bag)
     data = read_trial(bag, recover=True)
     result = analyse_trial(data, mission)
     report = write_report(result, run_dir)
@@ -166,6 +189,8 @@ def run_demo(scenario: str = "paper", out: str | None = None, time_factor: float
                                else f"{len(happened)} interruption(s)"))
     for line in happened:
         print(f"  {line}")
+    if mcap is not None:
+        print(f"MCAP copy of the bag (Foxglove, PlotJuggler, g500 analyse): {mcap.resolve()}")
     print(f"report: {report.resolve()}")
     return 0 if m.get("completed") else 1
 
