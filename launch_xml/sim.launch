@@ -15,6 +15,8 @@
   <arg name="exit_when_done" default="false" doc="the bridge ends the launch once the mission is done"/>
   <arg name="max_mission_time" default="0" doc="bridge ends the launch after this much time (0: never)"/>
   <arg name="state_file" default="" doc="bridge state file ('' = no persistence: every run starts afresh)"/>
+  <arg name="restore_state" default="false" doc="a (re)started bridge restores the state file's unfinished mission, paused"/>
+  <arg name="resume_after_restart" default="false" doc="a restarted bridge resumes by itself when its state is fresh and the vehicle near the path (opt-in)"/>
   <arg name="bridge_output" default="screen"/>
   <arg name="bridge_prefix" default="" doc="launch-prefix of the bridge (tests: start it late)"/>
   <arg name="bridge_respawn" default="false" doc="roslaunch restarts the bridge when it dies (the crash test)"/>
@@ -57,7 +59,8 @@
     <param name="mode" value="$(arg mode)"/>
     <param name="autostart" value="$(arg autostart)"/>
     <param name="state_file" value="$(arg state_file)"/>
-    <param name="restore_state" value="false"/>
+    <param name="restore_state" value="$(arg restore_state)"/>
+    <param name="resume_after_restart" value="$(arg resume_after_restart)"/>
     <param name="exit_when_done" value="$(arg exit_when_done)"/>
     <param name="max_mission_time" value="$(arg max_mission_time)"/>
     <rosparam param="navigation_publishers" subst_value="true">$(arg navigation_publishers)</rosparam>

@@ -478,3 +478,23 @@ class PriorityArbiter:
             return self._decision(now, "idle", f"unknown mission state {mission_state!r}", safety_reason)
         return self._autonomy(now, autonomy, safety_reason)
 
+    # ------------------------------------------------------------------ persistence (issue 21)
+    def latches(self) -> dict[str, Any]:
+        """What a restarted bridge must not forget: the mission mode, the operator's override
+        and stop, the supervisor-abort and navigation-loss latches (``restore_latches``)."""
+        return {"mode": self._mode, "override": self._owner == "joystick", "stop": self._stop,
+                "abort_latch": self._abort_latch, "nav_latch": self._nav_latch}
+
+    def restore_latches(self, data: Any) -> None:
+        """Set the latches of :meth:`latches` again (the mode is the caller's: a restored
+        mission comes back paused, an aborted one aborted). Unknown or malformed keys are
+        ignored: a latch is only ever added, never cleared, here."""
+        if not isinstance(data, dict):
+            return
+        if data.get("override") is True:
+            self._owner = "joystick"
+        if data.get("stop") is True:
+            self._stop = True
+        for key, attr in (("abort_latch", "_abort_latch"), ("nav_latch", "_nav_latch")):
+            if isinstance(data.get(key), str) and data[key]:
+                setattr(self, attr, data[key])

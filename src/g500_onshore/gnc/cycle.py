@@ -158,7 +158,7 @@ class ControlCycle:
     def snapshot(self) -> dict[str, Any]:
         """Mission progress to persist (survives a bridge restart)."""
         return {"guidance": self.guidance.snapshot(), "waypoints": [list(w) for w in self.waypoints],
-                "mission_clock": self.clock.snapshot()}
+                "mission_clock": self.clock.snapshot(), "latches": self.arbiter.latches()}
 
     def restore(self, state: dict[str, Any]) -> None:
         """Restore persisted progress: the mission is paused on the saved waypoint (whether or
@@ -170,6 +170,12 @@ class ControlCycle:
         if self.arbiter.mode != "running":
             self.arbiter.start()
         self.arbiter.pause()
+        # issue 21: the latches survive a restart (override, stop, supervisor abort, navigation
+        # loss: resume clears them as before); an aborted mission comes back aborted
+        latches = state.get("latches")
+        self.arbiter.restore_latches(latches)
+        if isinstance(latches, dict) and latches.get("mode") == "aborted":
+            self.arbiter.abort()
 
     def filter_health(self) -> dict[str, Any]:
         return self.filter.health()

@@ -17,10 +17,13 @@ import os
 import tempfile
 from typing import Any, Mapping
 
-__all__ = ["StateFile", "mission_key", "saved_phase", "describe_snapshot", "STATE_VERSION", "SAVE_PERIOD"]
+__all__ = ["StateFile", "mission_key", "saved_phase", "describe_snapshot", "resume_after_restart",
+           "STATE_VERSION", "SAVE_PERIOD", "RESUME_MAX_AGE", "RESUME_MAX_OFF_PATH"]
 
 STATE_VERSION = 1
 SAVE_PERIOD = 5.0       # s: an unchanged progress is saved again after this long
+RESUME_MAX_AGE = 30.0   # s: a saved state older than this is not resumed by itself (issue 21)
+RESUME_MAX_OFF_PATH = 2.0   # m: nor with the vehicle further than this from the leg
 
 
 def mission_key(waypoints: Any, mode: str) -> str:
@@ -42,6 +45,7 @@ class StateFile:
         self.key = key
         self._last_key: Any = None
         self._last_save = -math.inf
+        self.saved_at = math.nan        # when the state loaded last was saved (its clock)
 
     def load(self) -> tuple[dict | None, str]:
         """(snapshot or None, what happened)."""
@@ -59,6 +63,8 @@ class StateFile:
             return None, f"saved state {self.path} has an unknown format; ignored"
         if data.get("mission") != self.key:
             return None, f"saved state {self.path} belongs to another mission; ignored"
+        at = data.get("saved_at")
+        self.saved_at = float(at) if isinstance(at, (int, float)) else math.nan
         return data["snapshot"], f"restored from {self.path}"
 
     def load_unfinished(self) -> tuple[dict | None, str]:
@@ -123,3 +129,25 @@ def _json_default(x: Any) -> Any:
     if isinstance(x, (set, frozenset, tuple)):
         return list(x)
     return str(x)
+
+
+def resume_after_restart(saved_at: float, now: float, cross_track: float, *, latched: str = "",
+                         max_age: float = RESUME_MAX_AGE, max_off_path: float = RESUME_MAX_OFF_PATH) -> tuple[bool, str]:
+    """May a restarted bridge resume its restored mission by itself (``~resume_after_restart``,
+    opt-in, issue 21)? Only when the state is fresh (saved at most ``max_age`` seconds before
+    ``now``, same clock), the vehicle near the path (``|cross_track|`` at most ``max_off_path``
+    metres from the leg, from the bridge's own estimate) and no latch (override, stop, abort,
+    navigation loss: ``latched`` names it) was set; else the operator's resume, as always.
+    Returns (resume?, why)."""
+    if latched:
+        return False, f"not resuming by itself: {latched} was latched before the restart"
+    age = now - saved_at
+    if not math.isfinite(age) or age < -1.0 or age > max_age:
+        return False, f"not resuming by itself: the saved state is {age:.1f} s old (> {max_age:g} s)"
+    if not math.isfinite(cross_track):
+        return False, "not resuming by itself: no cross-track estimate yet"
+    if abs(cross_track) > max_off_path:
+        return False, (f"not resuming by itself: the vehicle is {abs(cross_track):.1f} m off the path "
+                       f"(> {max_off_path:g} m)")
+    return True, (f"resuming after the restart: state {age:.1f} s old, vehicle {abs(cross_track):.2f} m "
+                  f"from the path")

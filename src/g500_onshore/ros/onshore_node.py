@@ -117,6 +117,7 @@ class OnshoreNode:
         self.exit_when_done = RP.get_bool(get, "exit_when_done", False)
         self.max_mission_time = RP.get_number(get, "max_mission_time", 0.0, nonneg=True)
         self.restore_state = RP.get_bool(get, "restore_state", True)
+        self.resume_after_restart = RP.get_bool(get, "resume_after_restart", False)   # opt-in (issue 21)
         self.waypoints = [tuple(float(c) for c in w) for w in mission_waypoints(self.mission)]
         self.state = StateFile(state_path, mission_key(self.waypoints, self.controller.mode))
 
@@ -141,8 +142,9 @@ class OnshoreNode:
             # idle mission there when the core's restore left it idle; no cycle runs between
             # the two calls, so no thrust is ever commanded by them (both are no-ops when the
             # restore already paused it)
-            cycle.start(0.0)
-            cycle.pause(0.0)
+            if cycle.arbiter.mode != "aborted":      # an aborted mission stays aborted (issue 21)
+                cycle.start(0.0)
+                cycle.pause(0.0)
             rospy.logwarn(f"onshore: {how}: {describe_snapshot(saved)}; autonomy is OFF until the resume "
                           f"service ({self.name}/resume) is called")
             return cycle, True
@@ -265,6 +267,8 @@ class OnshoreNode:
                     return      # after the shutdown zeros, nothing else goes out
                 self._publish(now, result)
             self._persist(now)
+            if self.restored and self.resume_after_restart:
+                self._auto_resume(now, result)
             self._log_changes(now, result)
             self._check_end(now, result)
         except Exception as exc:  # noqa: BLE001 - the timer must keep running; send zero thrust
@@ -328,6 +332,32 @@ class OnshoreNode:
         else:
             self.rospy.logwarn(f"onshore: t={now:.1f} s: {source} drives: {result.command.reason or p.mission_state} "
                                f"(waypoint {k} of {n})")
+
+    def _auto_resume(self, now: float, result: Any) -> None:
+        """``~resume_after_restart`` (issue 21): once the restored mission has an estimate, resume
+        it by itself when the state is fresh and the vehicle near the path; else say why and
+        wait for the operator's resume (decided once)."""
+        from ..gnc.guidance import cross_track_error
+        from ..gnc.mission_state import resume_after_restart
+
+        est = result.estimate
+        if est is None or not est.healthy:
+            return
+        self.restored = False                     # decided once, either way
+        a = self.cycle.arbiter
+        latched = ("joystick override" if a.owner == "joystick" else "stop" if a.stop_latched else
+                   "abort" if a.mode == "aborted" else a.status().get("supervisor_abort_latched")
+                   or a.status().get("navigation_latched") or "")
+        k, wps = result.progress.active_waypoint, self.waypoints
+        off = (cross_track_error(est.north, est.east, wps[k - 1][:2], wps[k][:2]) if 1 <= k < len(wps)
+               else math.dist((est.north, est.east), wps[0][:2]) if wps else math.nan)
+        ok, why = resume_after_restart(self.state.saved_at, now, off, latched=latched)
+        if ok:
+            with self._lock:
+                ok, msg = self.cycle.resume(now)
+            self.rospy.logwarn(f"onshore: {why}: {msg}")
+        else:
+            self.rospy.logwarn(f"onshore: {why}; waiting for {self.name}/resume")
 
     def _check_end(self, now: float, result: Any) -> None:
         """``~exit_when_done`` / ``~max_mission_time``: end the node (and a launch that requires

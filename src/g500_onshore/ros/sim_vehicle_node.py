@@ -86,6 +86,7 @@ from .lockstep import LockstepGate
 __all__ = ["SimVehicleNode", "main"]
 
 NODE_NAME = "sim_vehicle"
+APPLIED_TOPIC = "/girona500/sim/thrusters_applied"
 FIRST_GUARD = 0.25      # wall seconds the clock waits for the bridge's very first answer
 NUDGE_EVERY = 0.1       # wall seconds between two /clock messages of the same time while holding
 
@@ -160,6 +161,13 @@ class SimVehicleNode:
         self.pub_nav = rospy.Publisher(self.topics["navigation"], NavSts, queue_size=20, tcp_nodelay=True)
         self.pub_truth = rospy.Publisher(self.topics["ground_truth"], NavSts, queue_size=20)
         self.pub_clock = rospy.Publisher("/clock", Clock, queue_size=20) if self.publish_clock else None
+        # what the thrusters apply (issue 21: the crash test watches the vehicle stop following a
+        # dead bridge): [t, s1..s5] at the navigation rate, on ~applied_topic
+        from std_msgs.msg import Float64MultiArray
+
+        self._applied_msg = Float64MultiArray
+        self.pub_applied = rospy.Publisher(RP.get_str(get, "applied_topic", APPLIED_TOPIC), Float64MultiArray,
+                                           queue_size=20)
         self.sub = rospy.Subscriber(self.topics["thruster_setpoints"], Setpoints, self._on_setpoints,
                                     queue_size=20, tcp_nodelay=True)
         pl = self.scenario.plant
@@ -307,6 +315,13 @@ class SimVehicleNode:
 
         return tuple(float(v) for v in initial_state(self.scenario, waypoints))
 
+    def _applied(self, t: float) -> tuple[float, ...]:
+        """The setpoints the thrusters apply at ``t`` (the vehicle side's own rules: COLA2's
+        watchdog here, or the vehicle side's ``applied_setpoints`` where it has one)."""
+        with self._lock:
+            fn = getattr(self.plant, "applied_setpoints", None)
+            return tuple(fn(t)) if callable(fn) else tuple(self.watchdog.current(t))
+
     # ------------------------------------------------------------------ output
     def _publish(self, t: float, x: tuple[float, ...], nav: bool, clock: bool) -> None:
         if clock and self.pub_clock is not None:
@@ -318,6 +333,7 @@ class SimVehicleNode:
                     self.gate.nav_published(t)
             self.pub_nav.publish(sample_to_navsts(self.sensor.measure(t, x)))
             self.pub_truth.publish(sample_to_navsts(self.sensor.truth(t, x)))
+            self.pub_applied.publish(self._applied_msg(data=[t, *self._applied(t)]))
 
     def step_once(self) -> float:
         """Advance the model by one dt; publish what is due; return the new time."""

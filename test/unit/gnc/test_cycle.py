@@ -140,6 +140,28 @@ def test_progress_survives_a_restart_and_waits_for_resume() -> None:
     assert r3.command.source == "autonomy" and r3.progress.active_waypoint == 2
 
 
+def test_latches_and_the_mission_clock_survive_a_restart() -> None:
+    c = make_cycle()
+    feed(c, 0.0, 2.0, n=0.0)
+    c.step(2.0)
+    assert c.step(2.05).command.source == "autonomy"
+    c.arbiter._stop = True                     # the operator's stop button, latched
+    c.arbiter._abort_latch = "safety supervisor: ABORT"
+    state = c.snapshot()
+    assert state["latches"]["stop"] and state["mission_clock"]["start"] == pytest.approx(2.0)
+    c2 = make_cycle()
+    c2.restore(state)
+    assert c2.arbiter.mode == "paused" and c2.arbiter.stop_latched
+    assert "supervisor" in c2.arbiter.status()["supervisor_abort_latched"]
+    assert c2.clock.start == pytest.approx(2.0)
+    ok, msg = c2.resume(3.0)
+    assert ok and "stop" in msg and "supervisor abort" in msg
+    c.abort(3.0)
+    c3 = make_cycle()
+    c3.restore(c.snapshot())
+    assert c3.arbiter.mode == "aborted"        # an aborted mission comes back aborted
+
+
 def test_mission_done_goes_idle_with_zero_thrust() -> None:
     c = make_cycle(mission=parse_mission({"waypoints": [[0, 0, 4], [5, 0, 4]]}))
     feed(c, 0.0, 0.5, n=0.0)

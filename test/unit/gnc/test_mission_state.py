@@ -82,3 +82,25 @@ def test_describe_snapshot() -> None:
     assert describe_snapshot({"active_waypoint": 1}) == "was on waypoint 1"
     assert describe_snapshot({"guidance": {}}) == "mission progress restored"
     assert saved_phase({"phase": "done"}) == "done" and saved_phase({"guidance": {"phase": "idle"}}) == "idle"
+
+
+# ---------------------------------------------------------------- issue 21: resume after a restart
+def test_resume_after_restart_only_when_fresh_near_the_path_and_unlatched() -> None:
+    from g500_onshore.gnc.mission_state import resume_after_restart
+
+    ok, why = resume_after_restart(100.0, 104.0, 0.4)
+    assert ok and "4.0 s old" in why
+    assert not resume_after_restart(100.0, 200.0, 0.4)[0]             # stale state
+    assert "off the path" in resume_after_restart(100.0, 104.0, -3.5)[1]
+    assert not resume_after_restart(100.0, 104.0, float("nan"))[0]
+    ok, why = resume_after_restart(100.0, 104.0, 0.1, latched="stop")
+    assert not ok and "stop" in why
+
+
+def test_saved_at_is_read_back(tmp_path) -> None:
+    from g500_onshore.gnc.mission_state import StateFile
+
+    f = StateFile(str(tmp_path / "s.json"), "k")
+    f.save({"guidance": {"phase": "tracking"}}, 42.5)
+    g = StateFile(str(tmp_path / "s.json"), "k")
+    assert g.load()[0] is not None and g.saved_at == 42.5

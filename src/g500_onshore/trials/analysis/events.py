@@ -45,6 +45,9 @@ def intervals(t: np.ndarray, flag: np.ndarray, t0: float, max_gap: float = 1.0) 
 
 
 #: Progress driver (the bridge's command source) -> interruption kind.
+#: An interruption without records: the bridge published no progress for longer than ``max_gap``.
+SILENT = "bridge silent"
+
 _INTERRUPTION_KINDS = {"safety": "safety stop", "stop": "operator stop", "joystick": "joystick override",
                        "idle": "autonomy off"}
 
@@ -61,7 +64,9 @@ def _kind(source: str, reason: str) -> str | None:
 def interruptions(t: np.ndarray, source: np.ndarray, reason: np.ndarray, t0: float, t_start: float,
                   t_end: float = math.inf, max_gap: float = 1.0) -> list[dict[str, Any]]:
     """Intervals where something other than autonomy drove, from ``t_start`` to ``t_end`` (bag
-    times; output relative to ``t0``), split at record gaps > ``max_gap`` (see the module text)."""
+    times; output relative to ``t0``), split at record gaps > ``max_gap`` (see the module text);
+    a gap itself (no progress for longer than ``max_gap``: a bridge that crashed and was
+    restarted, issue 21) is an interval of kind :data:`SILENT`."""
     out: list[dict[str, Any]] = []
     cur: dict[str, Any] | None = None
     last_t = -math.inf
@@ -74,6 +79,10 @@ def interruptions(t: np.ndarray, source: np.ndarray, reason: np.ndarray, t0: flo
             cur["end"] = (ti if kind != cur["kind"] and ti - last_t <= max_gap else last_t) - t0
             cur["duration"] = cur["end"] - cur["start"]
             cur = None
+        if ti - last_t > max_gap and math.isfinite(last_t):
+            # no progress at all: the bridge was down (a crash and its restart) or cut off
+            out.append({"kind": SILENT, "start": last_t - t0, "end": ti - t0, "duration": ti - last_t,
+                        "reason": "no mission progress (the bridge was down or cut off)", "reasons": []})
         if kind is not None and cur is None:
             cur = {"kind": kind, "start": ti - t0, "end": ti - t0, "duration": 0.0, "reason": why, "reasons": []}
             out.append(cur)

@@ -160,3 +160,15 @@ def test_intervals_split_at_gaps_and_describe_interval() -> None:
     iv = {"kind": "safety stop", "start": 12.34, "end": 13.44, "duration": 1.1, "reason": "navigation stale",
           "reasons": ["lost link"]}
     assert describe_interval(iv) == "safety stop 12.3-13.4 s (1.1 s): navigation stale; then lost link"
+
+
+def test_a_bridge_that_went_silent_is_an_interval() -> None:
+    from g500_onshore.trials.analysis.events import SILENT
+
+    t = np.r_[np.arange(0.0, 10.0, 0.1), np.arange(21.0, 30.0, 0.1)]      # no progress 9.9-21 s
+    src = np.array(["autonomy"] * 100 + ["idle"] * 5 + ["autonomy"] * (len(t) - 105), dtype=object)
+    why = np.array([""] * 100 + ["mission paused"] * 5 + [""] * (len(t) - 105), dtype=object)
+    ivs = interruptions(t, src, why, 0.0, 0.0)
+    gap = [iv for iv in ivs if iv["kind"] == SILENT]
+    assert len(gap) == 1 and gap[0]["start"] == pytest.approx(9.9) and gap[0]["end"] == pytest.approx(21.0)
+    assert any(iv["kind"] == "autonomy off" and iv["start"] == pytest.approx(21.0) for iv in ivs)

@@ -1,0 +1,123 @@
+#!/usr/bin/env python3
+"""rostest (issue 21): SIGKILL the bridge in the middle of a leg; see crash.test for the bars."""
+from __future__ import annotations
+
+import math
+import os
+import signal
+import sys
+import time
+import unittest
+import xmlrpc.client
+
+import numpy as np
+import rospy
+import rostest
+from std_msgs.msg import Float64MultiArray
+
+from rostest_helpers import BridgeGraph, RosoutWatch, call_trigger
+
+from g500_onshore.ros.convert import to_sec
+from g500_onshore.trials.analysis.events import SILENT, interruptions
+from g500_onshore.trials.indicators import table4
+
+BRIDGE = "/onshore"
+
+
+def bridge_pid() -> int:
+    import rosgraph
+
+    uri = rosgraph.Master("/crash_check").lookupNode(BRIDGE)
+    code, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/crash_check")
+    assert code == 1, "the bridge answers getPid"
+    return int(pid)
+
+
+def cross_track_rmse(g: BridgeGraph) -> tuple[float, int]:
+    """Cross-track RMSE of the true position against the leg in force (as mission_test.py)."""
+    recs = [(p["t"], p) for _, p in g.progress()]
+    times = np.array([t for t, _ in recs])
+    e = []
+    for _, m in g.rec.messages("truth"):
+        t = to_sec(m.header.stamp)
+        i = int(np.searchsorted(times, t, side="right")) - 1
+        if i < 0 or t - times[i] > 0.2:
+            continue
+        p = recs[i][1]
+        if p.get("source") != "autonomy" or p.get("phase") == "done" or not p.get("start"):
+            continue
+        (n0, e0, _), (n1, e1, _) = p["start"], p["target"]
+        chi = math.atan2(e1 - e0, n1 - n0)
+        e.append(-(m.position.north - n0) * math.sin(chi) + (m.position.east - e0) * math.cos(chi))
+    ind = table4(np.array(e))
+    return float(ind["rmse"]), int(ind["samples"])
+
+
+class Crash(unittest.TestCase):
+    def test_crash_mid_leg(self) -> None:
+        rospy.init_node("crash_check")
+        wall = float(rospy.get_param("~wall_timeout", 150.0))
+        ref = float(rospy.get_param("~rmse_reference"))
+        log = RosoutWatch()
+        g = BridgeGraph()
+        applied: list[tuple[float, tuple[float, ...]]] = []
+        rospy.Subscriber("/girona500/sim/thrusters_applied", Float64MultiArray,
+                         lambda m: applied.append((m.data[0], tuple(m.data[1:]))), queue_size=100)
+
+        def mid_leg() -> bool:
+            p = g.last_progress() or {}
+            if p.get("source") != "autonomy" or p.get("active_waypoint", 0) < 2 or not p.get("start"):
+                return False
+            leg = math.dist(p["start"][:2], p["target"][:2])
+            return leg > 0 and 0.4 <= float(p.get("along_track") or 0.0) / leg <= 0.6
+
+        g.rec.wait_for(mid_leg, 400.0, wall / 2, "the middle of the second leg")
+        k_before = g.last_progress()["active_waypoint"]
+        pid = bridge_pid()
+        os.kill(pid, signal.SIGKILL)
+        t_kill, w_kill = rospy.get_time(), time.monotonic()
+        # ---- the vehicle stops following the dead bridge by its own rules
+        g.rec.wait_sim(2.0)
+        after = [(t, v) for t, v in applied if t >= t_kill]
+        stopped = next((t for t, v in after if all(abs(x) < 1e-9 for x in v)), None)
+        self.assertIsNotNone(stopped, f"thrusters still applied 2 s after the kill: {after[-1:]}")
+        self.assertLessEqual(stopped - t_kill, 1.5, f"thrusters followed the dead bridge for {stopped - t_kill:.2f} s")
+        # ---- roslaunch restarts it: paused, on the waypoint it was on, ready to resume
+        t_back = g.rec.wait_for(lambda: next((t for t, p in g.progress(t_kill + 0.2)), None), 60.0, 30.0,
+                                "the restarted bridge's progress")
+        w_ready = time.monotonic() - w_kill
+        self.assertNotEqual(bridge_pid(), pid, "a new bridge process")
+        back = g.progress(t_kill + 0.2)
+        first = back[0][1]
+        self.assertNotEqual(first.get("source"), "autonomy", f"a restarted bridge comes back paused: {first}")
+        self.assertEqual(first.get("mission_state"), "paused", first)
+        self.assertEqual(first.get("active_waypoint"), k_before, first)
+        self.assertTrue(log.find("onshore", f"was on waypoint {k_before}"), "the restart names the waypoint")
+        self.assertLessEqual(w_ready, 5.0, f"restarted bridge ready {w_ready:.1f} s (wall) after the kill")
+        # ---- the operator resumes; the mission completes
+        ok, message = call_trigger(f"{BRIDGE}/resume")
+        self.assertTrue(ok, message)
+        t_resume = rospy.get_time()
+        g.rec.wait_for(lambda: (g.last_progress() or {}).get("phase") == "done", 400.0, wall / 2,
+                       "the mission to complete after the resume")
+        resumed = [p for _, p in g.progress(t_resume) if p.get("source") == "autonomy"]
+        self.assertTrue(resumed and min(p["active_waypoint"] for p in resumed) >= k_before,
+                        "resumed from where it was")
+        rmse, samples = cross_track_rmse(g)
+        # ---- the report's "what happened" shows the gap as an interval
+        prog = g.progress()
+        t = np.array([p["t"] for _, p in prog])
+        src = np.array([p.get("source", "") for _, p in prog], dtype=object)
+        why = np.array([p.get("reason", "") for _, p in prog], dtype=object)
+        ivs = interruptions(t, src, why, 0.0, t[0])
+        gap = [iv for iv in ivs if iv["kind"] == SILENT]
+        print(f"CRASH_RESULT killed at t={t_kill:.1f} s (waypoint {k_before}); thrusters zero after "
+              f"{stopped - t_kill:.2f} s; restarted bridge ready {w_ready:.1f} s wall after the kill "
+              f"(progress at t={t_back:.1f} s); rmse {rmse:.4f} m over {samples} samples (reference {ref:.4f}); "
+              f"gap intervals {gap}", flush=True)
+        self.assertTrue(any(iv["start"] <= t_kill + 0.2 and iv["end"] >= t_kill + 0.3 for iv in gap), ivs)
+        self.assertLessEqual(rmse, 1.5 * ref, f"whole-mission RMSE {rmse:.4f} m")
+
+
+if __name__ == "__main__":
+    rostest.rosrun("g500_onshore", "crash_check", Crash, sys.argv)
