@@ -20,12 +20,13 @@ export ROS_HOME ?= $(CURDIR)/build/ros_home
 unexport PYTHONDONTWRITEBYTECODE
 export MPLBACKEND := Agg
 
-.PHONY: help setup test test-unit test-ros demo onshore rviz bench clean
+.PHONY: help setup test test-unit test-ros demo soak onshore rviz bench clean
 
 help:
 	@echo "make demo    - run the simulated harbour mission through ROS and write its report"
 	@echo "make test    - run the whole test suite"
 	@echo "make bench   - print the performance figures against the spec's bars"
+	@echo "make soak    - a two-hour survey through ROS in lockstep: memory, latency, bag and track sizes"
 	@echo "make onshore - start the onshore bridge against \$$ROS_MASTER_URI"
 	@echo "make rviz    - the operator's view (RViz, config/onshore.rviz) against \$$ROS_MASTER_URI"
 
@@ -68,6 +69,12 @@ TIME_FACTOR ?= 20
 
 demo: setup
 	$(PY) -m g500_onshore.cli demo --scenario $(SCENARIO) --time-factor $(TIME_FACTOR)
+
+# A long survey (>= 2 simulated hours) through ROS in lockstep, as fast as the machine allows:
+# the bridge's memory, cycle p99, bag size per hour, track and markers (issue 21; not in make test).
+SOAK_ARGS ?=
+soak: setup
+	$(PY) -m g500_onshore.ros.soak $(SOAK_ARGS)
 
 onshore: setup
 	roslaunch $(CURDIR)/launch_xml/onshore.launch

@@ -1,0 +1,88 @@
+"""The long-mission soak's figures (issue 21, ``make soak``; not part of ``make bench``: it
+takes as long as two simulated hours take on the machine). ``ros/soak.py`` flies the mission
+through ROS and collects the samples; this module turns them into :class:`Figure` records.
+
+* the bridge's resident memory: growth per simulated hour, the slope of a least-squares line
+  through (simulated time, RSS) after the first tenth (warm-up: imports, caches, the first
+  buffers filling) (bar: <= 5 MB per simulated hour);
+* cycle latency p99 (the bridge's own ``cycle_ms_p99`` on ``/diagnostics``, over its newest
+  1000 cycles) in the first and the last tenth of the mission: the median of the values
+  published there, and their ratio (bar: last / first <= 1.2);
+* the bag's size per simulated hour; the track's points (the decimated ``nav_msgs/Path``,
+  bounded) and the markers' count and serialised size, at the end.
+
+Time is simulated seconds; nothing here reads a clock.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import numpy as np
+
+from .figure import Bar, Figure
+
+__all__ = ["SoakSamples", "soak_figures", "MEMORY_BAR_MB_PER_H", "P99_RATIO_BAR"]
+
+MEMORY_BAR_MB_PER_H = 5.0
+P99_RATIO_BAR = 1.2
+
+
+@dataclass
+class SoakSamples:
+    """What the soak saw: (simulated time [s], bridge RSS [MB]), (simulated time, cycle p99
+    [ms]), the mission's start and end [s], the bag size [bytes], the track's points and the
+    markers' count and size at the end, and the navigation rejected stale/future."""
+
+    rss: list[tuple[float, float]] = field(default_factory=list)
+    p99: list[tuple[float, float]] = field(default_factory=list)
+    track_points: list[tuple[float, int]] = field(default_factory=list)
+    t_start: float = math.nan
+    t_end: float = math.nan
+    completed: bool = False
+    bag_bytes: int = 0
+    markers: int = 0
+    marker_bytes: int = 0
+    track_bytes: int = 0
+    rejected_stale_future: int = 0
+
+
+def _tenth(series: Sequence[tuple[float, float]], lo: float, hi: float) -> list[float]:
+    return [v for t, v in series if lo <= t <= hi and math.isfinite(v)]
+
+
+def soak_figures(s: SoakSamples) -> list[Figure]:
+    hours = (s.t_end - s.t_start) / 3600.0 if math.isfinite(s.t_end - s.t_start) else math.nan
+    span = s.t_end - s.t_start
+    warm = s.t_start + 0.1 * span
+    pts = [(t, m) for t, m in s.rss if t >= warm]
+    slope = math.nan
+    if len(pts) >= 3:
+        t = np.array([p[0] for p in pts]) / 3600.0
+        m = np.array([p[1] for p in pts])
+        slope = float(np.polyfit(t, m, 1)[0])
+    rss_all = [m for _, m in s.rss]
+    first = _tenth(s.p99, s.t_start, s.t_start + 0.1 * span)
+    last = _tenth(s.p99, s.t_end - 0.1 * span, s.t_end)
+    p_first = float(np.median(first)) if first else math.nan
+    p_last = float(np.median(last)) if last else math.nan
+    ratio = p_last / p_first if p_first > 0 else math.nan
+    track_max = max((n for _, n in s.track_points), default=0)
+    ok = s.completed
+    return [
+        Figure("soak: simulated mission time", span / 60.0, "min", note="completed" if ok else "NOT completed"),
+        Figure("soak: bridge RSS growth per simulated hour (after the first tenth)", slope, "MB/h",
+               Bar("<=", MEMORY_BAR_MB_PER_H), ok,
+               note=f"RSS {min(rss_all, default=math.nan):.1f}-{max(rss_all, default=math.nan):.1f} MB, "
+                    f"{len(s.rss)} samples"),
+        Figure("soak: cycle p99, first tenth", p_first, "ms"),
+        Figure("soak: cycle p99, last tenth", p_last, "ms"),
+        Figure("soak: cycle p99 last / first tenth", ratio, "", Bar("<=", P99_RATIO_BAR), ok),
+        Figure("soak: bag size per simulated hour", s.bag_bytes / 1e6 / hours if hours > 0 else math.nan, "MB/h"),
+        Figure("soak: track points at the end (most during the run)", float(s.track_points[-1][1])
+               if s.track_points else math.nan, "", note=f"most {track_max}; {s.track_bytes} bytes"),
+        Figure("soak: markers at the end", float(s.markers), "", note=f"{s.marker_bytes} bytes serialised"),
+        Figure("soak: navigation rejected stale/future (lockstep)", float(s.rejected_stale_future), "",
+               Bar("<=", 0.0), ok),
+    ]
