@@ -74,7 +74,7 @@ demo: setup
 # the bridge's memory, cycle p99, bag size per hour, track and markers (issue 21; not in make test).
 SOAK_ARGS ?=
 soak: setup
-	$(PY) -m g500_onshore.ros.soak $(SOAK_ARGS)
+	$(PY) -m g500_onshore.cli soak $(SOAK_ARGS)
 
 onshore: setup
 	roslaunch $(CURDIR)/launch_xml/onshore.launch

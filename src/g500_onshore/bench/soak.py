@@ -5,9 +5,12 @@ through ROS and collects the samples; this module turns them into :class:`Figure
 * the bridge's resident memory: growth per simulated hour, the slope of a least-squares line
   through (simulated time, RSS) after the first tenth (warm-up: imports, caches, the first
   buffers filling) (bar: <= 5 MB per simulated hour);
-* cycle latency p99 (the bridge's own ``cycle_ms_p99`` on ``/diagnostics``, over its newest
-  1000 cycles) in the first and the last tenth of the mission: the median of the values
-  published there, and their ratio (bar: last / first <= 1.2);
+* cycle latency p99 (the bridge's own ``cycle_cpu_ms_p99`` and ``cycle_ms_p99`` on
+  ``/diagnostics``, over its newest 1000 cycles) in the first and the last tenth of the
+  mission: the median of the values published there, and their ratio. The bar (last / first
+  <= 1.2) is on the control thread's CPU time, which a long mission would stretch if anything
+  grew with it, and which the neighbours on a shared machine do not (its wall-clock p99 is
+  printed beside it as a reference: it follows the machine's load);
 * the bag's size per simulated hour; the track's points (the decimated ``nav_msgs/Path``,
   bounded) and the markers' count and serialised size, at the end.
 
@@ -37,6 +40,7 @@ class SoakSamples:
 
     rss: list[tuple[float, float]] = field(default_factory=list)
     p99: list[tuple[float, float]] = field(default_factory=list)
+    cpu_p99: list[tuple[float, float]] = field(default_factory=list)
     track_points: list[tuple[float, int]] = field(default_factory=list)
     t_start: float = math.nan
     t_end: float = math.nan
@@ -63,11 +67,15 @@ def soak_figures(s: SoakSamples) -> list[Figure]:
         m = np.array([p[1] for p in pts])
         slope = float(np.polyfit(t, m, 1)[0])
     rss_all = [m for _, m in s.rss]
-    first = _tenth(s.p99, s.t_start, s.t_start + 0.1 * span)
-    last = _tenth(s.p99, s.t_end - 0.1 * span, s.t_end)
-    p_first = float(np.median(first)) if first else math.nan
-    p_last = float(np.median(last)) if last else math.nan
-    ratio = p_last / p_first if p_first > 0 else math.nan
+    def tenths(series: Sequence[tuple[float, float]]) -> tuple[float, float, float]:
+        first = _tenth(series, s.t_start, s.t_start + 0.1 * span)
+        last = _tenth(series, s.t_end - 0.1 * span, s.t_end)
+        a = float(np.median(first)) if first else math.nan
+        b = float(np.median(last)) if last else math.nan
+        return a, b, (b / a if a > 0 else math.nan)
+
+    p_first, p_last, ratio = tenths(s.cpu_p99)
+    w_first, w_last, w_ratio = tenths(s.p99)
     track_max = max((n for _, n in s.track_points), default=0)
     ok = s.completed
     return [
@@ -76,9 +84,11 @@ def soak_figures(s: SoakSamples) -> list[Figure]:
                Bar("<=", MEMORY_BAR_MB_PER_H), ok,
                note=f"RSS {min(rss_all, default=math.nan):.1f}-{max(rss_all, default=math.nan):.1f} MB, "
                     f"{len(s.rss)} samples"),
-        Figure("soak: cycle p99, first tenth", p_first, "ms"),
-        Figure("soak: cycle p99, last tenth", p_last, "ms"),
-        Figure("soak: cycle p99 last / first tenth", ratio, "", Bar("<=", P99_RATIO_BAR), ok),
+        Figure("soak: cycle p99 (CPU), first tenth", p_first, "ms"),
+        Figure("soak: cycle p99 (CPU), last tenth", p_last, "ms"),
+        Figure("soak: cycle p99 (CPU) last / first tenth", ratio, "", Bar("<=", P99_RATIO_BAR), ok),
+        Figure("soak: cycle p99 (wall) last / first tenth", w_ratio, "",
+               note=f"{w_first:.3f} / {w_last:.3f} ms: follows the machine's load"),
         Figure("soak: bag size per simulated hour", s.bag_bytes / 1e6 / hours if hours > 0 else math.nan, "MB/h"),
         Figure("soak: track points at the end (most during the run)", float(s.track_points[-1][1])
                if s.track_points else math.nan, "", note=f"most {track_max}; {s.track_bytes} bytes"),

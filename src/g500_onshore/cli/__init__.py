@@ -24,7 +24,7 @@ __all__ = ["main", "build_parser", "CommandError", "emit_json", "parse_pair", "f
            "join_pair_values", "COMMANDS"]
 
 #: The sub-command modules (``g500_onshore.cli.<module>``), in the order ``--help`` lists them.
-COMMANDS: tuple[str, ...] = ("coverage", "simulate", "analyse", "ident_data", "identify", "monitor", "campaign", "demo")
+COMMANDS: tuple[str, ...] = ("coverage", "simulate", "analyse", "ident_data", "identify", "monitor", "campaign", "demo", "soak")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -157,6 +157,7 @@ class OnshoreNode:
         self._lock = threading.RLock()
         self._pub_lock = threading.Lock()
         self._cycle_times: deque[float] = deque(maxlen=1000)   # the newest cycles' wall times
+        self._cycle_cpu: deque[float] = deque(maxlen=1000)     # ... and their CPU times (issue 21: the soak)
         self._last_diag = -math.inf
         self._last_result: Any = None
         self._shutdown_done = False
@@ -256,10 +257,11 @@ class OnshoreNode:
     def _on_tick(self, now: float) -> None:
         try:
             self._sent_this_tick = False
-            w0 = time.perf_counter()
+            w0, c0 = time.perf_counter(), time.thread_time()
             with self._lock:
                 result = self.cycle.step(now)
             self._cycle_times.append(time.perf_counter() - w0)
+            self._cycle_cpu.append(time.thread_time() - c0)   # this thread's CPU: blind to the neighbours
             self.cycles += 1
             self._last_result = result
             with self._pub_lock:
@@ -311,7 +313,10 @@ class OnshoreNode:
     def _own_status(self) -> tuple:
         times = sorted(self._cycle_times)
         p99 = times[min(len(times) - 1, int(0.99 * len(times)))] * 1e3 if times else math.nan
-        values = {"cycles": self.cycles, "cycle_ms_p99": p99, "joystick_rejected": self.inputs.joystick_rejected,
+        cpu = sorted(self._cycle_cpu)
+        cpu99 = cpu[min(len(cpu) - 1, int(0.99 * len(cpu)))] * 1e3 if cpu else math.nan
+        values = {"cycles": self.cycles, "cycle_ms_p99": p99, "cycle_cpu_ms_p99": cpu99,
+                  "joystick_rejected": self.inputs.joystick_rejected,
                   "state_file": self.state.path or "(disabled)"}
         values.update(self.inputs.navigation_rejected())
         return ("g500_onshore: bridge node", 0, "running", values)

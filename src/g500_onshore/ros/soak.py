@@ -1,7 +1,7 @@
 """``make soak``: a long survey through ROS in lockstep, as fast as the machine allows (issue 21).
 
-Writes a large coverage mission (default: lanes of 210 m, 180 m apart sideways at 10 m
-spacing, about 3950 m of path: a little over two hours of simulated time), flies it with
+Writes a large coverage mission (default: 19 lanes of 240 m, 10 m apart, over 180 m sideways:
+about 4 500 m of path, some 2.2 hours of simulated time), flies it with
 ``launch_xml/demo.launch`` (simulated Girona500, WiFi link emulator, bridge, ``rosbag
 record``) on a private master with ``time_factor`` as high as asked (lockstep slows it to what
 the graph keeps up with), and samples meanwhile: the bridge's resident memory (``VmRSS`` of
@@ -9,12 +9,12 @@ its process), its ``cycle_ms_p99`` and navigation rejections on ``/diagnostics``
 points and the markers. Prints the figures of :mod:`g500_onshore.bench.soak` against their
 bars and writes them to ``<out>/soak.json``; exit status 0 when every bar holds.
 
-    python -m g500_onshore.ros.soak [--out DIR] [--lanes-length 210] [--width -180]
-        [--scenario harsh] [--time-factor 200]
+    g500 soak [--out DIR] [--lanes-length 240] [--width -180] [--scenario harsh] [--time-factor 200]
+
+(``cli/soak.py`` parses the options; :func:`run_soak` runs it.)
 """
 from __future__ import annotations
 
-import argparse
 import io
 import json
 import math
@@ -34,7 +34,7 @@ from ..bench.soak import SoakSamples, soak_figures
 from ..params import CONFIG_DIR, load_topics
 from .processes import free_port, ros_env, stop_group
 
-__all__ = ["main"]
+__all__ = ["run_soak"]
 
 LAUNCH = CONFIG_DIR.parent / "launch_xml" / "demo.launch"
 
@@ -94,6 +94,7 @@ class _Collector:
             with self.lock:
                 try:
                     self.s.p99.append((t, float(values.get("cycle_ms_p99", "nan"))))
+                    self.s.cpu_p99.append((t, float(values.get("cycle_cpu_ms_p99", "nan"))))
                 except ValueError:
                     pass
                 for k, v in values.items():
@@ -110,15 +111,13 @@ class _Collector:
             self.s.markers, self.s.marker_bytes = len(msg.markers), _size(msg)
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="make soak", description="a long survey through ROS in lockstep")
-    ap.add_argument("--out", default=None, help="run folder (default runs/soak-<timestamp>)")
-    ap.add_argument("--lanes-length", type=float, default=210.0, help="lane length [m]")
-    ap.add_argument("--width", type=float, default=-180.0, help="signed survey width W [m]")
-    ap.add_argument("--scenario", default="harsh")
-    ap.add_argument("--time-factor", type=float, default=200.0, help="the fastest simulated time may run")
-    ap.add_argument("--wall-timeout", type=float, default=3 * 3600.0)
-    a = ap.parse_args(argv)
+def run_soak(out: str | None = None, lanes_length: float = 240.0, width: float = -180.0, scenario: str = "harsh",
+             time_factor: float = 200.0, wall_timeout: float = 3 * 3600.0) -> int:
+    """Fly the soak; print and write its figures; 0 when every bar holds."""
+    from types import SimpleNamespace
+
+    a = SimpleNamespace(out=out, lanes_length=lanes_length, width=width, scenario=scenario,
+                        time_factor=time_factor, wall_timeout=wall_timeout)
     run_dir = Path(a.out) if a.out else Path("runs") / datetime.now().strftime("soak-%Y%m%d-%H%M%S")
     run_dir.mkdir(parents=True, exist_ok=True)
     mission_file = (run_dir / "soak_mission.yaml").resolve()
@@ -190,9 +189,6 @@ def main(argv: list[str] | None = None) -> int:
         bar = f" (bar {f.bar})" if f.bar else ""
         print(f"  {f.name}: {f.value:.4g} {f.unit}{bar}{mark}" + (f"  [{f.note}]" if f.note else ""))
     (run_dir / "soak.json").write_text(json.dumps({"figures": [f.as_dict() for f in figs], "wall_s": wall,
-                                                   "rss": s.rss, "p99": s.p99}, default=str) + "\n")
+                                                   "rss": s.rss, "p99": s.p99, "cpu_p99": s.cpu_p99}, default=str) + "\n")
     return 0 if all(f.holds is not False for f in figs) else 1
 
-
-if __name__ == "__main__":
-    sys.exit(main())

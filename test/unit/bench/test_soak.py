@@ -13,12 +13,14 @@ def _by_name(figs):
 def test_flat_memory_and_latency_meet_the_bars() -> None:
     s = SoakSamples(t_start=0.0, t_end=7200.0, completed=True, bag_bytes=int(200e6), markers=80, marker_bytes=9000)
     s.rss = [(t, 60.0 + (5.0 if t < 300 else 0.0) + 0.0001 * t) for t in range(0, 7201, 60)]   # warm-up bump
-    s.p99 = [(t, 0.5 + (0.01 if t % 120 else 0.0)) for t in range(0, 7201, 10)]
+    s.cpu_p99 = [(t, 0.5 + (0.01 if t % 120 else 0.0)) for t in range(0, 7201, 10)]
+    s.p99 = [(t, 0.5 + t / 3600.0) for t in range(0, 7201, 10)]     # wall: a busy machine, no bar
     s.track_points = [(7200.0, 1800)]
     f = _by_name(soak_figures(s))
     growth = f["bridge RSS growth per simulated hour (after the first tenth)"]
     assert growth.value == pytest.approx(0.36, abs=0.01) and growth.holds
-    assert f["cycle p99 last / first tenth"].holds
+    assert f["cycle p99 (CPU) last / first tenth"].holds
+    assert f["cycle p99 (wall) last / first tenth"].holds is None
     assert f["bag size per simulated hour"].value == pytest.approx(100.0)
     assert f["navigation rejected stale/future (lockstep)"].holds
 
@@ -26,10 +28,10 @@ def test_flat_memory_and_latency_meet_the_bars() -> None:
 def test_a_leak_and_a_slowdown_fail_and_an_unfinished_run_never_passes() -> None:
     s = SoakSamples(t_start=0.0, t_end=3600.0, completed=True)
     s.rss = [(t, 60.0 + 10.0 * t / 3600.0) for t in range(0, 3601, 60)]
-    s.p99 = [(t, 0.5 + t / 3600.0) for t in range(0, 3601, 10)]
+    s.cpu_p99 = [(t, 0.5 + t / 3600.0) for t in range(0, 3601, 10)]
     f = _by_name(soak_figures(s))
     assert f["bridge RSS growth per simulated hour (after the first tenth)"].holds is False
-    assert f["cycle p99 last / first tenth"].holds is False
+    assert f["cycle p99 (CPU) last / first tenth"].holds is False
     s.rss = [(t, 60.0) for t in range(0, 3601, 60)]
     s.completed = False
     assert _by_name(soak_figures(s))["bridge RSS growth per simulated hour (after the first tenth)"].holds is False
