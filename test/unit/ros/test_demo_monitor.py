@@ -56,3 +56,26 @@ def test_unchanged_progress_is_throttled(capsys: pytest.CaptureFixture) -> None:
     lines = capsys.readouterr().out.strip().splitlines()
     assert len(lines) == 2 and "joystick" in lines[1]
     assert _Monitor.PRINT_EVERY == 2.0
+
+
+def test_the_demo_leaves_an_mcap_copy_of_its_bag(tmp_path) -> None:
+    """Issue 21: demo.mcap beside demo.bag, holding the same navigation."""
+    from g500_onshore.records import NavSample
+    from g500_onshore.ros.demo import _mcap_copy
+    from g500_onshore.trials.bagio import BagWriter, read_trial
+
+    bag = tmp_path / "demo.bag"
+    with BagWriter(bag) as w:
+        for i in range(5):
+            w.nav(1.0 + 0.1 * i, NavSample(1.0 + 0.1 * i, float(i), 0.0, 4.0, 0.0, latitude=41.7, longitude=3.0))
+    mcap = _mcap_copy(bag)
+    assert mcap == tmp_path / "demo.mcap" and mcap.is_file()
+    nav = read_trial(mcap, progress=False).navigation
+    assert [float(v) for v in nav.north] == [0.0, 1.0, 2.0, 3.0, 4.0]
+
+
+def test_the_demo_line_counts_from_the_missions_start() -> None:
+    m = _Monitor()
+    m.on_progress(Progress(t=50.0, source=Driver.AUTONOMY, active_waypoint=2, n_waypoints=4, mission_start=10.0,
+                           path_remaining=30.0, path_length=90.0, eta=44.0).to_json())
+    assert "elapsed   40.0 s" in m.line(m.last, 2, 4, "tracking", "autonomy", 40.0, "ETA    44 s")
