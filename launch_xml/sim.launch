@@ -17,9 +17,15 @@
   <arg name="exit_when_done" default="false" doc="the bridge ends the launch once the mission is done"/>
   <arg name="max_mission_time" default="0" doc="bridge ends the launch after this much time (0: never)"/>
   <arg name="state_file" default="" doc="bridge state file ('' = no persistence: every run starts afresh)"/>
+  <arg name="restore_state" default="false" doc="a (re)started bridge restores the state file's unfinished mission, paused"/>
+  <arg name="resume_after_restart" default="false" doc="a restarted bridge resumes by itself when its state is fresh and the vehicle near the path (opt-in)"/>
   <arg name="bridge_output" default="screen"/>
   <arg name="output_mode" default="setpoints" doc="setpoints | body_force (empty: config/bridge.yaml's, body_force). setpoints by default here: the lockstep keys on the bridge's setpoints (body_force: lockstep:=false)"/>
   <arg name="thruster_check_required" default="false" doc="the simulated vehicle starts without the pre-dive check"/>
+  <arg name="bridge_prefix" default="" doc="launch-prefix of the bridge (tests: start it late)"/>
+  <arg name="bridge_respawn" default="false" doc="roslaunch restarts the bridge when it dies (the crash test)"/>
+  <arg name="navigation_publishers" default="$(eval '[/link_emulator]' if arg('link') else '[/girona500/navigator]')"
+       doc="the nodes whose navigation the bridge fuses (issue 21): the simulated vehicle publishes as COLA2's navigator /girona500/navigator; through the link emulator the shore side hears it from /link_emulator"/>
 
   <!-- shore-side topic names when the link emulator sits in between -->
   <arg name="shore_nav" value="/shore/girona500/navigator/navigation"/>
@@ -27,7 +33,7 @@
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
 
-  <node pkg="g500_onshore" type="sim_vehicle_node" name="sim_vehicle" output="log" required="true">
+  <node pkg="g500_onshore" type="sim_vehicle_node" ns="girona500" name="navigator" output="log" required="true">
     <rosparam command="load" file="$(find g500_onshore)/config/topics.yaml" ns="topics"/>
     <param name="scenario" value="$(arg scenario)"/>
     <param name="seed" value="$(arg seed)"/>
@@ -46,7 +52,9 @@
     <param name="seed" value="$(arg seed)"/>
   </node>
 
-  <node pkg="g500_onshore" type="onshore_node" name="onshore" output="$(arg bridge_output)" required="true">
+  <node pkg="g500_onshore" type="onshore_node" name="onshore" output="$(arg bridge_output)"
+        required="$(eval not arg('bridge_respawn'))" respawn="$(arg bridge_respawn)" respawn_delay="0.5"
+        launch-prefix="$(arg bridge_prefix)">
     <rosparam command="load" file="$(find g500_onshore)/config/controller.yaml" ns="controller"/>
     <rosparam command="load" file="$(find g500_onshore)/config/topics.yaml" ns="topics"/>
     <rosparam command="load" file="$(arg mission)" ns="mission"/>
@@ -57,12 +65,14 @@
     <param name="mode" value="$(arg mode)"/>
     <param name="autostart" value="$(arg autostart)"/>
     <param name="state_file" value="$(arg state_file)"/>
-    <param name="restore_state" value="false"/>
+    <param name="restore_state" value="$(arg restore_state)"/>
+    <param name="resume_after_restart" value="$(arg resume_after_restart)"/>
     <param name="exit_when_done" value="$(arg exit_when_done)"/>
     <param name="max_mission_time" value="$(arg max_mission_time)"/>
     <param name="output_mode" value="$(arg output_mode)"/>
     <!-- the simulated vehicle: thrusters enabled on start (COLA2 starts them disabled) -->
     <param name="bridge/cola2/enable_thrusters" value="true"/>
     <param name="bridge/thruster_check/required" value="$(arg thruster_check_required)"/>
+    <rosparam param="navigation_publishers" subst_value="true">$(arg navigation_publishers)</rosparam>
   </node>
 </launch>

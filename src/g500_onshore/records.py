@@ -263,6 +263,12 @@ class Progress:
     ``heartbeat_age`` [s] since the vehicle's last teleoperation heartbeat, ``captain`` the
     captain's state (IDLE, MISSION, EXTERNALMISSION, ...), ``vehicle_recovery`` the vehicle's
     newest recovery action in words ("NONE", "EMERGENCY_SURFACE (...)").
+    ``mission_start`` is the time the mission's first leg began, as the bridge knows it (kept
+    across a bridge restart; NaN: not started), ``path_remaining`` and ``path_length`` the
+    horizontal path left (from the vehicle's estimate to the active waypoint, then the legs
+    after it) and in all [m], ``eta`` the time left [s] as the bridge estimates it
+    (:mod:`~g500_onshore.gnc.eta`; NaN: not known yet): the monitor's elapsed time and ETA
+    (issue 21).
 
     JSON (:meth:`to_json` / :meth:`from_json`): NaN <-> ``null``, enums as their value.
     Records written before this type (a ``mode`` key meaning who drives or the mission
@@ -290,6 +296,10 @@ class Progress:
     heartbeat_age: float = math.nan
     captain: str = ""
     vehicle_recovery: str = ""
+    mission_start: float = math.nan
+    path_remaining: float = math.nan
+    path_length: float = math.nan
+    eta: float = math.nan
 
     def as_dict(self) -> dict[str, Any]:
         """The record as a mapping of plain values (NaN kept; enums as strings)."""
@@ -303,6 +313,8 @@ class Progress:
             "psi_d": self.psi_d, "saturated": self.saturated, "frame_id": self.frame_id, "clock": self.clock,
             "output_mode": self.output_mode, "sent": self.sent, "heartbeat_age": self.heartbeat_age,
             "captain": self.captain, "vehicle_recovery": self.vehicle_recovery,
+            "mission_start": self.mission_start, "path_remaining": self.path_remaining,
+            "path_length": self.path_length, "eta": self.eta,
         }
 
     def to_json(self) -> str:
@@ -361,6 +373,10 @@ class Progress:
             heartbeat_age=_num(data.get("heartbeat_age")),
             captain=_str(data.get("captain")),
             vehicle_recovery=_str(data.get("vehicle_recovery")),
+            mission_start=_num(data.get("mission_start")),
+            path_remaining=_num(data.get("path_remaining")),
+            path_length=_num(data.get("path_length")),
+            eta=_num(data.get("eta")),
         )
 
     @classmethod

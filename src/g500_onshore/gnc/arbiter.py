@@ -183,25 +183,34 @@ class PriorityArbiter:
         return "" if self._safety is None else self._supervisor_text(self._safety).removeprefix("recovery action ")
 
     def latches(self) -> dict[str, Any]:
-        """The latches a restarted bridge keeps (``gnc/mission_state.py``)."""
-        return {"owner": self._owner, "stop": self._stop, "abort_latch": self._abort_latch,
-                "mode": self._mode, "pause_reason": self._pause_reason}
+        """What a restarted bridge must not forget (``gnc/mission_state.py``): the mission mode
+        and why it is paused, the operator's override and stop, the vehicle-abort and
+        navigation-loss latches (issues 20 and 21)."""
+        return {"mode": self._mode, "pause_reason": self._pause_reason, "owner": self._owner,
+                "override": self._owner == "joystick", "stop": self._stop,
+                "abort_latch": self._abort_latch, "nav_latch": self._nav_latch}
 
     def restore_latches(self, d: Any) -> None:
-        """Put back :meth:`latches` saved by an earlier bridge (unknown values ignored). A
-        running mission comes back paused: autonomy never resumes by itself."""
+        """Put back :meth:`latches` saved by an earlier bridge. Unknown or malformed values are
+        ignored; a latch is only ever added here, never cleared (``resume()`` clears them as
+        before). A running mission comes back paused: autonomy never resumes by itself."""
         if not isinstance(d, dict):
             return
-        if d.get("owner") in ("autonomy", "joystick"):
-            self._owner = d["owner"]
-        self._stop = bool(d.get("stop", self._stop))
-        self._abort_latch = str(d.get("abort_latch") or "")
-        if self._abort_latch and "(restored" not in self._abort_latch:
-            self._abort_latch += " (restored from before a restart)"
+        if d.get("owner") == "joystick" or d.get("override") is True:
+            self._owner = "joystick"
+        if d.get("stop") is True:
+            self._stop = True
+        if isinstance(d.get("abort_latch"), str) and d["abort_latch"]:
+            self._abort_latch = d["abort_latch"]
+            if "(restored" not in self._abort_latch:
+                self._abort_latch += " (restored from before a restart)"
+        if isinstance(d.get("nav_latch"), str) and d["nav_latch"]:
+            self._nav_latch = d["nav_latch"]
         mode = d.get("mode")
         if mode in ("paused", "aborted", "completed", "running"):
             self._mode = "paused" if mode == "running" else mode
-        self._pause_reason = str(d.get("pause_reason") or "")
+        if isinstance(d.get("pause_reason"), str):
+            self._pause_reason = d["pause_reason"]
 
     @property
     def malformed_joystick(self) -> int:

@@ -115,6 +115,7 @@ class OnshoreNode:
                          for what in SERVICES]
         self.services.append(rospy.Service("~disable", Trigger, self._on_disable))
         self.services.append(rospy.Service("~thruster_check", Trigger, self._on_thruster_check))
+        self.outputs = self._watch_outputs()     # strangers on our output topics (issue 21)
         self.viz = VizPublisher.for_mission(rospy.Publisher, self.topics, self.settings.viz, self.mission,
                                             self.waypoints)
         self._start()
@@ -154,6 +155,7 @@ class OnshoreNode:
             self._autostart_refused = blocker
         else:
             self._autostart_refused = ""
+        self.resume_after_restart = RP.get_bool(get, "resume_after_restart", False)   # opt-in (issue 21)
         self.waypoints = [tuple(float(c) for c in w) for w in mission_waypoints(self.mission)]
         self.state = StateFile(state_path, mission_key(self.waypoints, self.controller.mode))
 
@@ -183,6 +185,7 @@ class OnshoreNode:
             lt = cycle.arbiter.latches()
             kept = [w for w, on in (("joystick override", lt["owner"] == "joystick"), ("stop", lt["stop"]),
                                     (f"vehicle abort ({lt['abort_latch']})", bool(lt["abort_latch"])),
+                                    (f"navigation lost ({lt['nav_latch']})", bool(lt["nav_latch"])),
                                     ("mission aborted", lt["mode"] == "aborted")) if on]
             if kept:
                 rospy.logwarn(f"onshore: latches kept across the restart: {', '.join(kept)}")
@@ -198,6 +201,7 @@ class OnshoreNode:
         self._lock = threading.RLock()
         self._pub_lock = threading.Lock()
         self._cycle_times: deque[float] = deque(maxlen=1000)   # the newest cycles' wall times
+        self._cycle_cpu: deque[float] = deque(maxlen=1000)     # ... and their CPU times (issue 21: the soak)
         self._last_diag = -math.inf
         self._last_result: Any = None
         self._shutdown_done = False
@@ -214,6 +218,13 @@ class OnshoreNode:
         self._external_active = False
         self._resend: list[float] = []        # times the newest BodyForceReq goes out again
         self._resend_wrench: tuple | None = None
+
+    def _watch_outputs(self) -> Any:
+        from .publishers import BODY_FORCE_REQ, OutputWatch
+
+        t = self.topics
+        own = [self.name, RP.get_str(self.rospy.get_param, "link_emulator_node", "/link_emulator")]
+        return OutputWatch(self.rospy, [t["thruster_setpoints"], t.get("body_force_req", BODY_FORCE_REQ)], own)
 
     def _advertise(self) -> None:
         from diagnostic_msgs.msg import DiagnosticArray
@@ -470,11 +481,12 @@ class OnshoreNode:
     def _on_tick(self, now: float) -> None:
         try:
             self._sent_this_tick = False
-            w0 = time.perf_counter()
+            w0, c0 = time.perf_counter(), time.thread_time()
             with self._lock:
                 result = self.cycle.step(now)
                 out = self._output(now, result)
             self._cycle_times.append(time.perf_counter() - w0)
+            self._cycle_cpu.append(time.thread_time() - c0)   # this thread's CPU: blind to the neighbours
             self.cycles += 1
             self._last_tick = now
             self._last_result = result
@@ -483,6 +495,8 @@ class OnshoreNode:
                     return      # after the shutdown zeros, nothing else goes out
                 self._publish(now, result, out)
             self._persist(now)
+            if self.restored and self.resume_after_restart:
+                self._auto_resume(now, result)
             self._log_changes(now, result)
             self._check_end(now, result)
         except Exception as exc:  # noqa: BLE001 - the timer must keep running; send zero thrust
@@ -593,6 +607,7 @@ class OnshoreNode:
                 items = list(diag()) if callable(diag) else list(getattr(result, "diagnostics", []))
                 items += self.admission.status()       # the callbacks update these: under the lock
                 items += [self._vehicle_status(now)]
+            items.append(self.outputs.status())
             self.pub_diag.publish(diagnostics_to_msg(items + [self._own_status()], now, self.hardware_id))
 
     def _vehicle_status(self, now: float) -> tuple:
@@ -607,7 +622,10 @@ class OnshoreNode:
     def _own_status(self) -> tuple:
         times = sorted(self._cycle_times)
         p99 = times[min(len(times) - 1, int(0.99 * len(times)))] * 1e3 if times else math.nan
-        values = {"cycles": self.cycles, "cycle_ms_p99": p99, "joystick_rejected": self.inputs.joystick_rejected,
+        cpu = sorted(self._cycle_cpu)
+        cpu99 = cpu[min(len(cpu) - 1, int(0.99 * len(cpu)))] * 1e3 if cpu else math.nan
+        values = {"cycles": self.cycles, "cycle_ms_p99": p99, "cycle_cpu_ms_p99": cpu99,
+                  "joystick_rejected": self.inputs.joystick_rejected,
                   "state_file": self.state.path or "(disabled)"}
         values.update(self.inputs.navigation_rejected())
         return ("g500_onshore: bridge node", 0, "running", values)
@@ -629,6 +647,32 @@ class OnshoreNode:
         else:
             self.rospy.logwarn(f"onshore: t={now:.1f} s: {source} drives: {result.command.reason or p.mission_state} "
                                f"(waypoint {k} of {n})")
+
+    def _auto_resume(self, now: float, result: Any) -> None:
+        """``~resume_after_restart`` (issue 21): once the restored mission has an estimate, resume
+        it by itself when the state is fresh and the vehicle near the path; else say why and
+        wait for the operator's resume (decided once)."""
+        from ..gnc.guidance import cross_track_error
+        from ..gnc.mission_state import resume_after_restart
+
+        est = result.estimate
+        if est is None or not est.healthy:
+            return
+        self.restored = False                     # decided once, either way
+        a = self.cycle.arbiter
+        latched = ("joystick override" if a.owner == "joystick" else "stop" if a.stop_latched else
+                   "abort" if a.mode == "aborted" else a.status().get("supervisor_abort_latched")
+                   or a.status().get("navigation_latched") or "")
+        k, wps = result.progress.active_waypoint, self.waypoints
+        off = (cross_track_error(est.north, est.east, wps[k - 1][:2], wps[k][:2]) if 1 <= k < len(wps)
+               else math.dist((est.north, est.east), wps[0][:2]) if wps else math.nan)
+        ok, why = resume_after_restart(self.state.saved_at, now, off, latched=latched)
+        if ok:
+            with self._lock:
+                ok, msg = self.cycle.resume(now)
+            self.rospy.logwarn(f"onshore: {why}: {msg}")
+        else:
+            self.rospy.logwarn(f"onshore: {why}; waiting for {self.name}/resume")
 
     def _check_end(self, now: float, result: Any) -> None:
         """``~exit_when_done`` / ``~max_mission_time``: end the node (and a launch that requires
