@@ -1,5 +1,11 @@
 """``g500 identify BAG...``: the 12 hydrodynamic coefficients (Eq. 12) from identification bags,
-with a current per run and the thrusters' time constant; held-out validation runs."""
+with a current per run and the thrusters' time constant; held-out validation runs.
+
+Exit status: 0 fit; 2 bad input; 3 (:data:`UNFIT`) the data are unfit for identification:
+a DOF the bags excite is not excited as an identification run is (trials/ident/excitation.py)
+or a coefficient is flagged (config/identification.yaml's bounds). One line on stderr names
+the DOFs and coefficients; the outputs are still written, coefficients.yaml with ``flagged:``
+(it then loads as a plant only with ``--accept-flagged``)."""
 from __future__ import annotations
 
 import argparse
@@ -9,6 +15,9 @@ from pathlib import Path
 from typing import Any
 
 from .common import CommandError, emit_json, finite_float
+
+#: exit status of an identification from unfit data (README "Parameter estimation")
+UNFIT = 3
 
 
 def register(subparsers: Any) -> argparse.ArgumentParser:
@@ -22,6 +31,8 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     i.add_argument("--thruster-time-constant", type=finite_float, metavar="TAU",
                    help="the thrusters' time constant [s] if known (default: config/identification.yaml; "
                         "null there: estimated)")
+    i.add_argument("--recover", action="store_true",
+                   help="use what a truncated bag holds before the damage (a note says so)")
     i.add_argument("--out", metavar="DIR", help="write coefficients.yaml, the table and figures here")
     i.add_argument("--json", action="store_true")
     i.set_defaults(run=run)
@@ -49,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
             raise ParameterError("thruster_time_constant", f"must be >= 0 [s], got {tc!r}")
         settings = replace(settings, thruster_time_constant=float(tc))
     try:
-        result = identify_bags(paths, vehicle, settings, held)
+        result = identify_bags(paths, vehicle, settings, held, recover=bool(getattr(args, "recover", False)))
     except (IdentificationError, BagError) as exc:
         raise CommandError(str(exc)) from None
     truth = _truth_from_manifest(paths)
@@ -72,4 +83,15 @@ def run(args: argparse.Namespace) -> int:
         print(format_table(result, truth))
         for f in files:
             print(f"wrote {f}")
+    flagged = result.flagged()
+    if result.unfit or flagged:
+        by_reason: dict[str, list[str]] = {}
+        for d, why in result.unfit.items():
+            by_reason.setdefault(why, []).append(f"{DOFS[d].label} ({d})")
+        unfit_names = {n for d in result.unfit for n in (DOFS[d].linear, DOFS[d].added, DOFS[d].quadratic)}
+        rest = [k for k in flagged if k not in unfit_names]
+        parts = [f"{', '.join(ds)} not identifiable: {why}" for why, ds in by_reason.items()] + \
+                ([f"flagged {', '.join(rest)} (see the table)"] if rest else [])
+        print(f"g500 identify: unfit: {'; '.join(parts)}", file=sys.stderr)
+        return UNFIT
     return 0

@@ -18,6 +18,8 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
                    help="built-in scenario (paper, harsh) or a scenario YAML (default paper)")
     s.add_argument("--mode", choices=("paper", "pathframe"), help="control mode (default: the scenario's)")
     s.add_argument("--coefficients", metavar="FILE", help="hydrodynamic coefficients YAML of the plant")
+    s.add_argument("--accept-flagged", action="store_true",
+                   help="fly a coefficients file that g500 identify flagged (unfit data)")
     s.add_argument("--seed", type=int, help="override the scenario's random seed")
     s.add_argument("--bag", metavar="OUT.bag", help="write a ROS 1 bag with the COLA2 topics")
     s.add_argument("--json", action="store_true", help="print one JSON summary")
@@ -53,6 +55,8 @@ def run(args: argparse.Namespace) -> int:
         scenario = replace(scenario, mode=args.mode)
     if args.seed is not None:
         scenario = replace(scenario, seed=int(args.seed))
+    if getattr(args, "accept_flagged", False):
+        scenario = replace(scenario, plant=replace(scenario.plant, accept_flagged=True))
     vehicle = load_vehicle()
     # --coefficients FILE overrides the scenario's plant.coefficients (the plant, never the model)
     coefficients = str(args.coefficients) if args.coefficients else None

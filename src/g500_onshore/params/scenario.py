@@ -72,6 +72,8 @@ class PlantParams:
     coefficients: str = "current"        # current | previous | path to a coefficients YAML
     thruster_time_constant: float = 0.0  # [s] first-order lag of each thruster's force
     thrust_scale: float = 1.0            # delivered / commanded thrust
+    #: fly a coefficients file that g500 identify flagged (unfit data, issue 22)
+    accept_flagged: bool = False
 
 
 @dataclass(frozen=True)
@@ -118,7 +120,14 @@ def _plant(m: Mapping[str, Any]) -> PlantParams:
         thruster_time_constant=number(f"{n}.thruster_time_constant",
                                       m.get("thruster_time_constant", d.thruster_time_constant), nonneg=True, hi=10.0),
         thrust_scale=number(f"{n}.thrust_scale", m.get("thrust_scale", d.thrust_scale), positive=True, hi=2.0),
+        accept_flagged=_flag(f"{n}.accept_flagged", m.get("accept_flagged", d.accept_flagged)),
     )
+
+
+def _flag(name: str, value: Any) -> bool:
+    if not isinstance(value, bool):
+        raise ParameterError(name, f"must be true or false, got {value!r}")
+    return value
 
 
 def parse_scenario(data: Mapping[str, Any], default_name: str = "custom") -> ScenarioParams:
@@ -203,8 +212,10 @@ def load_scenario(name_or_path: str | os.PathLike[str],
     return scenario_from_mapping(load_yaml(p, "scenario"), overrides, default_name=p.stem)
 
 
-def resolve_plant_coefficients(name_or_path: str | os.PathLike[str]) -> HydroCoefficients:
+def resolve_plant_coefficients(name_or_path: str | os.PathLike[str], accept_flagged: bool = False
+                               ) -> HydroCoefficients:
     """The plant's Table 2 set: ``current`` / ``previous`` (``config/coefficients_*.yaml``)
-    or a coefficients file (absolute, relative to the working folder, or in ``config/``)."""
+    or a coefficients file (absolute, relative to the working folder, or in ``config/``); a
+    file ``g500 identify`` flagged only with ``accept_flagged``."""
     s = _plant_coefficients_name("scenario.plant.coefficients", name_or_path)
-    return load_coefficients(config_path(PLANT_COEFFICIENTS.get(s, s)))
+    return load_coefficients(config_path(PLANT_COEFFICIENTS.get(s, s)), accept_flagged=accept_flagged)

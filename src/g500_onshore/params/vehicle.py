@@ -112,16 +112,19 @@ class VehicleParams:
         return replace(self, coefficients=coefficients)
 
 
-#: load_coefficients' memo: (resolved path, mtime, size) -> the set (a campaign worker flies
-#: thousands of missions on a handful of plant files; parsing the YAML was 2 % of a mission)
-_COEFFICIENTS_READ: dict[tuple[str, int, int], HydroCoefficients] = {}
+#: load_coefficients' memo: (resolved path, mtime, size) -> the set and its flagged names (a
+#: campaign worker flies thousands of missions on a handful of plant files; parsing the YAML
+#: was 2 % of a mission)
+_COEFFICIENTS_READ: dict[tuple[str, int, int], tuple[HydroCoefficients, list[str]]] = {}
 
 
-def load_coefficients(path: str | os.PathLike[str]) -> HydroCoefficients:
+def load_coefficients(path: str | os.PathLike[str], accept_flagged: bool = False) -> HydroCoefficients:
     """Load a coefficient file: ``coefficients: {X_u: ..., ...}`` (or the 12 keys at top level).
 
-    Files written by ``g500 identify`` have the same shape and load the same way. A file read
-    before and unchanged since (same modification time and size) is not parsed again.
+    Files written by ``g500 identify`` have the same shape and load the same way. A file whose
+    ``flagged:`` names coefficients (identification from unfit data, issue 22) raises a
+    ParameterError unless ``accept_flagged`` (``--accept-flagged``, ``plant.accept_flagged``).
+    A file read before and unchanged since (same modification time and size) is not parsed again.
     """
     try:
         st = os.stat(path)
@@ -129,19 +132,26 @@ def load_coefficients(path: str | os.PathLike[str]) -> HydroCoefficients:
     except OSError:
         key = None                      # load_yaml says what is wrong with the path
     if key is not None and key in _COEFFICIENTS_READ:
-        return _COEFFICIENTS_READ[key]
-    coefficients = _read_coefficients(path)
-    if key is not None:
-        _COEFFICIENTS_READ[key] = coefficients
+        coefficients, flagged = _COEFFICIENTS_READ[key]
+    else:
+        coefficients, flagged = _read_coefficients(path)
+        if key is not None:
+            _COEFFICIENTS_READ[key] = (coefficients, flagged)
+    if flagged and not accept_flagged:
+        raise ParameterError("coefficients.flagged",
+                             f"{path}: g500 identify flagged {', '.join(flagged)} (unfit data; see the file); "
+                             f"give --accept-flagged (a scenario: plant.accept_flagged: true) to use it anyway")
     return coefficients
 
 
-def _read_coefficients(path: str | os.PathLike[str]) -> HydroCoefficients:
+def _read_coefficients(path: str | os.PathLike[str]) -> tuple[HydroCoefficients, list[str]]:
     data = load_yaml(path, "coefficients")
     table = data.get("coefficients", data)
     table = {k: v for k, v in mapping("coefficients", table).items() if k in HydroCoefficients.keys()
              or not isinstance(v, (dict, list, str))}
-    return HydroCoefficients.from_mapping(table)
+    flagged = data.get("flagged") if "coefficients" in data else None
+    names = [str(k) for k in flagged] if isinstance(flagged, (dict, list)) else []
+    return HydroCoefficients.from_mapping(table), names
 
 
 def _matrix_entry(name: str, value: Any, arms: Mapping[str, float]) -> float:

@@ -39,7 +39,7 @@ def plant_vehicle(model: VehicleParams, plant: PlantParams,
     """The plant's VehicleParams: ``model`` with ``plant.coefficients`` (or the override file,
     e.g. ``g500 simulate --coefficients FILE``)."""
     src = coefficients_override if coefficients_override else plant.coefficients
-    return model.with_coefficients(resolve_plant_coefficients(src))
+    return model.with_coefficients(resolve_plant_coefficients(src, plant.accept_flagged))
 
 
 class SimulatedVehicle:

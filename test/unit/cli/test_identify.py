@@ -173,3 +173,54 @@ def test_bad_runs_say_which_and_why(tmp_path, capsys):
     assert main(["identify", str(nav_only)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "navonly" in err[0] and "thruster setpoints" in err[0]
+
+
+# --------------------------------------------------------------------------- unfit data (issue 22)
+
+def test_identify_on_a_mission_bag_says_unfit(tmp_path, capsys):
+    """A harsh closed-loop mission is no identification run: exit 3, one line naming the DOFs,
+    no coefficients file (nothing fitted); the earlier run's file in --out is removed."""
+    bag = tmp_path / "harsh.bag"
+    assert main(["simulate", "--scenario", "harsh", "--bag", str(bag), "--json"]) == 0
+    capsys.readouterr()
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "coefficients.yaml").write_text("stale")
+    assert main(["identify", str(bag), "--out", str(out), "--json"]) == 3
+    cap = capsys.readouterr()
+    res = json.loads(cap.out)
+    assert res["verdict"] == "unfit" and set(res["unfit"]) == {"surge", "sway", "heave", "yaw"}
+    assert all(v is None for v in res["coefficients"].values())
+    line = [x for x in cap.err.splitlines() if "unfit" in x]
+    assert len(line) == 1 and line[0].startswith("g500 identify: unfit: surge (X), sway (Y), heave (Z), yaw (N)")
+    assert "closed-loop" in line[0]
+    assert not (out / "coefficients.yaml").exists() and (out / "identification.json").is_file()
+
+
+def test_a_flagged_coefficients_file_loads_only_when_accepted(short_bags, tmp_path, capsys):
+    """One fit run beside a step-less one: the fit DOF is kept, the other is unfit and flagged;
+    the YAML then loads as a plant only with --accept-flagged."""
+    from g500_onshore.params import ParameterError
+
+    loop = tmp_path / "loop.bag"
+    rng = np.random.default_rng(2)
+    with BagWriter(loop) as bw:
+        from g500_onshore.records import NavSample
+        for k in range(1200):
+            t = k * 0.05
+            bw.nav(t, NavSample(stamp=t, north=0.0, east=0.0, depth=5.0, yaw=0.0, r=0.01 * np.sin(t)))
+        for k in range(600):
+            t = k * 0.1
+            d = 0.2 * rng.standard_normal()
+            bw.setpoints(t, Command(stamp=t, setpoints=(-0.5 + d, -0.5 - d, 0.0, 0.0, 0.0), frame_id="x", source="t"))
+    out = tmp_path / "out"
+    assert main(["identify", str(short_bags / "ident_sway.bag"), str(loop), "--out", str(out)]) == 3
+    err = capsys.readouterr().err
+    assert "unfit: surge (X), yaw (N) not identifiable" in err
+    f = out / "coefficients.yaml"
+    with pytest.raises(ParameterError, match="flagged X_u"):
+        load_coefficients(f)
+    assert load_coefficients(f, accept_flagged=True).Y_vv < 0
+    assert main(["simulate", "--coefficients", str(f), "--json"]) == 2
+    assert "--accept-flagged" in capsys.readouterr().err
+    assert main(["simulate", "--coefficients", str(f), "--accept-flagged", "--json"]) == 0

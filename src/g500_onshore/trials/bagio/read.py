@@ -185,7 +185,7 @@ def trial_from_raw(rb: RawBag, path: str | os.PathLike[str], topics: Topics | No
                f"{rb.bytes_read:,} of {p.stat().st_size:,} bytes; "
                f"navigation read up to {tn} ({len(nav):,} messages)").replace(",", " ")
         if not recover:
-            raise BagError(msg + ". Pass recover=True (g500 analyse --recover) to analyse the recovered part.",
+            raise BagError(msg + ". Pass --recover (g500 analyse, g500 identify; recover=True) to use the part before the damage.",
                            partial=data)
         warnings.append(msg)
     return data

@@ -151,21 +151,24 @@ def _trial_arrays(trial: Any) -> tuple[np.ndarray, dict[str, np.ndarray], np.nda
     return t_nav, vel, t_cmd, values
 
 
-def load_bag_records(path: str | Path, vehicle: VehicleParams, thrusters: Any = None
+def load_bag_records(path: str | Path, vehicle: VehicleParams, thrusters: Any = None, recover: bool = False
                      ) -> tuple[list[DofRecord], list[str], str]:
-    """Read one identification bag: its excited DOFs and their records."""
+    """Read one identification bag: its excited DOFs, their records and a note (empty when
+    none). ``recover``: a truncated bag gives what was written before the cut."""
     from ..bagio import read_trial
     from ...vehicle.thrusters import ThrusterModel
 
     tm = thrusters if thrusters is not None else ThrusterModel(vehicle.thrusters)
-    trial = read_trial(str(path), progress=False)
+    trial = read_trial(str(path), progress=False, recover=recover)
     name = Path(path).stem
+    cut = (f"{name}: only the part before the damage is used: {trial.warnings[-1]}"
+           if trial.recovered and trial.warnings else "")
     try:
         t_nav, vel, t_cmd, values = _trial_arrays(trial)
     except IdentificationError as exc:
         raise IdentificationError(f"{name}: {exc}") from None
     if len(t_cmd) == 0:
-        return [], [], f"{name}: no thruster setpoints recorded"
+        return [], [], "; ".join(x for x in (cut, f"{name}: no thruster setpoints recorded") if x)
     if values.shape[1] != tm.T.shape[1]:
         raise IdentificationError(f"{name}: setpoints have {values.shape[1]} values, "
                                   f"the vehicle has {tm.T.shape[1]} thrusters")
@@ -174,10 +177,10 @@ def load_bag_records(path: str | Path, vehicle: VehicleParams, thrusters: Any = 
     wrench = tm.setpoint_to_force(values) @ tm.T.T
     dofs = excited_dofs(wrench)
     if not dofs:
-        return [], [], (f"{name}: no usable excitation (the thruster setpoints never change the "
-                        f"wrench by more than the threshold)")
+        return [], [], "; ".join(x for x in (cut, f"{name}: no usable excitation (the thruster setpoints never "
+                                                  f"change the wrench by more than the threshold)") if x)
     recs = records_from_arrays(name, t_nav, vel, t_cmd, wrench, dofs, setpoints=values, T=tm.T)
-    return recs, dofs, ""
+    return recs, dofs, cut
 
 
 def records_from_samples(run: str, nav: Sequence[Any], commands: Sequence[Any], thrusters: Any,

@@ -66,8 +66,26 @@ class FitSettings:
     thruster_time_constant: float | None = None
     #: estimate a constant current per run (False: still water assumed)
     estimate_current: bool = True
-    #: se / |value| above this marks a coefficient "poorly determined"
+    #: se / |value| above this marks a coefficient "poorly determined" (flagged)
     poor_relative_se: float = 0.25
+    #: |correlation| of two coefficients of one DOF above this flags both
+    max_correlation: float = 0.99
+    #: the thruster lag is reported when its estimate exceeds lag_z standard errors (95 %: 1.96)
+    lag_z: float = 1.96
+    #: excitation check (:mod:`.excitation`): a hold lasts at least min_hold [s] ...
+    min_hold: float = 3.0
+    #: ... holds cover at least this fraction of a run ...
+    min_hold_fraction: float = 0.5
+    #: ... a DOF has at least this many distinct non-zero held levels ...
+    min_levels: int = 2
+    #: ... and a held thruster setpoint of at least this magnitude
+    min_setpoint: float = 0.25
+
+
+#: load_settings' checks: key -> (lowest allowed, exclusive?, highest allowed)
+_NUMBERS = {"poor_relative_se": (0.0, True, None), "max_correlation": (0.0, True, 1.0), "lag_z": (0.0, True, None),
+            "min_hold": (0.0, True, None), "min_hold_fraction": (0.0, False, 1.0), "min_levels": (1, False, None),
+            "min_setpoint": (0.0, False, 1.0)}
 
 
 def load_settings(path: str | Path | None = None) -> FitSettings:
@@ -87,10 +105,19 @@ def load_settings(path: str | Path | None = None) -> FitSettings:
     cur = data.get("estimate_current", True)
     if not isinstance(cur, bool):
         raise ParameterError("identification.estimate_current", f"must be true or false, got {cur!r}")
-    poor = data.get("poor_relative_se", 0.25)
-    if isinstance(poor, bool) or not isinstance(poor, (int, float)) or not (math.isfinite(poor) and poor > 0):
-        raise ParameterError("identification.poor_relative_se", f"must be a number > 0, got {poor!r}")
-    return FitSettings(None if tc is None else float(tc), cur, float(poor))
+    vals: dict[str, Any] = {}
+    d = FitSettings()
+    for k, (lo, strict, hi) in _NUMBERS.items():
+        v = data.get(k, getattr(d, k))
+        integer = isinstance(getattr(d, k), int)
+        ok = not isinstance(v, bool) and isinstance(v, int if integer else (int, float)) and math.isfinite(v)
+        ok = ok and (v > lo if strict else v >= lo) and (hi is None or v <= hi)
+        if not ok:
+            rng = f"{'>' if strict else '>='} {lo}" + (f" and <= {hi}" if hi is not None else "")
+            raise ParameterError(f"identification.{k}", f"must be {'an integer' if integer else 'a number'} {rng}, "
+                                                        f"got {v!r}")
+        vals[k] = int(v) if integer else float(v)
+    return FitSettings(None if tc is None else float(tc), cur, **vals)
 
 
 @dataclass(frozen=True)

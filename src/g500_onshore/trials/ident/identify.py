@@ -18,6 +18,7 @@ import numpy as np
 
 from ...params import HydroCoefficients, VehicleParams, load_vehicle
 from .data import load_bag_records
+from .excitation import check_with
 from .fit import DofEstimate, FitSettings, dof_estimate, joint_fit, shared_parameters, load_settings, noise_sigma, nrmse_fit
 from .model import DOFS, DofRecord, IdentificationError, restoring_force, rigid_inertia
 
@@ -49,6 +50,10 @@ class IdentificationResult:
     validation_sim: list[np.ndarray] = field(default_factory=list)
     validation_currents: dict[str, tuple[float, float]] = field(default_factory=dict)
     validation_initial: dict[tuple[str, str], float] = field(default_factory=dict)
+    #: DOF -> why the data cannot identify it (:mod:`.excitation`); its coefficients are None
+    unfit: dict[str, str] = field(default_factory=dict)
+    #: the settings the result was obtained with (flag bounds, lag test)
+    settings: FitSettings = field(default_factory=FitSettings)
 
     def coefficients(self) -> dict[str, float | None]:
         out: dict[str, float | None] = {k: None for k in HydroCoefficients.keys()}
@@ -68,6 +73,42 @@ class IdentificationResult:
     def poorly_determined(self) -> list[str]:
         return [k for est in self.estimates.values() for k in est.poorly_determined]
 
+    def flagged(self) -> dict[str, str]:
+        """Coefficient -> why it is flagged: its DOF is unfit (:mod:`.excitation`), it sits on a
+        bound, its relative standard error exceeds ``poor_relative_se`` or its correlation with
+        another coefficient of its DOF exceeds ``max_correlation`` (config/identification.yaml)."""
+        st = self.settings
+        out: dict[str, str] = {}
+        for d in DOFS:
+            if d in self.unfit:
+                for k in (DOFS[d].linear, DOFS[d].added, DOFS[d].quadratic):
+                    out[k] = f"{DOFS[d].label} unfit (see unfit)"
+        for d, est in self.estimates.items():
+            names = (DOFS[d].added, DOFS[d].linear, DOFS[d].quadratic)     # the correlation's order
+            for k in names:
+                why = []
+                if k in est.at_bound:
+                    why.append("at its bound")
+                v, se = est.coefficients[k], est.standard_errors[k]
+                if k not in est.at_bound and se > st.poor_relative_se * max(abs(v), 1e-12):
+                    rel = se / abs(v) if v != 0 else float("inf")
+                    why.append(f"relative standard error {100 * rel:.3g} % > {100 * st.poor_relative_se:g} %")
+                i = names.index(k)
+                for jj, other in enumerate(names):
+                    c = est.correlation[i][jj] if jj != i else 0.0
+                    if abs(c) > st.max_correlation:
+                        why.append(f"correlation {c:+.3f} with {other} beyond +-{st.max_correlation:g}")
+                if why:
+                    out[k] = "; ".join(why)
+        return out
+
+    def lag_distinguishable(self) -> bool | None:
+        """Whether the estimated thruster lag is told from zero: estimate > ``lag_z`` standard
+        errors (lag_z 1.96: the 95 % interval excludes 0); None when the lag was fixed."""
+        if self.time_constant_se is None:
+            return None
+        return bool(self.time_constant > self.settings.lag_z * self.time_constant_se)
+
 
 def identify_records(records: Sequence[DofRecord], vehicle: VehicleParams,
                      runs: Mapping[str, list[str]] | None = None, settings: FitSettings | None = None,
@@ -83,13 +124,23 @@ def identify_records(records: Sequence[DofRecord], vehicle: VehicleParams,
             missing[key] = f"{spec.label} ({key}) not excited in any run: no thruster moved it"
     if not excited:
         raise IdentificationError("nothing identifiable: no record excites any DOF")
+    check = check_with(records, st)
+    kept = [r for r in records if r.excited and check.passes(r)]
+    kept_runs = {r.run for r in kept}
+    kept += [r for r in records if not r.excited and r.run in kept_runs]
+    notes = check.left_out()
+    if not any(r.excited for r in kept):
+        res = IdentificationResult({}, [], missing, dict(runs or {}), 0.0, notes, unfit=dict(check.unfit),
+                                   settings=st)
+        res.elapsed = time.perf_counter() - t0
+        return res
     rigid = {d: rigid_inertia(vehicle, d) for d in DOFS}
     bias = {d: restoring_force(vehicle, d) for d in DOFS}
-    j = joint_fit(records, rigid, bias, st)
+    j = joint_fit(kept, rigid, bias, st)
     estimates = {d: dof_estimate(j, d, rigid[d], st) for d in DOFS if d in j.layout.coef}
     tc, tc_se, cur, cur_se = shared_parameters(j, st.thruster_time_constant)
-    res = IdentificationResult(estimates, list(j.layout.records), missing, dict(runs or {}), 0.0, [],
-                               cur, cur_se, tc, tc_se)
+    res = IdentificationResult(estimates, list(j.layout.records), missing, dict(runs or {}), 0.0, notes,
+                               cur, cur_se, tc, tc_se, unfit=dict(check.unfit), settings=st)
     if validation:
         validate(res, validation, vehicle, st, weights=j.weights)
     res.elapsed = time.perf_counter() - t0
@@ -127,13 +178,13 @@ def validate(result: IdentificationResult, records: Sequence[DofRecord], vehicle
     return out
 
 
-def _load_runs(paths: Sequence[str | Path], veh: VehicleParams, tm: Any
+def _load_runs(paths: Sequence[str | Path], veh: VehicleParams, tm: Any, recover: bool = False
                ) -> tuple[list[DofRecord], dict[str, list[str]], list[str]]:
     records: list[DofRecord] = []
     runs: dict[str, list[str]] = {}
     notes: list[str] = []
     for p in paths:
-        recs, dofs, note = load_bag_records(p, veh, tm)
+        recs, dofs, note = load_bag_records(p, veh, tm, recover=recover)
         runs[Path(p).stem] = dofs
         records.extend(recs)
         if note:
@@ -142,21 +193,22 @@ def _load_runs(paths: Sequence[str | Path], veh: VehicleParams, tm: Any
 
 
 def identify_bags(paths: Sequence[str | Path], vehicle: VehicleParams | None = None,
-                  settings: FitSettings | None = None, validation: Sequence[str | Path] = ()
-                  ) -> IdentificationResult:
+                  settings: FitSettings | None = None, validation: Sequence[str | Path] = (),
+                  recover: bool = False) -> IdentificationResult:
     """Identify from bags (one run each), validate on the ``validation`` bags; raises
-    IdentificationError if nothing is identifiable."""
+    IdentificationError if nothing is identifiable. ``recover``: a truncated bag gives what
+    was written before the cut (a note says so) instead of a BagError."""
     veh = vehicle if vehicle is not None else load_vehicle()
     from ...vehicle.thrusters import ThrusterModel
 
     tm = ThrusterModel(veh.thrusters)
     t0 = time.perf_counter()
-    records, runs, notes = _load_runs(paths, veh, tm)
+    records, runs, notes = _load_runs(paths, veh, tm, recover)
     if not any(r.excited for r in records):
         raise IdentificationError("nothing identifiable: " + "; ".join(notes or ["no data"]) +
                                   "; surge (X), sway (Y), heave (Z) and yaw (N) could not be identified")
-    val, _, vnotes = _load_runs(validation, veh, tm)
+    val, _, vnotes = _load_runs(validation, veh, tm, recover)
     res = identify_records(records, veh, runs, settings, val)
-    res.notes = notes + [f"validation {n}" for n in vnotes]
+    res.notes = notes + res.notes + [f"validation {n}" for n in vnotes]
     res.elapsed = time.perf_counter() - t0
     return res

@@ -70,6 +70,19 @@ def _current_dict(cur: Mapping[str, tuple[float, float]], se: Mapping[str, tuple
     return out
 
 
+def _lag_dict(result: IdentificationResult) -> dict[str, Any]:
+    """The thruster lag in the JSON: ``value`` the estimate, ``reported`` the lag the data
+    support (the estimate when it is told from zero, ``lag_z`` se; 0 otherwise; the fixed
+    value when fixed), ``distinguishable`` (None when fixed)."""
+    dist = result.lag_distinguishable()
+    tc, se = result.time_constant, result.time_constant_se
+    out: dict[str, Any] = {"value": tc, "se": se, "estimated": se is not None}
+    if se is not None:
+        z = result.settings.lag_z
+        out.update(distinguishable=dist, interval=[tc - z * se, tc + z * se], reported=tc if dist else 0.0)
+    return out
+
+
 def summary(result: IdentificationResult, truth: Mapping[str, float] | None = None,
             flown: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """The ``--json`` object: coefficients (12 keys, null if not identified), standard errors,
@@ -86,6 +99,9 @@ def summary(result: IdentificationResult, truth: Mapping[str, float] | None = No
         "standard_errors": ses,
         "relative_standard_errors": rel,
         "fit": fit,
+        "verdict": "unfit" if (result.unfit or result.flagged()) else "fit",
+        "unfit": {DOFS[d].label: why for d, why in result.unfit.items()},
+        "flagged": result.flagged(),
         "poorly_determined": result.poorly_determined(),
         "at_bound": [k for est in result.estimates.values() for k in est.at_bound],
         "missing": result.missing_coefficients(),
@@ -99,8 +115,7 @@ def summary(result: IdentificationResult, truth: Mapping[str, float] | None = No
                                  "correlation": est.correlation, "evaluations": est.nfev}
                  for d, est in result.estimates.items()},
         "currents": _current_dict(result.currents, result.current_se),
-        "thruster_time_constant": {"value": result.time_constant, "se": result.time_constant_se,
-                                   "estimated": result.time_constant_se is not None},
+        "thruster_time_constant": _lag_dict(result),
         "validation": {f"{DOFS[d].label}/{run}": v for d, runs in result.validation.items()
                        for run, v in runs.items()},
         "validation_currents": _current_dict(result.validation_currents, {}),
@@ -128,6 +143,7 @@ def format_table(result: IdentificationResult, truth: Mapping[str, float] | None
     ref = reference_sets()
     coeffs, ses = result.coefficients(), result.standard_errors()
     poor = set(result.poorly_determined())
+    flagged = result.flagged()
     hdr = f"{'coeff':8s} {'previous':>10s} {'current':>10s} {'estimated':>11s} {'std.err':>9s} {'se/|x|':>7s}"
     if truth is not None:
         hdr += f" {'truth':>10s} {'error':>8s}"
@@ -147,6 +163,9 @@ def format_table(result: IdentificationResult, truth: Mapping[str, float] | None
             row += "  poorly determined"
         if c is None:
             row += "  NOT IDENTIFIED"
+        if k in flagged and k not in {n for d in result.unfit for n in (DOFS[d].linear, DOFS[d].added,
+                                                                       DOFS[d].quadratic)}:
+            row += f"  FLAGGED: {flagged[k]}"
         lines.append(row)
     lines.append("")
     for d, est in result.estimates.items():
@@ -157,16 +176,31 @@ def format_table(result: IdentificationResult, truth: Mapping[str, float] | None
         held = ", ".join(f"{run} {v:.1f} %" for run, v in runs.items())
         lines.append(f"{DOFS[d].label:5s} held-out (NRMSE): {held}")
     tse = result.time_constant_se
-    lines.append(f"thruster time constant: {result.time_constant:.3f} s"
-                 + (f" +- {tse:.3f} s (estimated)" if tse is not None else " (fixed, config/identification.yaml)"))
+    if not result.estimates:
+        lines.append("thruster time constant: not estimated (nothing fitted)")
+    elif tse is None:
+        lines.append(f"thruster time constant: {result.time_constant:.3f} s (fixed)")
+    elif result.lag_distinguishable():
+        lines.append(f"thruster time constant: {result.time_constant:.3f} s +- {tse:.3f} s (estimated; "
+                     f"{result.settings.lag_z:g} se from zero)")
+    else:
+        lines.append(f"thruster time constant: not told from zero ({result.time_constant:.3f} +- {tse:.3f} s; "
+                     f"the interval of {result.settings.lag_z:g} se includes 0): no lag reported")
     for run, c in _current_dict(result.currents, result.current_se).items():
         lines.append(f"current {run}: north {c['north']:+.4f} +- {c['north_se']:.4f}, east {c['east']:+.4f} "
                      f"+- {c['east_se']:.4f} m/s ({c['speed']:.3f} m/s towards {c['direction_deg']:.0f} deg)")
     for d, why in result.missing.items():
         lines.append(f"{DOFS[d].label:5s} NOT IDENTIFIED: {why}; missing "
                      f"{DOFS[d].linear}, {DOFS[d].added}, {DOFS[d].quadratic}")
+    for d, why in result.unfit.items():
+        lines.append(f"{DOFS[d].label:5s} UNFIT: {why}; not identified: "
+                     f"{DOFS[d].linear}, {DOFS[d].added}, {DOFS[d].quadratic}")
     for note in result.notes:
         lines.append(f"note: {note}")
+    if flagged:
+        lines.append(f"verdict: UNFIT, {len(flagged)} coefficient(s) flagged ({', '.join(flagged)}); "
+                     + ("coefficients.yaml loads only with --accept-flagged" if result.estimates
+                        else "nothing fitted, no coefficients.yaml"))
     return "\n".join(lines)
 
 
@@ -189,15 +223,27 @@ def coefficients_yaml(result: IdentificationResult, prior: Mapping[str, float] |
     poor = result.poorly_determined()
     if poor:
         data["poorly_determined"] = poor
-    data["thruster_time_constant"] = float(result.time_constant)
+    flagged = result.flagged()
+    if flagged:
+        data["flagged"] = flagged
+    if result.unfit:
+        data["unfit"] = {DOFS[d].label: why for d, why in result.unfit.items()}
+    lag = _lag_dict(result)
+    data["thruster_time_constant"] = float(lag.get("reported", result.time_constant))
     if result.time_constant_se is not None:
+        data["thruster_time_constant_estimate"] = float(result.time_constant)
         data["thruster_time_constant_se"] = float(result.time_constant_se)
     head = ("# Hydrodynamic coefficients estimated by `g500 identify` (Eq. 12, bounded NLS).\n"
             "# Units as config/coefficients_current.yaml. standard_errors: 1 sigma.\n"
             "# Loads as a plant (g500 simulate --coefficients FILE) and as the controller's model\n"
             "# (VehicleParams.with_coefficients(params.load_coefficients(FILE))).\n")
     if missing:
-        head += "# not_identified: no run excited these DOFs; the values are the prior (current work).\n"
+        head += "# not_identified: not identified (no run excited them, or unfit); the values are the prior.\n"
+    if flagged:
+        head += ("# flagged: these coefficients are not trustworthy (why beside each); the file loads as a\n"
+                 "# plant or model only with --accept-flagged (plant.accept_flagged: true in a scenario).\n")
+    if result.lag_distinguishable() is False:
+        head += "# thruster_time_constant: 0, the data cannot tell the estimated lag from zero.\n"
     return head + yaml.safe_dump(data, sort_keys=False)
 
 
@@ -375,17 +421,24 @@ def write_figures(result: IdentificationResult, out: str | Path, vehicle: Vehicl
 def write_outputs(result: IdentificationResult, out: str | Path, vehicle: VehicleParams,
                   truth: Mapping[str, float] | None = None, figures: bool = True,
                   flown: Mapping[str, Any] | None = None) -> list[str]:
-    """coefficients.yaml, identification.json, table.txt and the figures in ``out``."""
+    """coefficients.yaml, identification.json, table.txt and the figures in ``out`` (no
+    coefficients.yaml and no figures when nothing could be fitted: every DOF unfit)."""
     outdir = Path(out)
     outdir.mkdir(parents=True, exist_ok=True)
     files = []
-    (outdir / "coefficients.yaml").write_text(coefficients_yaml(result), encoding="utf-8")
-    files.append(str(outdir / "coefficients.yaml"))
+    stale = outdir / "coefficients.yaml"
+    if result.estimates:
+        stale.write_text(coefficients_yaml(result), encoding="utf-8")
+        files.append(str(stale))
+    else:                       # an earlier run's files must not pass for this one's
+        for f in [stale, *outdir.glob("fig*_*.png")]:
+            if f.exists():
+                f.unlink()
     summ = summary(result, truth, flown)
     (outdir / "identification.json").write_text(json.dumps(json_safe(summ), indent=1), encoding="utf-8")
     files.append(str(outdir / "identification.json"))
     (outdir / "table.txt").write_text(format_table(result, truth) + "\n", encoding="utf-8")
     files.append(str(outdir / "table.txt"))
-    if figures:
+    if figures and result.estimates:
         files += write_figures(result, outdir, vehicle)
     return files
