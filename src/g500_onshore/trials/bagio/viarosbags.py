@@ -201,6 +201,35 @@ def collect(messages: Iterable[tuple[int, int, bytes]], convert: dict[int, Calla
     return RawBag(np.frombuffer(raw, dtype=np.uint8), raw, conns, out_t, out_s, out_l, problem, len(raw))
 
 
+def read_ros2_messages(channels: list[Any], schemas: dict[int, Any], messages: list[tuple[int, int, bytes]],
+                       what: str, problem: str = "") -> RawBag:
+    """Channels, schemas and (channel id, log time, CDR data) messages of the ``mcap``
+    library (a recovery scan, :func:`~.mcap1.scan_mcap`) as :func:`_read_ros2` reads them."""
+    from rosbags.interfaces import Connection, ConnectionExtRosbag2, MessageDefinition, MessageDefinitionFormat
+
+    fmts = {"ros2msg": MessageDefinitionFormat.MSG, "ros2idl": MessageDefinitionFormat.IDL,
+            "omgidl": MessageDefinitionFormat.IDL}
+    conns = {}
+    for ch in channels:
+        sch = schemas.get(ch.schema_id)
+        fmt = fmts.get(getattr(sch, "encoding", ""), MessageDefinitionFormat.NONE)
+        data = sch.data.decode("utf-8", "replace") if sch is not None and fmt != MessageDefinitionFormat.NONE else ""
+        msgtype = sch.name if sch is not None else ""
+        conns[ch.id] = Connection(ch.id, ch.topic, msgtype, MessageDefinition(fmt, data), "", 0,
+                                  ConnectionExtRosbag2(ch.message_encoding, []), None)
+
+    class _Scanned:
+        connections = list(conns.values())
+
+        @staticmethod
+        def messages(_: Any) -> Iterable[tuple[Any, int, bytes]]:
+            return ((conns[c], t, d) for c, t, d in messages if c in conns)
+
+    rb = _read_ros2(_Scanned(), what)
+    rb.problem = problem
+    return rb
+
+
 def _read_ros2(reader: Any, what: str) -> RawBag:
     from rosbags.serde import SerdeError
 
@@ -289,6 +318,11 @@ def open_mcap(path: Path) -> RawBag:
     try:
         r.open()
     except (ReaderError, KeyError, ValueError, OSError, AssertionError) as exc:
+        text = str(exc).strip() or type(exc).__name__
+        if profile == "ros2":
+            from .mcap1 import scan_mcap      # truncated or not closed: the records up to the damage
+
+            return scan_mcap(path, f"{what} cannot be read through its index ({text}): truncated or damaged")
         raise _reader_error(what, exc) from None
     try:
         return _read_ros2(r, what)

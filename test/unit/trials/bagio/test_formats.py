@@ -122,6 +122,10 @@ def test_ros1_profile_mcap_reads_like_the_bag(tmp_path: Path) -> None:
     b.write_bytes(raw[: len(raw) // 2])
     with pytest.raises(BagError, match="ROS 1 messages"):
         read_trial(b)
+    half = read_trial(b, recover=True)           # the mcap library's record-by-record walk
+    k = len(half.navigation)
+    assert half.recovered and 0 < k < len(ref.navigation)
+    assert np.array_equal(half.navigation.north, ref.navigation.north[:k])
 
 
 def test_other_mcap_profiles_are_refused_clearly(tmp_path: Path) -> None:
@@ -135,14 +139,33 @@ def test_other_mcap_profiles_are_refused_clearly(tmp_path: Path) -> None:
         read_trial(p)
 
 
-@pytest.mark.parametrize("fraction", [0.05, 0.5, 0.99])
-def test_truncated_mcap_is_a_bag_error(tmp_path: Path, fraction: float) -> None:
+@pytest.mark.parametrize("fraction", [0.05, 0.3, 0.5, 0.77, 0.99])
+def test_truncated_mcap_is_a_bag_error_and_recoverable(tmp_path: Path, fraction: float) -> None:
+    """Like the ROS 1 case (test_recover.py): a clear error naming --recover, and with
+    recover=True the navigation written before the cut, equal to the full file's."""
     p = tmp_path / "s.mcap"
     tf.write_sine_bag(p)
+    full = read_trial(p)
     raw = p.read_bytes()
     p.write_bytes(raw[: int(len(raw) * fraction)])
-    with pytest.raises(BagError, match=f"MCAP file {p}"):
+    with pytest.raises(BagError, match=f"MCAP file {p}") as ei:
         read_trial(p)
+    msg = str(ei.value)
+    assert "truncated" in msg and "--recover" in msg and "navigation read up to t=" in msg
+    d = read_trial(p, recover=True)
+    k = len(d.navigation)
+    assert d.recovered and d.warnings and 0 < k <= len(full.navigation)      # 0.99: only the summary is cut
+    assert np.array_equal(d.navigation.north, full.navigation.north[:k])
+    assert np.array_equal(d.navigation.t, full.navigation.t[:k])
+
+
+def test_an_mcap_cut_inside_its_header_says_it_cannot(tmp_path: Path) -> None:
+    p = tmp_path / "s.mcap"
+    tf.write_sine_bag(p)
+    p.write_bytes(p.read_bytes()[:30])
+    with pytest.raises(BagError, match="no navigation messages") as ei:
+        read_trial(p, recover=True)
+    assert len(str(ei.value).splitlines()) == 1
 
 
 def test_damaged_rosbag2_metadata_is_a_bag_error(simulated: dict[str, Path], tmp_path: Path) -> None:
