@@ -7,14 +7,21 @@ import math
 import sys
 from typing import Any
 
-from .common import CommandError, emit_json
+from .common import CommandError, emit_json, finite_float
 
 
 def register(subparsers: Any) -> argparse.ArgumentParser:
     a = subparsers.add_parser("analyse", help="Table 4 indicators and report from a trial bag",
                               description="Analyse a trial bag (bridge, rosbag record on a vehicle, or simulator).")
-    a.add_argument("bag", nargs="+", metavar="BAG", help="one bag; several: analysed in parallel (--out needed)")
-    a.add_argument("--mission", metavar="FILE", help="mission YAML, used when the bag has no mission progress")
+    a.add_argument("bag", nargs="+", metavar="BAG",
+                   help="one bag; several: analysed in parallel, one overlay report (--out needed)")
+    a.add_argument("--mission", metavar="FILE",
+                   help="mission YAML: the legs are replayed from it, overriding the bag's own mission and "
+                        "progress (the report says so)")
+    a.add_argument("--from", dest="t_from", type=finite_float, metavar="T0",
+                   help="analyse from T0 s after the bag start (its first navigation message)")
+    a.add_argument("--to", dest="t_to", type=finite_float, metavar="T1",
+                   help="analyse up to T1 s after the bag start")
     a.add_argument("--out", metavar="DIR", help="write report.html, figures and metrics.json here")
     a.add_argument("--navigation-topic", default=None, help="NavSts topic (default from config/topics.yaml)")
     a.add_argument("--recover", action="store_true",
@@ -33,6 +40,8 @@ def summary_text(m: dict[str, Any]) -> str:
     basis = "true position (simulator ground truth)" if m["basis"] == "ground_truth" else "navigation"
     lines = [f"bag: {m['bag']}  ({m['messages']} messages, {m['duration']:.1f} s)",
              f"legs from: {m['leg_source']}",
+             *([f"time window: {w['from']:g}-{'end' if w['to'] is None else format(w['to'], 'g')} s from the bag start"]
+               if (w := m.get("window")) else []),
              f"cross-track error on the {basis}: RMSE {f(m['rmse'], ' m')}  MAE {f(m['mae'], ' m')}  "
              f"SD {f(m['sd'], ' m')}  max |e| {f(m['max_abs'], ' m')}  ({m['samples']} samples)"]
     if m["basis"] == "ground_truth":
@@ -56,7 +65,7 @@ def summary_text(m: dict[str, Any]) -> str:
 def run(args: argparse.Namespace) -> int:
     """``g500 analyse BAG [--mission FILE] [--out DIR] [--json] [--navigation-topic T]``."""
     from ..params import load_mission
-    from ..trials.analysis import analyse_trial, metrics
+    from ..trials.analysis import analyse_window, metrics
     from ..trials.bagio import BagError, read_trial
 
     bags = args.bag if isinstance(args.bag, list) else [args.bag]
@@ -68,7 +77,8 @@ def run(args: argparse.Namespace) -> int:
     try:
         data = read_trial(bags[0], navigation_topic=getattr(args, "navigation_topic", None),
                           recover=bool(getattr(args, "recover", False)))
-        result = analyse_trial(data, mission)
+        result = analyse_window(data, mission, replay=mission is not None, t_from=getattr(args, "t_from", None),
+                                t_to=getattr(args, "t_to", None))
     except BagError as exc:
         raise CommandError(str(exc)) from None
     m = metrics(result)

@@ -1,11 +1,17 @@
 """``g500 analyse BAG BAG ... --out DIR [--workers N] [--json]``: several trial bags analysed
-in parallel on the campaign's local pool; ``DIR/summary.csv`` and a report per bag. Exit
-status 0 when every bag was analysed, 1 when some could not be (each row says why)."""
+in parallel on the campaign's local pool; ``DIR/summary.csv``, a report per bag and one
+overlay report, ``DIR/report.html`` (a table row per bag, the tracks overlaid in
+``DIR/fig_overlay.png``). ``--mission`` and ``--from/--to`` apply to every bag. ``--json``:
+``summary`` (the CSV's rows) and ``trials``, a list of every analysed bag's indicators (as
+``g500 analyse BAG --json`` gives them). Exit status 0 when every bag was analysed, 1 when
+some could not be (each row says why)."""
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import time
+from pathlib import Path
 
 from .common import CommandError, emit_json
 
@@ -27,12 +33,19 @@ def run(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     with LocalPool(min(workers or default_workers(), len(bags))) as pool:
         rows = analyse_bags(bags, args.out, pool, mission=mission, navigation_topic=args.navigation_topic,
-                            recover=bool(args.recover), progress=True)
+                            recover=bool(args.recover), progress=True, replay=mission is not None,
+                            window=(getattr(args, "t_from", None), getattr(args, "t_to", None)))
+    from ..trials.report import write_overlay
+
+    overlay = write_overlay(rows, args.out)
     wall = time.perf_counter() - t0
     failed = [{"bag": r["bag"], "error": r["error"]} for r in rows if r["error"]]
     if args.json:
+        trials = [json.loads((Path(r["report"]).parent / "metrics.json").read_text(encoding="utf-8"))
+                  for r in rows if not r["error"]]
         emit_json({"bags": len(bags), "analysed": len(rows) - len(failed), "failed": failed,
-                        "out": str(args.out), "wall_time": wall, "summary": rows})
+                   "out": str(args.out), "report": str(overlay), "wall_time": wall, "summary": rows,
+                   "trials": trials})
     else:
         for r in rows:
             if r["error"]:
@@ -40,6 +53,6 @@ def run(args: argparse.Namespace) -> int:
             else:
                 print(f"{r['bag']}: RMSE {r['rmse']:.4f} m, {r['samples']} samples, "
                       f"{'completed' if r['completed'] else 'NOT completed'}; report {r['report']}")
-        print(f"{len(rows) - len(failed)} of {len(bags)} bags analysed; summary: {args.out}/summary.csv",
-              file=sys.stderr)
+        print(f"{len(rows) - len(failed)} of {len(bags)} bags analysed; summary: {args.out}/summary.csv; "
+              f"overlay report: {overlay}", file=sys.stderr)
     return 1 if failed else 0

@@ -31,7 +31,11 @@ import numpy as np
 
 from ..records import json_safe
 
-__all__ = ["write_report", "FIG_SIZE_PX", "render_figures"]
+__all__ = ["write_report", "FIG_SIZE_PX", "render_figures", "write_overlay", "TRACK_FILE"]
+
+#: the track a report keeps beside its figures, for :func:`write_overlay` (NumPy .npz:
+#: ``north, east, depth`` of the actual track [m], ``waypoints`` (k, 3), ``rectangle`` (4, 2) or empty)
+TRACK_FILE = "track.npz"
 
 FIG_SIZE_PX = (1000, 600)
 _DPI = 100
@@ -299,8 +303,102 @@ def write_report(result: dict[str, Any], out_dir: str | os.PathLike[str]) -> Pat
     figs = render_figures(result, out)
     m = {k: v for k, v in result.items() if k != "series"}
     (out / "metrics.json").write_text(json.dumps(json_safe(m), indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    _save_track(result, out / TRACK_FILE)
     p = out / "report.html"
     p.write_text(_html(result, figs), encoding="utf-8")
+    return p
+
+
+def _save_track(result: dict[str, Any], path: Path) -> None:
+    s = result["series"]
+    act = s.get("truth", s)
+    wps, rect = s.get("waypoints"), s.get("rectangle")
+    np.savez_compressed(path, north=np.asarray(act["north"], float), east=np.asarray(act["east"], float),
+                        depth=np.asarray(act["depth"], float),
+                        waypoints=np.zeros((0, 3)) if wps is None else np.asarray(wps, float).reshape(-1, 3),
+                        rectangle=np.zeros((0, 2)) if rect is None else np.asarray(rect, float).reshape(-1, 2))
+
+
+#: the overlay table's columns: (summary key, heading, decimals)
+_OVERLAY_COLUMNS = (("rmse", "RMSE [m]", 4), ("mae", "MAE [m]", 4), ("sd", "SD [m]", 4), ("max_abs", "max |e| [m]", 4),
+                    ("samples", "samples", 0), ("basis", "basis", 0), ("completed", "completed", 0),
+                    ("mission_time", "mission time [s]", 1), ("waypoints_reached", "waypoints", 0),
+                    ("depth_rmse", "depth RMS [m]", 3), ("coverage_completeness", "coverage [%]", 1))
+
+
+def write_overlay(rows: list[dict[str, Any]], out_dir: str | os.PathLike[str]) -> Path:
+    """Several trials in one report (``g500 analyse A.bag B.bag --out DIR``): ``DIR/report.html``
+    with one table row per bag (the summary rows of ``sim.campaign.batch``, their ``report``
+    folders holding :data:`TRACK_FILE`) beside the article's Table 4, and ``DIR/fig_overlay.png``,
+    the 2-D tracks overlaid on each distinct mission path. Returns the HTML's path."""
+    plt = _plt()
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    fig, ax = plt.subplots(figsize=(FIG_SIZE_PX[0] / _DPI, FIG_SIZE_PX[1] / _DPI), dpi=_DPI)
+    paths: list[np.ndarray] = []
+    rects: list[np.ndarray] = []
+    drawn = 0
+    for k, r in enumerate(rows):
+        if r.get("error") or not r.get("report"):
+            continue
+        f = Path(r["report"]).parent / TRACK_FILE
+        if not f.is_file():
+            continue
+        with np.load(f) as tr:
+            ax.plot(tr["east"], tr["north"], lw=0.9, color=f"C{k % 10}", label=Path(r["bag"]).name)
+            drawn += 1
+            w = tr["waypoints"]
+            if len(w) and not any(p.shape == w.shape and np.allclose(p, w) for p in paths):
+                paths.append(w)
+                ax.plot(w[:, 1], w[:, 0], "k--", lw=0.8, label="mission path" if len(paths) == 1 else None)
+            rect = tr["rectangle"]
+            if len(rect) and not any(q.shape == rect.shape and np.allclose(q, rect) for q in rects):
+                rects.append(rect)
+                rr = np.vstack([rect, rect[:1]])
+                ax.plot(rr[:, 1], rr[:, 0], "g:", lw=0.8, label="coverage area" if len(rects) == 1 else None)
+    ax.set_xlabel("E [m]")
+    ax.set_ylabel("N [m]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="best")
+    ax.set_title(f"{drawn} of {len(rows)} trials overlaid (true position where the bag has it)")
+    fig.tight_layout()
+    fig_path = out / "fig_overlay.png"
+    fig.savefig(fig_path, dpi=_DPI)
+    plt.close(fig)
+
+    def cell(v: Any, nd: int) -> str:
+        return _fmt(v, nd) if not isinstance(v, int) or isinstance(v, bool) else str(v)
+
+    head = "".join(f"<th>{html.escape(h)}</th>" for _, h, _ in _OVERLAY_COLUMNS)
+    body = []
+    for r in rows:
+        name = html.escape(Path(r["bag"]).name)
+        link = (f'<a href="{html.escape(os.path.relpath(r["report"], out))}">{name}</a>' if r.get("report") else name)
+        if r.get("error"):
+            body.append(f"<tr><td>{link}</td><td colspan=\"{len(_OVERLAY_COLUMNS)}\" style=\"text-align:left\">"
+                        f"not analysed: {html.escape(str(r['error']))}</td></tr>")
+        else:
+            body.append(f"<tr><td>{link}</td>" + "".join(f"<td>{cell(r.get(k), nd)}</td>" for k, _, nd in _OVERLAY_COLUMNS)
+                        + "</tr>")
+    from .indicators import ARTICLE_TABLE4 as a
+    body.append(f"<tr><td>article Table 4, Girona500 at sea</td><td>{a['rmse']}</td><td>{a['mae']}</td>"
+                f"<td>{a['sd']}</td>" + "<td>-</td>" * (len(_OVERLAY_COLUMNS) - 3) + "</tr>")
+    img = base64.b64encode(fig_path.read_bytes()).decode()
+    page = f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>g500 trials overlaid ({len(rows)})</title>
+<style>body{{font-family:sans-serif;margin:2em;max-width:1100px}}table{{border-collapse:collapse;margin:1em 0}}
+td,th{{border:1px solid #bbb;padding:3px 8px;text-align:right}}td:first-child{{text-align:left}}
+img{{max-width:100%}}</style></head><body>
+<h1>{len(rows)} trials</h1>
+<p>One row per bag (each links to its own report); cross-track indicators of Table 4 (Eq. 16) on the
+basis named in the row (true position when the bag has the simulator's ground truth).</p>
+<table><tr><th>bag</th>{head}</tr>{''.join(body)}</table>
+<h2>Tracks overlaid</h2><figure><img alt="overlay" src="data:image/png;base64,{img}"></figure>
+</body></html>
+"""
+    p = out / "report.html"
+    p.write_text(page, encoding="utf-8")
     return p
 
 

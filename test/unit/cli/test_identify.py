@@ -224,3 +224,17 @@ def test_a_flagged_coefficients_file_loads_only_when_accepted(short_bags, tmp_pa
     assert main(["simulate", "--coefficients", str(f), "--json"]) == 2
     assert "--accept-flagged" in capsys.readouterr().err
     assert main(["simulate", "--coefficients", str(f), "--accept-flagged", "--json"]) == 0
+
+
+def test_identify_recover_reads_a_truncated_bag(short_bags, tmp_path, capsys):
+    """The truncation error names --recover, which identify has: the part before the cut is used."""
+    cut = tmp_path / "ident_sway.bag"
+    raw = (short_bags / "ident_sway.bag").read_bytes()
+    cut.write_bytes(raw[: int(len(raw) * 0.7)])
+    assert main(["identify", str(cut), "--json"]) == 2
+    err = capsys.readouterr().err
+    assert "--recover" in err and "g500 identify" in err
+    rc = main(["identify", str(cut), "--recover", "--json"])
+    res = json.loads(capsys.readouterr().out)
+    assert rc in (0, 3) and res["coefficients"]["Y_vv"] is not None
+    assert any("before the damage" in n for n in res["notes"])

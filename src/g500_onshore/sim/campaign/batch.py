@@ -29,6 +29,8 @@ class BagTask:
     mission: MissionSpec | None = None
     navigation_topic: str | None = None
     recover: bool = False
+    replay: bool = False                      # --mission: legs replayed from it (trials.analysis.window)
+    window: tuple[float | None, float | None] = (None, None)   # --from/--to [s from the bag start]
 
 
 def report_dirs(bags: Sequence[str | Path], out: str | Path) -> list[Path]:
@@ -46,7 +48,7 @@ def report_dirs(bags: Sequence[str | Path], out: str | Path) -> list[Path]:
 
 def analyse_one(task: BagTask) -> dict[str, Any]:
     """Analyse one bag and write its report; the summary row (``error`` set if it failed)."""
-    from ...trials.analysis import analyse_trial, metrics
+    from ...trials.analysis import analyse_window, metrics
     from ...trials.bagio import read_trial
     from ...trials.report import write_report
 
@@ -54,7 +56,7 @@ def analyse_one(task: BagTask) -> dict[str, Any]:
     row["bag"] = task.bag
     try:
         data = read_trial(task.bag, navigation_topic=task.navigation_topic, recover=task.recover, progress=False)
-        result = analyse_trial(data, task.mission)
+        result = analyse_window(data, task.mission, replay=task.replay, t_from=task.window[0], t_to=task.window[1])
         html = write_report(result, task.out)
     except Exception as exc:  # noqa: BLE001 - one bad bag must not stop the day's batch
         row["error"] = f"{type(exc).__name__}: {exc}"
@@ -78,12 +80,14 @@ def _cell(v: Any) -> str:
 
 def analyse_bags(bags: Sequence[str | Path], out: str | Path, executor: Executor, *,
                  mission: MissionSpec | None = None, navigation_topic: str | None = None,
-                 recover: bool = False, progress: bool = True) -> list[dict[str, Any]]:
+                 recover: bool = False, progress: bool = True, replay: bool = False,
+                 window: tuple[float | None, float | None] = (None, None)) -> list[dict[str, Any]]:
     """Analyse ``bags`` on ``executor``; write every report and ``out/summary.csv``; the rows
     in the order of ``bags``."""
     outdir = Path(out)
     outdir.mkdir(parents=True, exist_ok=True)
-    tasks = [BagTask(str(b), str(d), mission, navigation_topic, recover) for b, d in zip(bags, report_dirs(bags, out))]
+    tasks = [BagTask(str(b), str(d), mission, navigation_topic, recover, replay, window)
+             for b, d in zip(bags, report_dirs(bags, out))]
     rows: list[dict[str, Any] | None] = [None] * len(tasks)
     bar = None
     if progress:

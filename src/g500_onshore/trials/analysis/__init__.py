@@ -62,11 +62,18 @@ Rules (documented here once; the report repeats them):
   start waypoint once the mission started, then every waypoint arrived at; a completed mission
   reached all of them.
 
+* **Given mission** (``--mission FILE``, ``replay=True``): the legs, phases and the mission's
+  timing are replayed from that mission as above even when the bag has progress records, which
+  then give only the interruptions; ``leg_source`` and a warning say so.
+* **Time window** (``--from T0 --to T1``, :mod:`.window`): only the messages with bag time in
+  [start + T0, start + T1] are analysed, start = the first navigation message's bag time.
+
 Times in the output are seconds relative to ``t0`` (the first navigation message's bag time)
 unless named ``*_abs``.
 """
 from __future__ import annotations
 
 from .trial import analyse_trial, metrics
+from .window import analyse_window, window_trial
 
-__all__ = ["analyse_trial", "metrics"]
+__all__ = ["analyse_trial", "analyse_window", "metrics", "window_trial"]

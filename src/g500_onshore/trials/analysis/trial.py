@@ -34,7 +34,8 @@ def indicators(err: np.ndarray) -> dict[str, float]:
 
 def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, include_turning: bool = True,
                   depth_tolerance: float = DEPTH_REACHED_TOLERANCE, gap_threshold: float = 0.5,
-                  nav_timeout: float | None = None) -> dict[str, Any]:
+                  nav_timeout: float | None = None, replay: bool = False,
+                  t0: float | None = None) -> dict[str, Any]:
     """Indicators and figure series of a trial (rules in :mod:`g500_onshore.trials.analysis`).
 
     ``nav_timeout``: the bridge's navigation timeout [s] that a listed navigation gap exceeds
@@ -42,13 +43,28 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
 
     ``mission``: needed for coverage completeness and, when the bag has no progress records,
     for the offline leg replay; when it is None, the mission the bag recorded on its mission
-    topic (bridge and simulator bags) is used. Returns a flat dict of indicators plus
-    ``"series"``.
+    topic (bridge and simulator bags) is used. ``replay`` (``g500 analyse --mission``): the
+    legs, phases and mission timing are replayed from ``mission`` even when the bag has
+    progress records (those then give only the interruptions); the result says so.
+    ``t0``: the bag time that output times count from (default: the first navigation
+    message's; :func:`~.window.window_trial` keeps the whole bag's). Returns a flat dict of
+    indicators plus ``"series"``.
     """
     nav = data.navigation
     if len(nav) == 0:
         raise BagError(f"bag {data.path}: no navigation samples to analyse")
     warnings = list(data.warnings)
+    full = data
+    if replay:
+        if mission is None:
+            raise ValueError("replay needs the mission to replay")
+        from dataclasses import replace as _replace
+
+        if data.progress is not None and len(data.progress):
+            warnings.append(f"legs replayed from the given mission ({mission.origin or 'given'}) with the bridge's "
+                            f"switching logic; the bag's own mission progress ({len(data.progress)} records) is "
+                            f"used only for interruptions")
+        data = _replace(data, progress=None, mission_json=None)
     mission_source = "given" if mission is not None else "none"
     if mission is None and data.mission_json:
         try:
@@ -60,7 +76,7 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
     plan = None
     if not has_progress:
         plan = mission_plan(mission, data)
-    t0 = float(nav.t[0])
+    t0 = float(nav.t[0]) if t0 is None else float(t0)
 
     nv = one_series(data, nav, "navigation", plan, warnings, include_turning)
     gt = data.ground_truth if data.ground_truth is not None and len(data.ground_truth) else None
@@ -68,6 +84,8 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
 
     res = _cross_track_figures(nv, tv, include_turning)
     res["leg_source"] = "mission_progress" if has_progress else f"replay of {plan[3]}"  # type: ignore[index]
+    if replay:
+        res["leg_source"] += " (given with --mission: overrides the bag's own mission and progress)"
     res["mission_source"] = mission_source
     res.update(_yaw_figures(nv))
     timing, (t_start, t_end, started) = _mission_timing(data, nav, nv["legs"], plan, t0)
@@ -86,13 +104,13 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
     else:
         res["coverage_completeness"] = None
 
-    thrusters, teleop_sp = _thruster_figures(data, t_start, t_end, started)
+    thrusters, teleop_sp = _thruster_figures(full, t_start, t_end, started)
     res.update(thrusters)
     res.update(_stream_health(nav, nv["valid"], gap_threshold))
-    res.update(_what_happened(data, t0, t_start, t_end, started, teleop_sp, nav_timeout, warnings))
+    res.update(_what_happened(full, t0, t_start, t_end, started, teleop_sp, nav_timeout, warnings))
 
     res.update({"bag": data.path, "navigation_topic": data.navigation_topic, "t0_abs": t0,
-                "duration": float(nav.t[-1] - t0), "messages": data.messages, "recovered": data.recovered,
+                "duration": float(nav.t[-1] - nav.t[0]), "messages": data.messages, "recovered": data.recovered,
                 "has_ground_truth": gt is not None, "warnings": warnings,
                 "article_table4": dict(ARTICLE_TABLE4)})
     res["series"] = _series(data, mission, plan, nv, tv, t0)
