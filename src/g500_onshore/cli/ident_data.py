@@ -24,6 +24,8 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
                                           "and held-out val_* runs at other levels.")
     d.add_argument("--out", required=True, metavar="DIR")
     d.add_argument("--coefficients", metavar="FILE", help="true coefficients of the simulated plant")
+    d.add_argument("--accept-flagged", action="store_true",
+                   help="use a coefficients file that g500 identify flagged (unfit data)")
     d.add_argument("--noise", default="realistic", metavar="none|realistic|FILE",
                    help="sensor noise: none, realistic (default) or a YAML of sigmas")
     d.add_argument("--seed", type=int, default=1)
@@ -48,7 +50,9 @@ def run(args: argparse.Namespace) -> int:
     coeffs = getattr(args, "coefficients", None)
     if coeffs is not None:
         coeffs = config_path(coeffs)
-        load_coefficients(coeffs)   # clear ParameterError before any flying
+        table = load_coefficients(coeffs, accept_flagged=bool(getattr(args, "accept_flagged", False)))
+        if getattr(args, "accept_flagged", False):
+            coeffs = table          # loaded once here; write_ident_data would refuse the flagged file
     man = write_ident_data(args.out, coeffs, getattr(args, "noise", "realistic"), int(getattr(args, "seed", 1)),
                            current=getattr(args, "current", None),
                            thruster_time_constant=float(getattr(args, "thruster_time_constant", 0.0)),

@@ -140,7 +140,8 @@ def load_coefficients(path: str | os.PathLike[str], accept_flagged: bool = False
     if flagged and not accept_flagged:
         raise ParameterError("coefficients.flagged",
                              f"{path}: g500 identify flagged {', '.join(flagged)} (unfit data; see the file); "
-                             f"give --accept-flagged (a scenario: plant.accept_flagged: true) to use it anyway")
+                             f"to use it anyway, give --accept-flagged (g500 simulate, g500 ident-data) or "
+                             f"plant.accept_flagged: true (a scenario or campaign); the bridge refuses it")
     return coefficients
 
 
