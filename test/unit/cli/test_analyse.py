@@ -61,6 +61,12 @@ def test_time_window(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     assert m["samples"] == 401                               # 10.00 .. 30.00 s at 20 Hz
     assert m["mission_start"] == pytest.approx(10.0) and m["joystick_time"] == 0.0
     assert any("time window 10-30 s" in w for w in m["warnings"])
+    # a replayed mission in a window runs from the mission start: the same legs as the progress
+    mfile = tmp_path / "m.yaml"
+    mfile.write_text("waypoints: [[0, 0, 4], [100, 0, 4]]\nacceptance_radius: 1.0\n")
+    assert cli.main(["analyse", str(p), "--mission", str(mfile), "--from", "10", "--to", "30", "--json"]) == 0
+    r = json.loads(capsys.readouterr().out)
+    assert r["samples"] == m["samples"] and r["rmse"] == pytest.approx(m["rmse"], rel=1e-6)
     assert cli.main(["analyse", str(p), "--from", "85", "--json"]) == 0       # the joystick part only
     j = json.loads(capsys.readouterr().out)
     assert j["samples"] == 0 and j["window"] == {"from": 85.0, "to": None}

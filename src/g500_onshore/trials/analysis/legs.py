@@ -136,12 +136,30 @@ def legs_from_replay(data: TrialData, t: np.ndarray, n: np.ndarray, e: np.ndarra
     return legs
 
 
+def _rows(legs: Legs, keep: np.ndarray) -> Legs:
+    out = Legs(int(keep.sum()))
+    for k in ("start", "target", "phase", "source", "psi_d", "active"):
+        setattr(out, k, getattr(legs, k)[keep])
+    return out
+
+
 def one_series(data: TrialData, nav: NavSeries, label: str, plan: Any, warnings: list[str],
-                include_turning: bool) -> dict[str, Any]:
+                include_turning: bool, history: tuple[TrialData, NavSeries] | None = None) -> dict[str, Any]:
+    """Legs, cross-track and yaw errors and the counted samples of one position series.
+    ``history``: (the whole trial, its series of this stream) when ``nav`` is a time window
+    of it (:mod:`.window`): a replay then runs on the whole series from the mission start, and
+    the window's rows are taken from it."""
     valid = valid_mask(nav, warnings, label)
     t = nav.t
     if data.progress is not None and len(data.progress):
         legs = legs_from_progress(data, t)
+    elif history is not None and len(t):
+        hd, hn = history
+        hv = valid_mask(hn, [], label)
+        full = legs_from_replay(hd, hn.t, hn.north, hn.east, hn.depth, hn.yaw, hv, plan)
+        legs = _rows(full, (hn.t >= t[0]) & (hn.t <= t[-1]))
+        if len(legs.phase) != len(t):
+            raise BagError(f"{label}: the window's samples do not match the whole series")
     else:
         legs = legs_from_replay(data, t, nav.north, nav.east, nav.depth, nav.yaw, valid, plan)
     err = cross_track_error(nav.north, nav.east, legs.start, legs.target)

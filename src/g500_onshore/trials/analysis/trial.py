@@ -35,7 +35,7 @@ def indicators(err: np.ndarray) -> dict[str, float]:
 def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, include_turning: bool = True,
                   depth_tolerance: float = DEPTH_REACHED_TOLERANCE, gap_threshold: float = 0.5,
                   nav_timeout: float | None = None, replay: bool = False,
-                  t0: float | None = None) -> dict[str, Any]:
+                  t0: float | None = None, history: TrialData | None = None) -> dict[str, Any]:
     """Indicators and figure series of a trial (rules in :mod:`g500_onshore.trials.analysis`).
 
     ``nav_timeout``: the bridge's navigation timeout [s] that a listed navigation gap exceeds
@@ -47,8 +47,9 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
     legs, phases and mission timing are replayed from ``mission`` even when the bag has
     progress records (those then give only the interruptions); the result says so.
     ``t0``: the bag time that output times count from (default: the first navigation
-    message's; :func:`~.window.window_trial` keeps the whole bag's). Returns a flat dict of
-    indicators plus ``"series"``.
+    message's; :func:`~.window.window_trial` keeps the whole bag's). ``history``: the whole
+    trial when ``data`` is a time window of it (a replay then runs from the mission start on
+    the whole trial). Returns a flat dict of indicators plus ``"series"``.
     """
     nav = data.navigation
     if len(nav) == 0:
@@ -65,6 +66,8 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
                             f"switching logic; the bag's own mission progress ({len(data.progress)} records) is "
                             f"used only for interruptions")
         data = _replace(data, progress=None, mission_json=None)
+        if history is not None:
+            history = _replace(history, progress=None, mission_json=None)
     mission_source = "given" if mission is not None else "none"
     if mission is None and data.mission_json:
         try:
@@ -78,9 +81,11 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
         plan = mission_plan(mission, data)
     t0 = float(nav.t[0]) if t0 is None else float(t0)
 
-    nv = one_series(data, nav, "navigation", plan, warnings, include_turning)
+    hist = (history, history.navigation) if history is not None else None
+    nv = one_series(data, nav, "navigation", plan, warnings, include_turning, hist)
     gt = data.ground_truth if data.ground_truth is not None and len(data.ground_truth) else None
-    tv = one_series(data, gt, "ground_truth", plan, warnings, include_turning) if gt is not None else None
+    hist_gt = (history, history.ground_truth) if history is not None and history.ground_truth is not None else None
+    tv = one_series(data, gt, "ground_truth", plan, warnings, include_turning, hist_gt) if gt is not None else None
 
     res = _cross_track_figures(nv, tv, include_turning)
     res["leg_source"] = "mission_progress" if has_progress else f"replay of {plan[3]}"  # type: ignore[index]

@@ -78,6 +78,6 @@ def analyse_window(data: TrialData, mission: Any = None, *, replay: bool = False
         res["window"] = None
         return res
     cut, start = window_trial(data, t_from, t_to)
-    res = analyse_trial(cut, mission, replay=replay, t0=start)
+    res = analyse_trial(cut, mission, replay=replay, t0=start, history=data)
     res["window"] = {"from": 0.0 if t_from is None else float(t_from), "to": None if t_to is None else float(t_to)}
     return res
