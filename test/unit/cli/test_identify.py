@@ -238,3 +238,12 @@ def test_identify_recover_reads_a_truncated_bag(short_bags, tmp_path, capsys):
     res = json.loads(capsys.readouterr().out)
     assert rc in (0, 3) and res["coefficients"]["Y_vv"] is not None
     assert any("before the damage" in n for n in res["notes"])
+
+
+def test_plant_accept_flagged_is_a_checked_scenario_key():
+    from g500_onshore.params import ParameterError, load_scenario
+
+    assert load_scenario("paper").plant.accept_flagged is False
+    assert load_scenario("paper", {"plant.accept_flagged": True}).plant.accept_flagged is True
+    with pytest.raises(ParameterError, match="scenario.plant.accept_flagged"):
+        load_scenario("paper", {"plant.accept_flagged": "yes"})
