@@ -51,6 +51,8 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
                    help="built-in scenario (paper, harsh) or a scenario YAML (default paper)")
     s.add_argument("--mode", choices=("paper", "pathframe"), help="control mode (default: the scenario's)")
     s.add_argument("--coefficients", metavar="FILE", help="hydrodynamic coefficients YAML of the plant")
+    s.add_argument("--accept-flagged", action="store_true",
+                   help="fly a coefficients file that g500 identify flagged (unfit data)")
     s.add_argument("--seed", type=int, help="override the scenario's random seed")
     s.add_argument("--max-time", type=seconds_limit, metavar="SECONDS",
                    help="mission time limit [s] (default: the scenario's max_time)")
@@ -111,6 +113,8 @@ def run(args: argparse.Namespace) -> int:
         limit_from = "--max-time"
     elif any(k == "max_time" for k, _ in settings):
         limit_from = "--set max_time"
+    if getattr(args, "accept_flagged", False):
+        scenario = replace(scenario, plant=replace(scenario.plant, accept_flagged=True))
     vehicle = load_vehicle()
     # --coefficients FILE overrides the scenario's plant.coefficients (the plant, never the model)
     coefficients = str(args.coefficients) if args.coefficients else None

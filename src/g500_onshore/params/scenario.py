@@ -91,6 +91,8 @@ class PlantParams:
     buoyancy_mass: float = 0.0           # [kg] buoyancy as a mass; 0 = Table 1's volume
     max_thrust: float = 0.0              # [N] force at setpoint +-1; 0 = the tables' maxima
     model: str = ""                      # named plant (config/plants/<model>.yaml), "" = none
+    #: fly a coefficients file that g500 identify flagged (unfit data, issue 22)
+    accept_flagged: bool = False
 
 
 @dataclass(frozen=True)
@@ -178,6 +180,7 @@ def _plant(m: Mapping[str, Any]) -> PlantParams:
         thruster_time_constant=number(f"{n}.thruster_time_constant",
                                       m.get("thruster_time_constant", d.thruster_time_constant), nonneg=True),
         thrust_scale=number(f"{n}.thrust_scale", m.get("thrust_scale", d.thrust_scale), positive=True, hi=2.0),
+        accept_flagged=_flag(f"{n}.accept_flagged", m.get("accept_flagged", d.accept_flagged)),
     )
     within(f"{n}.thruster_time_constant", plant.thruster_time_constant, "max_thruster_time_constant", " s")
     return plant
@@ -186,6 +189,12 @@ def _plant(m: Mapping[str, Any]) -> PlantParams:
 def max_time(name: str, value: Any) -> float:
     """A mission time limit [s]: > 0 and within ``config/limits.yaml`` (``simulation.max_time``)."""
     return within(name, number(name, value, positive=True), "max_time", " s")
+
+
+def _flag(name: str, value: Any) -> bool:
+    if not isinstance(value, bool):
+        raise ParameterError(name, f"must be true or false, got {value!r}")
+    return value
 
 
 def parse_scenario(data: Mapping[str, Any], default_name: str = "custom") -> ScenarioParams:
@@ -298,8 +307,10 @@ def load_scenario(name_or_path: str | os.PathLike[str],
     return scenario_from_mapping(load_yaml(p, "scenario"), overrides, default_name=p.stem)
 
 
-def resolve_plant_coefficients(name_or_path: str | os.PathLike[str]) -> HydroCoefficients:
+def resolve_plant_coefficients(name_or_path: str | os.PathLike[str], accept_flagged: bool = False
+                               ) -> HydroCoefficients:
     """The plant's Table 2 set: ``current`` / ``previous`` (``config/coefficients_*.yaml``)
-    or a coefficients file (absolute, relative to the working folder, or in ``config/``)."""
+    or a coefficients file (absolute, relative to the working folder, or in ``config/``); a
+    file ``g500 identify`` flagged only with ``accept_flagged``."""
     s = _plant_coefficients_name("scenario.plant.coefficients", name_or_path)
-    return load_coefficients(config_path(PLANT_COEFFICIENTS.get(s, s)))
+    return load_coefficients(config_path(PLANT_COEFFICIENTS.get(s, s)), accept_flagged=accept_flagged)

@@ -47,7 +47,7 @@ def plant_vehicle(model: VehicleParams, plant: PlantParams,
     maximum force (``plant.max_thrust`` [N]: each curve stretched along the force axis,
     c_i' = c_i (f_max / max_thrust)^i, so that setpoint +-1 gives max_thrust both ways)."""
     src = coefficients_override if coefficients_override else plant.coefficients
-    v = model.with_coefficients(resolve_plant_coefficients(src))
+    v = model.with_coefficients(resolve_plant_coefficients(src, plant.accept_flagged))
     th = v.thrusters
     if plant.thrust_matrix:
         th = th.with_configuration(plant.thrust_matrix, "scenario.plant.thrust_matrix")
