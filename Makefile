@@ -37,6 +37,7 @@ $(STAMP): requirements.txt setup.py tools/debian-packages.txt tools/install-debi
 	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt
 	$(PY) -m pip install -q --disable-pip-version-check --no-build-isolation --no-deps -e .
 	$(PY) -m compileall -q -j 0 src test scripts   # the bytecode every test process would compile
+	$(PY) -c "from g500_onshore.sim.kernels import compile_all; compile_all()"   # numba's disk cache: never compiled in a mission
 	@mkdir -p $(ROS_HOME)
 	@# the operator's rostopic/rosmsg/rqt_plot on the COLA2 topics: a cola2_msgs package built
 	@# from the shipped definitions, only where no real cola2_msgs is installed

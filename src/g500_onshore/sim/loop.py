@@ -65,14 +65,17 @@ class MissionLoop:
     replaced by ``plant`` (a VehicleParams) or ``coefficients`` (a file, as ``g500 simulate
     --coefficients``) when given. ``uplink``/``downlink`` override the scenario's link per
     direction. :meth:`run` advances the loop (it may be called again to continue); the
-    optional hooks let a test watch or tamper with it, at no cost when absent.
+    optional hooks let a test watch or tamper with it, at no cost when absent. ``kernels``:
+    fly the plant step, the predictor's rollout and the EKF update on the compiled kernels
+    of :mod:`.kernels` (the same figures; ``docs/performance.md``).
     """
 
     def __init__(self, mission: MissionSpec, scenario: ScenarioParams, *, vehicle: VehicleParams | None = None,
                  plant: VehicleParams | None = None, coefficients: str | None = None,
                  controller: ControllerParams | None = None, bridge: BridgeSettings | None = None,
                  uplink: LinkParams | None = None, downlink: LinkParams | None = None,
-                 autostart: bool = True, recorder: Any | None = None, keep_series: bool = False) -> None:
+                 autostart: bool = True, recorder: Any | None = None, keep_series: bool = False,
+                 kernels: bool = False) -> None:
         vehicle = vehicle or load_vehicle()
         mode = scenario.mode
         controller = controller or load_controller(mode=mode)
@@ -120,6 +123,10 @@ class MissionLoop:
         if recorder is not None:
             recorder.path(0.0, waypoints)
             recorder.mission(0.0, mission)
+        if kernels:
+            from .kernels import install     # numba: imported only where the fast path runs
+
+            install(self)
 
     def run(self, until: float | None = None, *,
             hook: Callable[["MissionLoop", float], None] | None = None,
@@ -262,6 +269,7 @@ def simulate_mission(
     bridge: BridgeSettings | None = None,
     recorder: Any | None = None,
     keep_series: bool = False,
+    kernels: bool = False,
 ) -> SimulationResult:
     """Fly ``mission`` in ``scenario``; return the summary (and series if asked).
 
@@ -269,10 +277,11 @@ def simulate_mission(
     ``scenario.plant`` (its coefficients replaced by ``plant``'s or by the ``coefficients``
     file when given). ``recorder`` (a :class:`trials.bagio.BagWriter`) receives what a
     ``rosbag record`` on shore would: navigation as received, setpoints as sent, mission
-    progress, and the true state on the ground-truth topic.
+    progress, and the true state on the ground-truth topic. ``kernels``: see :class:`MissionLoop`.
     """
     loop = MissionLoop(mission, scenario, vehicle=vehicle, plant=plant, coefficients=coefficients,
-                       controller=controller, bridge=bridge, recorder=recorder, keep_series=keep_series)
+                       controller=controller, bridge=bridge, recorder=recorder, keep_series=keep_series,
+                       kernels=kernels)
     loop.run()
     series = {k: np.asarray(v) for k, v in loop.series.items()} if keep_series else {}
     return SimulationResult(loop.summary(), series)
