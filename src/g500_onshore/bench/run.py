@@ -17,7 +17,7 @@ from .figure import Figure
 
 #: Areas in the order the table shows them: ``g500_onshore.bench.<area>.figures()``.
 AREAS = ("vehicle", "guidance", "navigation", "arbiter", "simulate", "startup", "robustness", "bags", "analysis",
-         "ident", "latency", "campaign")
+         "ident", "latency", "campaign", "profile", "grid")
 
 
 def _fmt(v: Any) -> str:

@@ -74,7 +74,7 @@ class _FastStep:
         if not dt > 0.0:
             raise ValueError(f"dt must be > 0, got {dt!r}")
         vc, lin, quad, inv_m, gz, surface = self.consts
-        finite, out = self.kernel(tuple(x), tuple(tau), dt, vc, lin, quad, inv_m, gz, surface)
+        finite, out = self.kernel(x, tau, dt, vc, lin, quad, inv_m, gz, surface)
         if not finite:
             raise ValueError(f"non-finite state after step (x={list(x)}, tau={list(tau)}, dt={dt})")
         return out
@@ -93,6 +93,7 @@ class _FastPredictor:
         self.ts = np.empty(self.CAPACITY)
         self.ws = np.empty((self.CAPACITY, 4))
         self.lo = self.hi = 0
+        self.tv, self.wv = self.ts[:0], self.ws[:0]
         self._sync()
         pr.record = self.record
         pr.rollout = self.rollout
@@ -104,6 +105,10 @@ class _FastPredictor:
         if n:
             self.ts[:n] = self.pr._t
             self.ws[:n] = self.pr._w
+        self._views()
+
+    def _views(self) -> None:
+        self.tv, self.wv = self.ts[self.lo:self.hi], self.ws[self.lo:self.hi]
 
     def record(self, t: float, wrench: Any) -> None:
         """The readable ``record`` (it keeps the lists and trims their front), mirrored."""
@@ -121,6 +126,7 @@ class _FastPredictor:
         self.ws[self.hi] = wrench
         self.hi += 1
         self.lo = self.hi - len(pr._t)      # what the readable record trimmed from the front
+        self._views()
 
     def rollout(self, t0: float, x: tuple[float, ...], t1: float) -> tuple[float, ...]:
         pr = self.pr
@@ -133,7 +139,7 @@ class _FastPredictor:
         n_steps = max(1, int(math.ceil(span / st.step - 1e-9)))
         h = span / n_steps
         d = pr.disturbance
-        return self.k.rollout(self.ts[self.lo:self.hi], self.ws[self.lo:self.hi], t0, tuple(x), n_steps, h,
+        return self.k.rollout(self.tv, self.wv, t0, x if type(x) is tuple else tuple(x), n_steps, h,
                               pr._hinv(h), pr._lin, pr._quad, (d[0], d[1], d[2], d[3]), pr._gz, pr.delay)
 
 

@@ -32,6 +32,7 @@ class RunTask:
     index: int
     mission: MissionSpec
     scenario: dict[str, Any]
+    kernels: bool = False          # fly on sim/kernels.py's compiled kernels (the same figures)
 
 
 @lru_cache(maxsize=None)
@@ -75,7 +76,7 @@ def fly(task: RunTask) -> tuple[int, dict[str, Any]]:
         scenario = parse_scenario(task.scenario)
         # the plant (coefficients, thruster lag, thrust scale) is the scenario's own
         s = simulate_mission(task.mission, scenario, vehicle=_vehicle(), controller=_controller(scenario.mode),
-                             bridge=_bridge()).summary
+                             bridge=_bridge(), kernels=task.kernels).summary
     except Exception as exc:  # noqa: BLE001 - a run's failure is data of the campaign
         return task.index, error_row(f"{type(exc).__name__}: {exc}")
     row = {k: s[k] for k in METRICS}
