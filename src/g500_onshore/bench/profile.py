@@ -156,7 +156,8 @@ def compiled_arithmetic(n: int = 20000) -> list[tuple[str, float, float, float]]
     loop.run(until=60.0)
     model, pr, filt = loop.vehicle.model, loop.cycle.predictor, loop.cycle.filter
     step = kernels._FastStep(k.rk4_step, model)
-    vc, lin, quad, inv_m, gz, surface = step.consts
+    lin, quad, inv_m, gz, surface = step.consts
+    vc = model._vc
     x0, tau, dt = loop.x, (120.0, 10.0, -60.0, 5.0), 0.05
 
     @numba.njit

@@ -11,17 +11,18 @@ random inputs (equal to 1e-12) and whole missions (identical figures). The reada
 functions stay the definition and what the bridge flies:
 
 * :meth:`Girona500Model.step_tuple <g500_onshore.vehicle.model.Girona500Model.step_tuple>`
-  -> :func:`rk4_step` (Eq. 3-11, RK4);
+  -> ``rk4_step`` (Eq. 3-11, RK4);
 * :meth:`LoopPredictor.rollout <g500_onshore.gnc.prediction.LoopPredictor.rollout>` ->
-  ``_rollout`` over the wrench history kept as arrays beside the predictor's lists;
+  ``rollout`` over the wrench history kept as arrays beside the predictor's lists;
 * :meth:`NavigationFilter._fuse <g500_onshore.gnc.navigation.filter.NavigationFilter._fuse>`
-  -> ``_fuse`` (F P F^T + Q, the chi-square gates, :func:`spd6_inv`, the H = I update).
+  -> ``fuse`` (F P F^T + Q, the chi-square gates, ``spd6_inv``, the H = I update).
 
 :func:`install` puts the kernels on one :class:`~g500_onshore.sim.loop.MissionLoop`'s own
 objects (instance attributes over the bound methods: nothing shared is changed, the
 bridge's cycle never sees numba). Nothing is compiled while a mission flies: with the disk
-cache filled at ``make setup`` the first call loads the machine code (a few ms per kernel,
-once per process, in :func:`load`); without it :func:`load` compiles before the mission.
+cache filled at ``make setup``, :func:`load` (called by :func:`install`, before the mission
+starts) imports numba and loads the machine code, ~0.6 s once per process (a campaign's
+workers inherit it from their parent); without the cache it compiles there, ~5 s.
 """
 from __future__ import annotations
 
@@ -61,20 +62,20 @@ def compile_all() -> None:
 # --------------------------------------------------------------------------- installers
 
 class _FastStep:
-    """``Girona500Model.step_tuple`` of one model through :func:`rk4_step`."""
+    """``Girona500Model.step_tuple`` of one model through the ``rk4_step`` kernel (the model's
+    current is read at each call: its setter may change it between steps)."""
 
     __slots__ = ("kernel", "model", "consts")
 
     def __init__(self, kernel: Any, model: Any) -> None:
         self.kernel, self.model = kernel, model
-        self.consts = (model.current_ned, model.linear_damping, model.quadratic_damping, model._inv_m,
-                       model.g_z, model.surface)
+        self.consts = (model.linear_damping, model.quadratic_damping, model._inv_m, model.g_z, model.surface)
 
     def __call__(self, x: Any, tau: Any, dt: float) -> tuple[float, ...]:
         if not dt > 0.0:
             raise ValueError(f"dt must be > 0, got {dt!r}")
-        vc, lin, quad, inv_m, gz, surface = self.consts
-        finite, out = self.kernel(x, tau, dt, vc, lin, quad, inv_m, gz, surface)
+        lin, quad, inv_m, gz, surface = self.consts
+        finite, out = self.kernel(x, tau, dt, self.model._vc, lin, quad, inv_m, gz, surface)
         if not finite:
             raise ValueError(f"non-finite state after step (x={list(x)}, tau={list(tau)}, dt={dt})")
         return out

@@ -43,6 +43,9 @@ def test_rk4_step_equals_the_readable_step() -> None:
         _close(fast(x, tau, dt), model.step_tuple(x, tau, dt))
     model = Girona500Model(VEH)
     fast = kernels._FastStep(K.rk4_step, model)
+    model.current_ned = (0.3, -0.2, 0.0)              # a current set after install is the one used
+    x = (1.0, 2.0, 3.0, 0.4, 0.5, 0.1, 0.0, 0.02)
+    assert fast(x, (50.0, 0.0, 0.0, 1.0), 0.05) == model.step_tuple(x, (50.0, 0.0, 0.0, 1.0), 0.05)
     with pytest.raises(ValueError, match="non-finite"):
         fast((0.0,) * 7 + (math.nan,), (0.0,) * 4, 0.05)
     with pytest.raises(ValueError, match="dt"):
