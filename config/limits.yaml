@@ -7,6 +7,7 @@ mission:
   max_length: 200000.0        # [m] horizontal length of the path through the waypoints
   max_extent: 100000.0        # [m] |N|, |E| of any corner or waypoint (local NED about the origin)
   max_depth: 500.0            # [m] waypoint depth (the Girona500 is rated to 500 m)
+  max_surge_velocity: 3.0     # [m/s] a COLA2 mission's surge_velocity (coverage --surge-velocity)
 simulation:
   max_time: 86400.0           # [s] mission time of one headless run (scenario max_time, --max-time)
   max_current_speed: 3.0      # [m/s] a scenario's or ident-data's current
@@ -15,3 +16,7 @@ campaign:
   max_runs: 20000             # runs of one campaign: product of the grid's value counts x seeds
   max_seeds: 10000            # seeds of one campaign (a count n or a list)
   max_workers: 1024           # --workers (more than the CPUs are clamped to the CPUs, with a note)
+commands:
+  max_time_factor: 1000.0     # simulated seconds per wall second (demo, soak --time-factor)
+  max_wait: 86400.0           # [s] a wall-clock wait: monitor --period, campaign --connect-timeout, soak --wall-timeout
+  max_refreshes: 1000000      # monitor --count

@@ -7,7 +7,10 @@ import math
 import sys
 from typing import Any
 
-from .common import CommandError, emit_json, finite_float
+from .common import CommandError, emit_json, number_option, workers_option
+
+#: ``--from``/``--to`` [s]: from the bag start (its first navigation message), >= 0
+_bag_seconds = number_option("seconds from the bag start", lo=0.0, unit="s")
 
 
 def register(subparsers: Any) -> argparse.ArgumentParser:
@@ -18,15 +21,16 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     a.add_argument("--mission", metavar="FILE",
                    help="mission YAML: the legs are replayed from it, overriding the bag's own mission and "
                         "progress (the report says so)")
-    a.add_argument("--from", dest="t_from", type=finite_float, metavar="T0",
+    a.add_argument("--from", dest="t_from", type=_bag_seconds, metavar="T0",
                    help="analyse from T0 s after the bag start (its first navigation message)")
-    a.add_argument("--to", dest="t_to", type=finite_float, metavar="T1",
+    a.add_argument("--to", dest="t_to", type=_bag_seconds, metavar="T1",
                    help="analyse up to T1 s after the bag start")
     a.add_argument("--out", metavar="DIR", help="write report.html, figures and metrics.json here")
     a.add_argument("--navigation-topic", default=None, help="NavSts topic (default from config/topics.yaml)")
     a.add_argument("--recover", action="store_true",
                    help="analyse what can be recovered from a truncated bag (the report says so)")
-    a.add_argument("--workers", type=int, metavar="N", help="several bags: local worker processes (default: the CPUs)")
+    a.add_argument("--workers", type=workers_option, metavar="N",
+                   help="several bags: local worker processes (default and most: the CPUs)")
     a.add_argument("--json", action="store_true", help="print the indicators as one JSON object")
     a.add_argument("--export", choices=("csv", "mat"), metavar="csv|mat",
                    help="also write the time series (navigation, truth, setpoints, errors; lat/lon about the "
@@ -34,6 +38,10 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
                         "(scipy.io.savemat), into --out (default: the current folder); see README")
     a.set_defaults(run=run)
     return a
+
+
+#: Beside the yaw figures of the summary (the report's YAW_NOTE says the same at length).
+YAW_LEGS_NOTE = "a yaw error the course does not share is the crab into a current, not a tracking fault"
 
 
 def summary_text(m: dict[str, Any]) -> str:
@@ -53,7 +61,9 @@ def summary_text(m: dict[str, Any]) -> str:
                      f"SD {f(m['nav_sd'], ' m')}  max |e| {f(m['nav_max_abs'], ' m')}")
     a = m["article_table4"]
     lines.append(f"  article Table 4 (Girona500 at sea): RMSE {a['rmse']} m  MAE {a['mae']} m  SD {a['sd']} m")
-    lines.append(f"yaw error: RMS {f(m['yaw_rmse_deg'], ' deg', 2)}  max {f(m['yaw_max_abs_deg'], ' deg', 2)}")
+    lines.append(f"yaw error: RMS {f(m['yaw_rmse_deg'], ' deg', 2)}  max {f(m['yaw_max_abs_deg'], ' deg', 2)} "
+                 f"(turns included); on the legs {f(m.get('yaw_rmse_deg_tracking'), ' deg', 2)}, course over ground "
+                 f"{f(m.get('course_rmse_deg_tracking'), ' deg', 2)}: {YAW_LEGS_NOTE}")
     lines.append(f"mission: {'completed' if m['completed'] else 'NOT completed'} in {f(m['mission_time'], ' s', 1)}, "
                  f"{m['waypoints_reached']} of {m['n_waypoints']} waypoints reached")
     lines.append(f"depth error RMS {f(m['depth_rmse'], ' m', 3)}; saturation share {f(m['saturation_share'], '', 3)}; "

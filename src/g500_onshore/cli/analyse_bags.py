@@ -13,7 +13,7 @@ import sys
 import time
 from pathlib import Path
 
-from .common import CommandError, emit_json
+from .common import CommandError, clamp_workers, emit_json
 
 __all__ = ["run"]
 
@@ -26,12 +26,10 @@ def run(args: argparse.Namespace) -> int:
     bags = list(args.bag)
     if not getattr(args, "out", None):
         raise CommandError("several bags need --out DIR (summary.csv and a report per bag go there)")
-    workers = getattr(args, "workers", None)
-    if workers is not None and workers < 1:
-        raise CommandError(f"--workers must be >= 1, got {workers}")
+    workers = clamp_workers(getattr(args, "workers", None), default_workers(), "analyse")
     mission = load_mission(args.mission) if getattr(args, "mission", None) else None
     t0 = time.perf_counter()
-    with LocalPool(min(workers or default_workers(), len(bags))) as pool:
+    with LocalPool(min(workers, len(bags))) as pool:
         rows = analyse_bags(bags, args.out, pool, mission=mission, navigation_topic=args.navigation_topic,
                             recover=bool(args.recover), progress=True, replay=mission is not None,
                             window=(getattr(args, "t_from", None), getattr(args, "t_to", None)))

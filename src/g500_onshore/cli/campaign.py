@@ -14,19 +14,12 @@ import time
 from pathlib import Path
 from typing import Any
 
-from .common import CommandError, clamp_workers, emit_json, workers_option
+from .common import CommandError, clamp_workers, emit_json, number_option, workers_option
 
 __all__ = ["register", "run"]
 
 
-def _seconds(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
-    if not (v > 0.0 and v < float("inf")):
-        raise argparse.ArgumentTypeError(f"expected a finite number of seconds > 0, got {text!r}")
-    return v
+_seconds = number_option("a number of seconds", lo=0.0, lo_open=True, limit="max_wait", unit="s")
 
 
 def register(subparsers: Any) -> argparse.ArgumentParser:

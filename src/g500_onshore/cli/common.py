@@ -16,12 +16,12 @@ import argparse
 import json
 import math
 import sys
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 from ..records import json_safe
 
 __all__ = ["CommandError", "Parser", "emit_json", "parse_pair", "finite_float", "join_pair_values", "PAIR_OPTIONS",
-           "workers_option", "clamp_workers"]
+           "workers_option", "clamp_workers", "number_option"]
 
 
 class CommandError(Exception):
@@ -40,19 +40,42 @@ class Parser(argparse.ArgumentParser):
 def workers_option(text: str) -> int:
     """``--workers N`` for argparse: a whole number from 1 to ``config/limits.yaml``'s
     ``campaign.max_workers``."""
-    from ..params import load_limits
+    return int(_WORKERS(text))
 
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number of workers, got {text!r}") from None
-    lim = load_limits()
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"expected at least 1 worker, got {n}")
-    if n > lim.max_workers:
-        raise argparse.ArgumentTypeError(f"{n} workers are beyond the limit {lim.max_workers} "
-                                         f"({lim.where('max_workers')})")
-    return n
+
+def number_option(what: str, *, lo: float | None = None, lo_open: bool = False, limit: str | None = None,
+                  unit: str = "", whole: bool = False) -> Callable[[str], float]:
+    """An argparse ``type`` for a numeric option: finite, at least ``lo`` (above it with
+    ``lo_open``), at most ``config/limits.yaml``'s bound named ``limit``; ``whole``: a whole
+    number (``1e3`` is read as 1000). Every error is one argparse line naming the bound, e.g.
+    ``argument --period: 1e+09 s is beyond the limit 86400 s (config/limits.yaml
+    commands.max_wait)``."""
+    sp = f" {unit}" if unit else ""
+
+    def parse(text: str) -> float:
+        try:
+            v: float = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
+        if not math.isfinite(v):
+            raise argparse.ArgumentTypeError(f"expected a finite number ({what}), got {text!r}")
+        if whole:
+            if v != int(v):
+                raise argparse.ArgumentTypeError(f"expected a whole number ({what}), got {text!r}")
+            v = int(v)
+        if lo is not None and (v <= lo if lo_open else v < lo):
+            raise argparse.ArgumentTypeError(f"expected {what} {'>' if lo_open else '>='} {lo:g}{sp}, got {text}")
+        if limit is not None:
+            from ..params import load_limits
+
+            lim = load_limits()
+            top = getattr(lim, limit)
+            if v > top:
+                raise argparse.ArgumentTypeError(f"{v:g}{sp} is beyond the limit {top:g}{sp} ({lim.where(limit)})")
+        return v
+
+    parse.__name__ = what          # argparse names the type in "invalid <type> value" messages
+    return parse
 
 
 def clamp_workers(requested: int | None, cpus: int, command: str) -> int:
@@ -66,6 +89,9 @@ def clamp_workers(requested: int | None, cpus: int, command: str) -> int:
               f"using {cpus}", file=sys.stderr)
         return cpus
     return requested
+
+
+_WORKERS = number_option("a number of workers", lo=1, whole=True, limit="max_workers")
 
 
 def emit_json(obj: Any) -> None:

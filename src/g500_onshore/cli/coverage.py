@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from ..params import ParameterError
-from .common import CommandError, emit_json, finite_float, parse_pair
+from .common import CommandError, emit_json, finite_float, number_option, parse_pair
 
 #: Parameter names of :func:`~g500_onshore.gnc.coverage.coverage_path` -> this command's options.
 _PREFIX = "coverage."
@@ -44,9 +44,12 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     f.add_argument("--mission-kind", choices=("goto", "section"), default="section",
                    help="COLA2 steps: one goto per waypoint, or a goto to the first then one section per leg "
                         "(default: section, what the bridge flies)")
-    f.add_argument("--tolerance-xy", type=finite_float, default=None, metavar="R",
+    f.add_argument("--tolerance-xy", type=number_option("a tolerance", lo=0.0, lo_open=True, limit="max_extent", unit="m"),
+                   default=None, metavar="R",
                    help="COLA2 tolerance_xy per step [m] (default: the mission files' acceptance radius, 1 m)")
-    f.add_argument("--surge-velocity", type=finite_float, default=None, metavar="U",
+    f.add_argument("--surge-velocity", type=number_option("a speed", lo=0.0, lo_open=True, limit="max_surge_velocity",
+                                                          unit="m/s"),
+                   default=None, metavar="U",
                    help="COLA2 surge_velocity [m/s] (default: controller.yaml modes.pathframe.cruise_speed)")
     f.add_argument("--geojson", metavar="OUT", help="write the area and the path as GeoJSON (lon/lat, RFC 7946)")
     f.add_argument("--kml", metavar="OUT", help="write the area and the path as KML 2.2")

@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from .common import emit_json, finite_float, parse_pair
+from .common import emit_json, number_option, parse_pair
 
 
 def speed_direction(text: str) -> tuple[float, float]:
@@ -32,9 +32,10 @@ def bounded(value: float, limit: str, unit: str) -> float:
     return value
 
 
-def time_constant(text: str) -> float:
-    """``--thruster-time-constant TAU`` [s] within ``config/limits.yaml``."""
-    return bounded(finite_float(text), "max_thruster_time_constant", "s")
+#: ``--thruster-time-constant TAU`` [s] of ident-data and identify: >= 0, within ``config/limits.yaml``
+time_constant = number_option("a time constant", lo=0.0, limit="max_thruster_time_constant", unit="s")
+#: ``--seed N`` of ident-data and simulate: a whole number >= 0
+SEED = number_option("a seed", lo=0, whole=True)
 
 
 def register(subparsers: Any) -> argparse.ArgumentParser:
@@ -47,7 +48,7 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
                    help="use a coefficients file that g500 identify flagged (unfit data)")
     d.add_argument("--noise", default="realistic", metavar="none|realistic|FILE",
                    help="sensor noise: none, realistic (default) or a YAML of sigmas")
-    d.add_argument("--seed", type=int, default=1)
+    d.add_argument("--seed", type=SEED, default=1, help="random seed (default 1)")
     d.add_argument("--current", type=speed_direction, metavar="SPEED,DIRECTION",
                    help="fly in a constant current [m/s, deg clockwise from north]; each run's direction "
                         "is varied by the seed (+-90 deg)")

@@ -14,7 +14,8 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from .common import CommandError, emit_json, finite_float
+from .common import CommandError, emit_json
+from .ident_data import time_constant
 
 #: exit status of an identification from unfit data (README "Parameter estimation")
 UNFIT = 3
@@ -28,7 +29,7 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     i.add_argument("bags", nargs="+", metavar="BAG")
     i.add_argument("--validate", nargs="+", default=[], metavar="BAG",
                    help="held-out runs: simulated with the fitted model, their NRMSE reported beside the fit")
-    i.add_argument("--thruster-time-constant", type=finite_float, metavar="TAU",
+    i.add_argument("--thruster-time-constant", type=time_constant, metavar="TAU",
                    help="the thrusters' time constant [s] if known (default: config/identification.yaml; "
                         "null there: estimated)")
     i.add_argument("--recover", action="store_true",
@@ -41,7 +42,7 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     """``g500 identify BAG... [--validate BAG...] [--thruster-time-constant TAU] [--out DIR] [--json]``."""
-    from ..params import ParameterError, load_vehicle
+    from ..params import load_vehicle
     from ..trials.bagio import BagError
     from ..trials.ident import DOFS, IdentificationError, format_table, identify_bags, load_settings, summary, \
         write_outputs
@@ -56,8 +57,6 @@ def run(args: argparse.Namespace) -> int:
     settings = load_settings()
     tc = getattr(args, "thruster_time_constant", None)
     if tc is not None:
-        if tc < 0:
-            raise ParameterError("thruster_time_constant", f"must be >= 0 [s], got {tc!r}")
         settings = replace(settings, thruster_time_constant=float(tc))
     try:
         result = identify_bags(paths, vehicle, settings, held, recover=bool(getattr(args, "recover", False)))

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from .common import emit_json
+from .ident_data import SEED
 
 
 def setting(text: str) -> tuple[str, Any]:
@@ -53,7 +54,7 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
     s.add_argument("--coefficients", metavar="FILE", help="hydrodynamic coefficients YAML of the plant")
     s.add_argument("--accept-flagged", action="store_true",
                    help="fly a coefficients file that g500 identify flagged (unfit data)")
-    s.add_argument("--seed", type=int, help="override the scenario's random seed")
+    s.add_argument("--seed", type=SEED, help="override the scenario's random seed")
     s.add_argument("--max-time", type=seconds_limit, metavar="SECONDS",
                    help="mission time limit [s] (default: the scenario's max_time)")
     s.add_argument("--set", type=setting, action="append", default=[], metavar="KEY=VALUE", dest="settings",

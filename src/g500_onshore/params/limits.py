@@ -30,12 +30,16 @@ class Limits:
     max_length: float
     max_extent: float
     max_depth: float
+    max_surge_velocity: float
     max_time: float
     max_current_speed: float
     max_thruster_time_constant: float
     max_runs: int
     max_seeds: int
     max_workers: int
+    max_time_factor: float
+    max_wait: float
+    max_refreshes: int
 
     def where(self, name: str) -> str:
         """``config/limits.yaml section.key`` of a bound, for the error line."""
@@ -43,9 +47,10 @@ class Limits:
 
 
 _SECTIONS: dict[str, tuple[str, ...]] = {
-    "mission": ("max_waypoints", "max_lanes", "max_length", "max_extent", "max_depth"),
+    "mission": ("max_waypoints", "max_lanes", "max_length", "max_extent", "max_depth", "max_surge_velocity"),
     "simulation": ("max_time", "max_current_speed", "max_thruster_time_constant"),
     "campaign": ("max_runs", "max_seeds", "max_workers"),
+    "commands": ("max_time_factor", "max_wait", "max_refreshes"),
 }
 _SECTION = {k: s for s, ks in _SECTIONS.items() for k in ks}
 _INTS = {f.name for f in fields(Limits) if f.type in ("int", int)}

@@ -180,7 +180,7 @@ def _plant(m: Mapping[str, Any]) -> PlantParams:
         thruster_time_constant=number(f"{n}.thruster_time_constant",
                                       m.get("thruster_time_constant", d.thruster_time_constant), nonneg=True),
         thrust_scale=number(f"{n}.thrust_scale", m.get("thrust_scale", d.thrust_scale), positive=True, hi=2.0),
-        accept_flagged=_flag(f"{n}.accept_flagged", m.get("accept_flagged", d.accept_flagged)),
+        accept_flagged=boolean(f"{n}.accept_flagged", m.get("accept_flagged", d.accept_flagged)),
     )
     within(f"{n}.thruster_time_constant", plant.thruster_time_constant, "max_thruster_time_constant", " s")
     return plant
@@ -189,12 +189,6 @@ def _plant(m: Mapping[str, Any]) -> PlantParams:
 def max_time(name: str, value: Any) -> float:
     """A mission time limit [s]: > 0 and within ``config/limits.yaml`` (``simulation.max_time``)."""
     return within(name, number(name, value, positive=True), "max_time", " s")
-
-
-def _flag(name: str, value: Any) -> bool:
-    if not isinstance(value, bool):
-        raise ParameterError(name, f"must be true or false, got {value!r}")
-    return value
 
 
 def parse_scenario(data: Mapping[str, Any], default_name: str = "custom") -> ScenarioParams:

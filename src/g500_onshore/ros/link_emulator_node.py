@@ -55,6 +55,7 @@ import threading
 from typing import Any, Mapping
 
 from .. import params as P
+from ..params.core import boolean
 from ..vehicle.link import LinkModel
 from . import params as RP
 
@@ -209,9 +210,7 @@ class LinkEmulatorNode:
             if rospy.resolve_name(r["from"]) == rospy.resolve_name(r["to"]):
                 raise P.ParameterError(f"{pname}.to", "must differ from 'from' (the relay would feed itself)")
             lp = _link_params(scenario.link, r, pname)
-            reorder = r.get("reorder", False)
-            if not isinstance(reorder, bool):
-                raise P.ParameterError(f"{pname}.reorder", f"must be true or false, got {reorder!r}")
+            reorder = boolean(f"{pname}.reorder", r.get("reorder", False))
             model = LinkModel(lp, seed=scenario.seed + i, reorder=reorder)
             name = str(r.get("name", f"relay{i}"))
             self.relays.append(Relay(self, name, r["from"], r["to"], model))

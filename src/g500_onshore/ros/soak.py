@@ -111,6 +111,14 @@ class _Collector:
             self.s.markers, self.s.marker_bytes = len(msg.markers), _size(msg)
 
 
+def soak_mission(lanes_length: float, width: float) -> dict[str, Any]:
+    """The soak's survey as a mission mapping: lanes of ``lanes_length`` [m] northwards over the
+    signed ``width`` [m], R_AUV 5 m, 4 m deep."""
+    return {"coverage": {"corner1": [0.0, 0.0], "corner2": [float(lanes_length), 0.0], "width": float(width),
+                         "radius": 5.0, "depth": 4.0},
+            "acceptance_radius": 1.0, "yaw_tolerance_deg": 1.0}
+
+
 def run_soak(out: str | None = None, lanes_length: float = 240.0, width: float = -180.0, scenario: str = "harsh",
              time_factor: float = 200.0, wall_timeout: float = 3 * 3600.0) -> int:
     """Fly the soak; print and write its figures; 0 when every bar holds."""
@@ -121,9 +129,7 @@ def run_soak(out: str | None = None, lanes_length: float = 240.0, width: float =
     run_dir = Path(a.out) if a.out else Path("runs") / datetime.now().strftime("soak-%Y%m%d-%H%M%S")
     run_dir.mkdir(parents=True, exist_ok=True)
     mission_file = (run_dir / "soak_mission.yaml").resolve()
-    mission = {"coverage": {"corner1": [0.0, 0.0], "corner2": [a.lanes_length, 0.0], "width": a.width,
-                            "radius": 5.0, "depth": 4.0},
-               "acceptance_radius": 1.0, "yaw_tolerance_deg": 1.0}
+    mission = soak_mission(a.lanes_length, a.width)
     mission_file.write_text(yaml.safe_dump(mission))
     bag = (run_dir / "soak.bag").resolve()
     port = free_port()

@@ -125,12 +125,13 @@ def _waypoint(index: int) -> str:
 
 
 #: What the yaw error figure holds, beside it in the report (issue 22). Measured on the default
-#: mission (``g500 simulate --scenario paper|harsh --bag``, then ``g500 analyse``): the paper
-#: scenario, without current, gives 15.7 deg RMS and the harsh one 13.7 deg: the RMS is mostly
-#: the turns, not the current.
+#: mission (``g500 simulate --scenario paper|harsh --bag``, then ``g500 analyse``; 19 December
+#: 2026): paper (no current) 15.7 deg RMS, on the legs 0.16 deg, course 0.27 deg: the turns;
+#: harsh (0.2 m/s current) 13.7 deg, on the legs 11.0 deg, course 2.3 deg: the crab.
 YAW_NOTE = ("psi - psi_d over the counted samples: the turns at the waypoints are included, where psi_d steps to "
             "the next leg's course (tens of degrees for a few seconds), and in a current the heading differs "
-            "from the path's course by the crab angle that holds the path; neither is a tracking fault "
+            "from the path's course by the crab angle that holds the path (on the legs, the course over ground "
+            "psi + atan2(v, u) then follows psi_d while the heading does not); neither is a tracking fault "
             "(the cross-track error is the tracking figure)")
 
 
@@ -262,6 +263,8 @@ def _html(result: dict[str, Any], figs: dict[str, Path]) -> str:
         ("waypoints reached", f"{m['waypoints_reached']} of {m['n_waypoints']}"),
         ("time spent turning [s]", m["turn_time_total"]),
         ("yaw error RMS / max [deg]", f"{_fmt(m['yaw_rmse_deg'], 2)} / {_fmt(m['yaw_max_abs_deg'], 2)} ({YAW_NOTE})"),
+        ("on the legs (turns left out): yaw error / course error RMS [deg]",
+         f"{_fmt(m.get('yaw_rmse_deg_tracking'), 2)} / {_fmt(m.get('course_rmse_deg_tracking'), 2)}"),
         ("depth error RMS / max after reaching depth [m]", f"{_fmt(m['depth_rmse'], 3)} / {_fmt(m['depth_max_abs'], 3)}"),
         ("coverage completeness [%]", m["coverage_completeness"]),
         ("thruster saturation share", m["saturation_share"]),

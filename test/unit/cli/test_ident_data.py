@@ -49,5 +49,6 @@ def test_cli_ident_data_current_and_lag(tmp_path, capsys):
     with pytest.raises(SystemExit):
         main(["ident-data", "--out", str(tmp_path), "--current", "0.1"])
     assert "SPEED,DIRECTION" in capsys.readouterr().err
-    assert main(["ident-data", "--out", str(tmp_path), "--thruster-time-constant", "-1"]) == 2
-    assert "thruster_time_constant" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["ident-data", "--out", str(tmp_path), "--thruster-time-constant", "-1"])
+    assert "--thruster-time-constant: expected a time constant >= 0 s" in capsys.readouterr().err

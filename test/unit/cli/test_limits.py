@@ -56,7 +56,24 @@ def _commands(f: dict[str, str]) -> list[list[str]]:
         ["ident-data", "--out", "unused", "--current", f"{HUGE},30"],
         ["ident-data", "--out", "unused", "--thruster-time-constant", HUGE],
         ["analyse", "no-such.bag", "--mission", f["area"]],
+        ["identify", "no-such.bag", "--thruster-time-constant", HUGE],
+        ["monitor", "--period", HUGE],
+        ["demo", "--time-factor", HUGE],
+        ["soak", "--lanes-length", HUGE],
     ]
+
+
+#: Every other numeric option given 1e9 (argparse refuses them before ``run``: in process, cheap).
+IN_PROCESS = [
+    ["analyse", "a.bag", "b.bag", "--out", "o", "--workers", HUGE],
+    ["campaign", "c.yaml", "--scheduler", "tcp://127.0.0.1:1", "--connect-timeout", HUGE],
+    ["coverage", "--corner1", "0,0", "--corner2", "10,0", "--width", "5", "--radius", "1", "--tolerance-xy", HUGE],
+    ["coverage", "--corner1", "0,0", "--corner2", "10,0", "--width", "5", "--radius", "1", "--surge-velocity", HUGE],
+    ["monitor", "--count", HUGE],
+    ["soak", "--width", HUGE],
+    ["soak", "--time-factor", HUGE],
+    ["soak", "--wall-timeout", HUGE],
+]
 
 
 def test_every_command_given_sizes_1e9_stops_in_one_line_with_little_memory(tmp_path: Path) -> None:
@@ -78,6 +95,35 @@ def test_every_command_given_sizes_1e9_stops_in_one_line_with_little_memory(tmp_
         assert "limit" in lines[0] and "config/limits.yaml" in lines[0], (argv, text)
         assert usage.ru_maxrss < 1024 * 1024, (argv, usage.ru_maxrss)           # [KiB]: under 1 GB
         assert usage.ru_utime + usage.ru_stime < 2.0, (argv, usage)              # CPU seconds, not wall
+
+
+@pytest.mark.parametrize("argv", IN_PROCESS, ids=lambda a: f"{a[0]} {a[-2]}")
+def test_every_other_numeric_option_given_1e9_is_one_line(argv: list[str], capsys: pytest.CaptureFixture[str],
+                                                          tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from g500_onshore import cli
+
+    monkeypatch.chdir(tmp_path)
+    try:
+        code = cli.main(argv)
+    except SystemExit as exc:       # argparse's own refusal
+        code = exc.code
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and err[0].startswith(f"g500 {argv[0]}: error: "), err
+    assert "limit" in err[0] and "config/limits.yaml" in err[0], err
+    assert not any(tmp_path.iterdir())          # nothing written
+
+
+def test_the_options_lower_bounds_are_one_line(capsys: pytest.CaptureFixture[str]) -> None:
+    from g500_onshore import cli
+
+    for argv, says in ((["monitor", "--period", "0"], "> 0 s"), (["monitor", "--count", "2.5"], "whole number"),
+                       (["demo", "--time-factor", "nan"], "finite"), (["simulate", "--seed", "-1"], ">= 0"),
+                       (["identify", "x.bag", "--thruster-time-constant", "-1"], ">= 0 s"),
+                       (["analyse", "x.bag", "--from", "-1"], ">= 0 s")):
+        with pytest.raises(SystemExit) as exc:
+            cli.main(argv)
+        err = capsys.readouterr().err.strip().splitlines()
+        assert exc.value.code == 2 and len(err) == 1 and says in err[0], (argv, err)
 
 
 def test_the_limits_file_is_the_documented_one() -> None:

@@ -19,6 +19,7 @@ from ..bagio import TELEOP_FRAMES, BagError, NavSeries, TrialData
 from ..indicators import ARTICLE_TABLE4, DEPTH_REACHED_TOLERANCE, depth_indicators, table4
 from .coverage import coverage_completeness, coverage_rectangle
 from .events import describe_interval, interruptions, intervals, navigation_gaps, waypoint_events
+from ...geometry import wrap_angle
 from .legs import Plan, mission_plan, one_series
 
 __all__ = ["analyse_trial", "metrics", "indicators", "SATURATION_LEVEL"]
@@ -92,7 +93,7 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
     if replay:
         res["leg_source"] += " (given with --mission: overrides the bag's own mission and progress)"
     res["mission_source"] = mission_source
-    res.update(_yaw_figures(nv))
+    res.update(_yaw_figures(nv, nav))
     timing, (t_start, t_end, started) = _mission_timing(data, nav, nv["legs"], plan, t0)
     res.update(timing)
 
@@ -155,15 +156,30 @@ def _cross_track_figures(nv: dict[str, Any], tv: dict[str, Any] | None, include_
     return res
 
 
-def _yaw_figures(nv: dict[str, Any]) -> dict[str, Any]:
-    """Yaw error (psi - psi_d) over the counted navigation samples, and over autonomy samples."""
+#: below this speed over ground [m/s] the course over ground is not told (its noise dominates)
+_COURSE_MIN_SPEED = 0.1
+
+
+def _yaw_figures(nv: dict[str, Any], nav: NavSeries) -> dict[str, Any]:
+    """Yaw error (psi - psi_d) over the counted navigation samples, and over autonomy samples;
+    on the legs alone (tracking phase, the turns left out) the yaw error and the course error:
+    the course over ground chi = psi + atan2(v, u) (u, v the DVL's velocity over ground) minus
+    psi_d. In a current the heading crabs into it by beta = chi - psi, so that the course, not
+    the heading, follows psi_d: there the yaw error is about the crab angle and the course
+    error is small (issue 22: the harsh run's yaw error is the crab, not a tracking fault)."""
     legs = nv["legs"]
     ye = nv["yaw_err"]
     auto = nv["valid"] & (legs.source == "autonomy") & np.isfinite(ye)
     yi = indicators(np.degrees(ye[nv["counted"] & np.isfinite(ye)]))
     ya = indicators(np.degrees(ye[auto]))
+    tracking = nv["counted"] & (legs.phase == "tracking") & np.isfinite(ye)
+    yt = indicators(np.degrees(ye[tracking]))
+    moving = tracking & (np.hypot(nav.u, nav.v) > _COURSE_MIN_SPEED)
+    course_err = wrap_angle(nav.yaw[moving] + np.arctan2(nav.v[moving], nav.u[moving]) - legs.psi_d[moving])
+    ct = indicators(np.degrees(course_err[np.isfinite(course_err)]))
     return {"yaw_rmse_deg": yi["rmse"], "yaw_mae_deg": yi["mae"], "yaw_sd_deg": yi["sd"],
-            "yaw_max_abs_deg": yi["max_abs"], "yaw_rmse_deg_all_phases": ya["rmse"]}
+            "yaw_max_abs_deg": yi["max_abs"], "yaw_rmse_deg_all_phases": ya["rmse"],
+            "yaw_rmse_deg_tracking": yt["rmse"], "course_rmse_deg_tracking": ct["rmse"]}
 
 
 def _mission_timing(data: TrialData, nav: NavSeries, legs: Any, plan: Plan | None,

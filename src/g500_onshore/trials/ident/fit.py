@@ -43,6 +43,7 @@ from scipy.optimize import least_squares
 from scipy.sparse import csr_matrix
 
 from ...params import CONFIG_DIR, ParameterError, load_yaml
+from ...params.core import boolean
 from .model import (DOFS, DofRecord, IdentificationError, current_projection, restoring_force, rigid_inertia,
                     simulate_with_sensitivities)
 
@@ -102,9 +103,7 @@ def load_settings(path: str | Path | None = None) -> FitSettings:
                            or tc < 0):
         raise ParameterError("identification.thruster_time_constant",
                              f"must be null (estimated) or a number >= 0 [s], got {tc!r}")
-    cur = data.get("estimate_current", True)
-    if not isinstance(cur, bool):
-        raise ParameterError("identification.estimate_current", f"must be true or false, got {cur!r}")
+    cur = boolean("identification.estimate_current", data.get("estimate_current", True))
     vals: dict[str, Any] = {}
     d = FitSettings()
     for k, (lo, strict, hi) in _NUMBERS.items():

@@ -153,3 +153,24 @@ def test_coverage_rectangle_side_and_completeness() -> None:
     full = coverage_completeness(spec, np.r_[n, n], np.r_[np.full_like(n, -5.0), np.full_like(n, -15.0)])
     half = coverage_completeness(spec, n, np.full_like(n, -5.0))
     assert full > 99.0 and half == pytest.approx(50.0, abs=1.5)
+
+
+def test_a_crab_into_the_current_is_a_yaw_error_the_course_does_not_share(tmp_path: Path) -> None:
+    """Issue 22: on a leg flown crabbed 10 deg into a cross current, the heading is off psi_d by the
+    crab while the course over ground (psi + atan2(v, u)) follows it; the summary says so."""
+    p = tmp_path / "crab.bag"
+    crab = math.radians(-10.0)          # heading 10 deg left of the northward leg, drifting right
+    with BagWriter(p) as w:
+        for i in range(400):
+            t = i / 20.0
+            w.nav(t, NavSample(stamp=t, north=0.5 * t, east=0.0, depth=4.0, yaw=crab, u=0.5 * math.cos(crab),
+                               v=-0.5 * math.sin(crab), latitude=1.0, longitude=1.0))
+            if i % 2 == 0:
+                w.progress(t, tf.progress_record(t))
+    r = analyse_trial(read_trial(p))
+    assert r["yaw_rmse_deg_tracking"] == pytest.approx(10.0, abs=1e-6)
+    assert r["course_rmse_deg_tracking"] == pytest.approx(0.0, abs=1e-6)
+    from g500_onshore.cli.analyse import summary_text
+
+    text = summary_text(metrics(r))
+    assert "on the legs 10.00 deg, course over ground 0.00 deg" in text and "crab" in text
