@@ -7,7 +7,7 @@ import math
 import sys
 from typing import Any
 
-from .common import CommandError, emit_json, number_option, workers_option
+from .common import CommandError, emit_json, number_option, parse_pair, workers_option
 
 #: ``--from``/``--to`` [s]: from the bag start (its first navigation message), >= 0
 _bag_seconds = number_option("seconds from the bag start", lo=0.0, unit="s")
@@ -25,6 +25,9 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
                    help="analyse from T0 s after the bag start (its first navigation message)")
     a.add_argument("--to", dest="t_to", type=_bag_seconds, metavar="T1",
                    help="analyse up to T1 s after the bag start")
+    a.add_argument("--origin", type=parse_pair, metavar="LAT,LON",
+                   help="NED origin [deg] where the bag's NavSts.origin is unknown (lat/lon of --export), and for "
+                        "a COLA2 .xml --mission (default: the bag's NavSts.origin)")
     a.add_argument("--out", metavar="DIR", help="write report.html, figures and metrics.json here")
     a.add_argument("--navigation-topic", default=None, help="NavSts topic (default from config/topics.yaml)")
     a.add_argument("--recover", action="store_true",
@@ -76,6 +79,18 @@ def summary_text(m: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def given_origin(args: argparse.Namespace) -> tuple[float, float] | None:
+    """``--origin LAT,LON``, checked (None when not given)."""
+    if getattr(args, "origin", None) is None:
+        return None
+    from ..geodesy import check_origin
+
+    try:
+        return check_origin(tuple(args.origin))
+    except ValueError as exc:
+        raise CommandError(f"--origin: {exc}") from None
+
+
 def run(args: argparse.Namespace) -> int:
     """``g500 analyse BAG [--mission FILE] [--out DIR] [--json] [--navigation-topic T]``."""
     from ..params import load_mission
@@ -89,10 +104,25 @@ def run(args: argparse.Namespace) -> int:
         from .analyse_bags import run as run_many
 
         return run_many(args)
-    mission = load_mission(args.mission) if getattr(args, "mission", None) else None
+    origin = given_origin(args)
+    mfile = getattr(args, "mission", None)
+    # a COLA2 .xml mission without --origin waits for the bag's NavSts.origin; any other is read first
+    late = mfile is not None and origin is None and str(mfile).lower().endswith(".xml")
+    mission = load_mission(mfile, origin) if mfile is not None and not late else None
     try:
         data = read_trial(bags[0], navigation_topic=getattr(args, "navigation_topic", None),
                           recover=bool(getattr(args, "recover", False)))
+    except BagError as exc:
+        raise CommandError(str(exc)) from None
+    from ..trials.export import bag_origin
+
+    own = bag_origin(data)
+    if origin is not None and own is not None and max(abs(origin[0] - own[0]), abs(origin[1] - own[1])) > 1e-9:
+        print(f"g500 analyse: warning: --origin {origin[0]:.7f},{origin[1]:.7f} differs from the bag's NavSts.origin "
+              f"{own[0]:.7f},{own[1]:.7f}; the bag's is used for its lat/lon", file=sys.stderr)
+    if late:
+        mission = load_mission(mfile, own)
+    try:
         result = analyse_window(data, mission, replay=mission is not None, t_from=getattr(args, "t_from", None),
                                 t_to=getattr(args, "t_to", None))
     except BagError as exc:
@@ -107,7 +137,7 @@ def run(args: argparse.Namespace) -> int:
     if getattr(args, "export", None):
         from ..trials.export import export_trial
 
-        for p in export_trial(result, data, args.export, out or "."):
+        for p in export_trial(result, data, args.export, out or ".", origin=origin):
             print(f"export: {p}", file=sys.stderr)
     if getattr(args, "json", False):
         emit_json(m)

@@ -27,7 +27,9 @@ def run(args: argparse.Namespace) -> int:
     if not getattr(args, "out", None):
         raise CommandError("several bags need --out DIR (summary.csv and a report per bag go there)")
     workers = clamp_workers(getattr(args, "workers", None), default_workers(), "analyse")
-    mission = load_mission(args.mission) if getattr(args, "mission", None) else None
+    from .analyse import given_origin
+
+    mission = load_mission(args.mission, given_origin(args)) if getattr(args, "mission", None) else None
     t0 = time.perf_counter()
     with LocalPool(min(workers, len(bags))) as pool:
         rows = analyse_bags(bags, args.out, pool, mission=mission, navigation_topic=args.navigation_topic,

@@ -14,7 +14,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from .common import emit_json
+from .common import CommandError, emit_json, parse_pair
 from .ident_data import SEED
 
 
@@ -59,6 +59,9 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
                    help="mission time limit [s] (default: the scenario's max_time)")
     s.add_argument("--set", type=setting, action="append", default=[], metavar="KEY=VALUE", dest="settings",
                    help="set a dotted scenario key, as a campaign grid does (repeatable), e.g. link.delay=0.3")
+    s.add_argument("--origin", type=parse_pair, metavar="LAT,LON",
+                   help="the simulated navigator's NED origin [deg] (NavSts.origin: the bag's lat/lon, a COLA2 "
+                        ".xml mission converted about it; default the mission's <ned_origin>, else the simulator's)")
     s.add_argument("--bag", metavar="OUT.bag", help="write a ROS 1 bag with the COLA2 topics")
     s.add_argument("--json", action="store_true", help="print one JSON summary")
     s.set_defaults(run=run)
@@ -76,6 +79,10 @@ def print_summary(s: dict[str, Any], bag: str | None = None) -> None:
           f"SD {s['sd']:.4f} m  max {s['max_abs']:.4f} m  ({s['samples']} samples)")
     print(f"  cross-track (navigation):    RMSE {s['nav_rmse']:.4f} m  MAE {s['nav_mae']:.4f} m  "
           f"SD {s['nav_sd']:.4f} m")
+    fp = s.get("final_position")
+    if fp:
+        print(f"  ended at N {fp['north']:.2f} m  E {fp['east']:.2f} m  D {fp['depth']:.2f} m  "
+              f"({fp['latitude']:.7f}, {fp['longitude']:.7f}; origin {s['origin'][0]:.7f}, {s['origin'][1]:.7f})")
     dr = s.get("depth_rmse")
     print(f"  depth RMS error after reaching depth: {dr:.3f} m" if dr is not None and math.isfinite(dr)
           else "  depth: mission depth never reached")
@@ -89,7 +96,16 @@ def run(args: argparse.Namespace) -> int:
     from ..params import ParameterError, load_mission, load_scenario, load_vehicle, scenario_from_mapping
     from ..sim.loop import simulate_mission
 
-    mission = load_mission(args.mission)
+    origin = None
+    if getattr(args, "origin", None) is not None:
+        from ..geodesy import check_origin
+
+        try:
+            origin = check_origin(tuple(args.origin))
+        except ValueError as exc:
+            raise CommandError(f"--origin: {exc}") from None
+    mission = load_mission(args.mission, origin)
+    origin = origin or mission.latlon_origin      # a COLA2 mission's own origin is the navigator's
     settings = list(getattr(args, "settings", None) or [])
     if settings:
         from ..params import load_yaml, scenario_path
@@ -125,9 +141,10 @@ def run(args: argparse.Namespace) -> int:
         from ..trials.bagio import BagWriter
 
         with BagWriter(args.bag, overwrite=True) as rec:
-            res = simulate_mission(mission, scenario, vehicle=vehicle, coefficients=coefficients, recorder=rec)
+            res = simulate_mission(mission, scenario, vehicle=vehicle, coefficients=coefficients, recorder=rec,
+                                   origin=origin)
     else:
-        res = simulate_mission(mission, scenario, vehicle=vehicle, coefficients=coefficients)
+        res = simulate_mission(mission, scenario, vehicle=vehicle, coefficients=coefficients, origin=origin)
     s = res.summary
     if s["stop_reason"] == "time_limit":
         s["stop"] = f"time limit {scenario.max_time:g} s reached ({limit_from})"

@@ -38,10 +38,11 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field, replace
-from typing import Any, Callable
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
+from ..geodesy import ned_to_latlon
 from ..gnc.coverage import mission_waypoints
 from ..gnc.cycle import ControlCycle
 from ..params import (BridgeSettings, ControllerParams, LinkParams, MissionSpec, ParameterError, ScenarioParams,
@@ -97,7 +98,7 @@ class MissionLoop:
                  controller: ControllerParams | None = None, bridge: BridgeSettings | None = None,
                  uplink: LinkParams | None = None, downlink: LinkParams | None = None,
                  autostart: bool = True, recorder: Any | None = None, keep_series: bool = False,
-                 kernels: bool = False) -> None:
+                 kernels: bool = False, origin: Sequence[float] | None = None) -> None:
         vehicle = vehicle or load_vehicle()
         mode = scenario.mode
         controller = controller or load_controller(mode=mode)
@@ -114,13 +115,15 @@ class MissionLoop:
             self.side = Cola2VehicleSide(vehicle, thrusters_enabled=scenario.thrusters_enabled_at_start,
                                          safety_events=scenario.safety_events)
         source = self.side.selector if self.side is not None else None
+        # the navigator's NED origin (NavSts.origin, lat/lon of the bag): given, else the simulator's
+        where = {} if origin is None else {"origin": (float(origin[0]), float(origin[1]))}
         if plant is not None:
             self.vehicle = SimulatedVehicle(plant, scenario.plant, scenario.current_ned,
                                             noise=scenario.navigation_noise, seed=scenario.seed,
-                                            setpoint_source=source)
+                                            setpoint_source=source, **where)
         else:
             self.vehicle = SimulatedVehicle.from_scenario(scenario, vehicle, coefficients_override=coefficients,
-                                                          setpoint_source=source)
+                                                          setpoint_source=source, **where)
         self.uplink = LinkModel(uplink or scenario.link, seed=scenario.seed * 7919 + 1)
         self.downlink = LinkModel(downlink or scenario.link, seed=scenario.seed * 7919 + 2)
         # the heartbeat's own messages ride links of the same parameters (seeded apart)
@@ -344,6 +347,11 @@ class MissionLoop:
             "final_waypoint": waypoint_number(last.guidance.active_waypoint if last and last.guidance else 0,
                                               len(self.waypoints)),
         }
+        # where it ended, also in latitude/longitude about the navigator's origin (geodesy.py)
+        lat, lon = ned_to_latlon(self.x[0], self.x[1], self.vehicle.sensor.origin)
+        s["origin"] = list(self.vehicle.sensor.origin)
+        s["final_position"] = {"north": self.x[0], "east": self.x[1], "depth": self.x[2],
+                               "latitude": float(lat), "longitude": float(lon)}
         s.update(table4(np.asarray(self.e_true)))
         s.update({f"nav_{k}": v for k, v in table4(np.asarray(self.e_nav)).items()})
         s.update(depth_indicators(np.asarray(self.depth_t), np.asarray(self.depth_err)))
@@ -379,6 +387,7 @@ def simulate_mission(
     recorder: Any | None = None,
     keep_series: bool = False,
     kernels: bool = False,
+    origin: Sequence[float] | None = None,
 ) -> SimulationResult:
     """Fly ``mission`` in ``scenario``; return the summary (and series if asked).
 
@@ -387,10 +396,12 @@ def simulate_mission(
     file when given). ``recorder`` (a :class:`trials.bagio.BagWriter`) receives what a
     ``rosbag record`` on shore would: navigation as received, setpoints as sent, mission
     progress, and the true state on the ground-truth topic. ``kernels``: see :class:`MissionLoop`.
+    ``origin`` (lat, lon) [deg]: the simulated navigator's NED origin (default the simulator's,
+    ``vehicle.sensors.DEFAULT_ORIGIN``).
     """
     loop = MissionLoop(mission, scenario, vehicle=vehicle, plant=plant, coefficients=coefficients,
                        controller=controller, bridge=bridge, recorder=recorder, keep_series=keep_series,
-                       kernels=kernels)
+                       kernels=kernels, origin=origin)
     loop.run()
     series = {k: np.asarray(v) for k, v in loop.series.items()} if keep_series else {}
     return SimulationResult(loop.summary(), series)

@@ -58,14 +58,21 @@ def bag_origin(data: TrialData) -> tuple[float, float] | None:
 
 def _latlon(north: np.ndarray, east: np.ndarray, olat: np.ndarray | None, olon: np.ndarray | None,
             fallback: tuple[float, float] | None) -> tuple[np.ndarray, np.ndarray]:
-    """Per-sample lat/lon about each sample's own origin (a navigator reset moves it), NaN where
-    neither the sample's nor the fallback origin is known."""
+    """Per-sample lat/lon about each sample's own origin (a navigator reset moves it); where a
+    sample's origin is unknown (0, 0: COLA2's invalid mark) about ``fallback``; NaN where
+    neither is known."""
     n = north.shape[0]
     lat, lon = np.full(n, np.nan), np.full(n, np.nan)
     if olat is None or olon is None:
         olat = np.full(n, fallback[0] if fallback else np.nan)
         olon = np.full(n, fallback[1] if fallback else np.nan)
-    pairs = np.stack([olat, olon], axis=1)
+    pairs = np.stack([olat, olon], axis=1).astype(float)
+    if fallback is not None:
+        known = np.zeros(n, dtype=bool)
+        for o in np.unique(pairs[np.all(np.isfinite(pairs), axis=1)], axis=0):
+            if geodesy.origin_known(float(o[0]), float(o[1])):
+                known |= (pairs[:, 0] == o[0]) & (pairs[:, 1] == o[1])
+        pairs[~known] = fallback
     ok_pos = np.isfinite(north) & np.isfinite(east)
     for o in np.unique(pairs[np.all(np.isfinite(pairs), axis=1)], axis=0):
         if not geodesy.origin_known(float(o[0]), float(o[1])):
@@ -76,13 +83,14 @@ def _latlon(north: np.ndarray, east: np.ndarray, olat: np.ndarray | None, olon: 
     return lat, lon
 
 
-def series_tables(result: dict[str, Any], data: TrialData,
-                  thruster_names: Sequence[str]) -> list[tuple[str, list[Column]]]:
-    """The exported streams of an analysed trial (:func:`~.analysis.analyse_trial`'s result)."""
+def series_tables(result: dict[str, Any], data: TrialData, thruster_names: Sequence[str],
+                  origin: tuple[float, float] | None = None) -> list[tuple[str, list[Column]]]:
+    """The exported streams of an analysed trial (:func:`~.analysis.analyse_trial`'s result);
+    ``origin`` (lat, lon) [deg]: the NED origin where the bag's own ``NavSts.origin`` is unknown."""
     s = result["series"]
     t0 = float(result["t0_abs"])
     nav = data.navigation
-    origin = bag_origin(data)
+    origin = bag_origin(data) or origin
     lat, lon = _latlon(nav.north, nav.east, nav.origin_latitude, nav.origin_longitude, origin)
     ref = np.asarray(s["ref"], dtype=float).reshape(-1, 3)
     f_t, f_m, f_a, f_d = "%.6f", "%.4f", "%.6f", "%.9f"
@@ -154,7 +162,7 @@ def _write_mat(path: Path, tables: list[tuple[str, list[Column]]], data: TrialDa
             else:
                 mdict[key] = np.asarray(a, dtype=float).reshape(-1, 1)
             units[key] = u
-    origin = bag_origin(data)
+    origin = bag_origin(data) or origin
     mdict["origin"] = np.array([[origin[0], origin[1]]]) if origin else np.full((1, 2), np.nan)
     units["origin"] = "deg"
     mdict["bag"] = str(data.path)
@@ -164,16 +172,17 @@ def _write_mat(path: Path, tables: list[tuple[str, list[Column]]], data: TrialDa
 
 
 def export_trial(result: dict[str, Any], data: TrialData, fmt: str, out_dir: str | os.PathLike[str],
-                 thruster_names: Sequence[str] | None = None) -> list[Path]:
+                 thruster_names: Sequence[str] | None = None,
+                 origin: tuple[float, float] | None = None) -> list[Path]:
     """Write the time series of an analysed trial as CSV files or one ``.mat`` file in
-    ``out_dir`` (created); returns the paths written."""
+    ``out_dir`` (created); returns the paths written. ``origin``: see :func:`series_tables`."""
     if fmt not in EXPORT_FORMATS:
         raise ValueError(f"export format must be one of {', '.join(EXPORT_FORMATS)}, got {fmt!r}")
     if thruster_names is None:
         from ..params import load_vehicle
 
         thruster_names = load_vehicle().thrusters.names
-    tables = series_tables(result, data, thruster_names)
+    tables = series_tables(result, data, thruster_names, origin)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     if fmt == "mat":

@@ -141,3 +141,40 @@ def test_simulator_bag_latlon_matches_its_navigator_global_position(tmp_path, ca
     assert np.max(np.abs(m["nav_latitude"][:, 0] - data.navigation.latitude)) < 1e-9
     assert np.max(np.abs(m["nav_longitude"][:, 0] - data.navigation.longitude)) < 1e-9
     assert np.max(np.abs(m["truth_latitude"][:, 0] - data.ground_truth.latitude)) < 1e-9
+
+
+def test_origin_fills_in_where_the_bag_does_not_know_its_own(tmp_path, capsys):
+    """``analyse --origin``: lat/lon about it where NavSts.origin is COLA2's (0, 0); a bag's own
+    origin wins, with a warning when they differ."""
+    p = tmp_path / "u.bag"
+    _bag(p, origin=(0.0, 0.0))
+    assert cli.main(["analyse", str(p), "--export", "csv", "--out", str(tmp_path / "o"), "--origin", "41.7775,3.0345"]) == 0
+    head, rows = _read_csv(tmp_path / "o" / "navigation.csv")
+    n, e = float(rows[40][head.index("north [m]")]), float(rows[40][head.index("east [m]")])
+    lat, lon = ned_to_latlon(n, e, ORIGIN)
+    assert float(rows[40][head.index("latitude [deg]")]) == pytest.approx(float(lat), abs=2e-9)
+    assert float(rows[40][head.index("longitude [deg]")]) == pytest.approx(float(lon), abs=2e-9)
+    capsys.readouterr()
+    k = tmp_path / "k.bag"
+    _bag(k)
+    assert cli.main(["analyse", str(k), "--origin", "41.7,3.0", "--json"]) == 0
+    err = capsys.readouterr().err
+    assert "differs from the bag's NavSts.origin" in err and err.count("\n") == 1
+
+
+def test_simulate_origin_is_the_navigators_and_the_summary_says_where_it_ended(tmp_path, capsys):
+    mission = tmp_path / "m.yaml"
+    mission.write_text("waypoints: [[0, 0, 0.5], [8, 6, 0.5]]\n")
+    bag = tmp_path / "s.bag"
+    assert cli.main(["simulate", "--mission", str(mission), "--bag", str(bag), "--origin", "42.0,3.2", "--json"]) == 0
+    import json
+
+    s = json.loads(capsys.readouterr().out)
+    fp = s["final_position"]
+    assert s["origin"] == [42.0, 3.2]
+    assert (fp["latitude"], fp["longitude"]) == pytest.approx(tuple(map(float, ned_to_latlon(fp["north"], fp["east"],
+                                                                                              (42.0, 3.2)))))
+    data = read_trial(bag)
+    assert set(data.navigation.origin_latitude) == {42.0} and set(data.navigation.origin_longitude) == {3.2}
+    assert cli.main(["simulate", "--mission", str(mission), "--origin", "0,0"]) == 2
+    assert "COLA2's invalid-navigation mark" in capsys.readouterr().err
