@@ -38,6 +38,14 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def os_error_text(exc: OSError) -> str:
+    """One line for an OSError: ``PATH: reason`` (``cannot write /proc/x.bag: No such file or
+    directory``), or the error's own message when it names no file."""
+    if exc.filename is not None and exc.strerror:
+        return f"cannot use {exc.filename}: {exc.strerror}"
+    return " ".join(str(exc).split())
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args, extra = parser.parse_known_args(join_pair_values(sys.argv[1:] if argv is None else list(argv)))
@@ -45,7 +53,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.exit(2, f"g500 {args.command}: error: unrecognized arguments: {' '.join(extra)}\n")
     try:
         return int(args.run(args) or 0)
-    except (ParameterError, CommandError, FileNotFoundError) as exc:
+    except (ParameterError, CommandError) as exc:
         print(f"g500 {args.command}: error: {exc}", file=sys.stderr)
         return 2
     except BrokenPipeError:         # stdout closed early (``g500 coverage ... | head``): not an error
@@ -53,6 +61,9 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
+    except OSError as exc:          # a path that cannot be read or written (missing, a folder, no permission)
+        print(f"g500 {args.command}: error: {os_error_text(exc)}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print(f"g500 {args.command}: interrupted", file=sys.stderr)
         return 130
