@@ -44,6 +44,7 @@ from scipy.sparse import csr_matrix
 
 from ...params import CONFIG_DIR, ParameterError, load_yaml
 from ...params.core import boolean
+from ...params.limits import within
 from .model import (DOFS, DofRecord, IdentificationError, current_projection, restoring_force, rigid_inertia,
                     simulate_with_sensitivities)
 
@@ -103,6 +104,8 @@ def load_settings(path: str | Path | None = None) -> FitSettings:
                            or tc < 0):
         raise ParameterError("identification.thruster_time_constant",
                              f"must be null (estimated) or a number >= 0 [s], got {tc!r}")
+    if tc is not None:
+        within("identification.thruster_time_constant", float(tc), "max_thruster_time_constant", " s")
     cur = boolean("identification.estimate_current", data.get("estimate_current", True))
     vals: dict[str, Any] = {}
     d = FitSettings()
