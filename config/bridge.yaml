@@ -109,6 +109,12 @@ cola2:                       # the vehicle's own software (SPEC section 12)
   enable_thrusters: false    # call controller/enable_thrusters when autonomy starts (sim launches: true)
   loop_timeout: 0.5          # [s] no control cycle for this long -> not healthy: no heartbeat answer
   captain_busy: [GOTO, MISSION, KEEPPOSITION, SECTION]   # captain states that refuse our start
+  # a mission in latitude/longitude (a COLA2 mission file) is flown in NED about the navigator's
+  # NavSts.origin (gnc/origin.py): one converted about another origin farther than this [m] from
+  # the navigator's is refused (start and resume; a running one pauses), and a file that states
+  # no origin is read about the navigator's own, waited for at most origin_wait [s] at start
+  origin_tolerance: 1.0
+  origin_wait: 30.0
 
 thruster_check:              # pre-dive check (gnc/thruster_check.py; node: ~thruster_check service)
   required: true             # autonomy refused until the check passes (or this is false: operator override)

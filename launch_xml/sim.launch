@@ -2,7 +2,7 @@
   <!-- Simulated Girona500 + WiFi link emulator + onshore bridge, in simulated time.
        roslaunch g500_onshore sim.launch scenario:=harsh time_factor:=10 -->
   <arg name="scenario" default="paper" doc="paper | harsh | a scenario YAML: current, navigation noise, link, control mode"/>
-  <arg name="mission" default="$(find g500_onshore)/config/mission_harbour.yaml" doc="mission YAML"/>
+  <arg name="mission" default="$(find g500_onshore)/config/mission_harbour.yaml" doc="mission YAML, or a COLA2 mission (.xml; one stating no NED origin is read about the navigator's NavSts.origin)"/>
   <arg name="mode" default="" doc="control mode override (empty: the scenario's, else controller.yaml's)"/>
   <arg name="time_factor" default="10.0" doc="simulated seconds per wall second, at most (lockstep slows it where the graph cannot keep up)"/>
   <arg name="use_sim_time" default="true" doc="the sim vehicle publishes /clock; every node runs on it"/>
@@ -57,7 +57,8 @@
         launch-prefix="$(arg bridge_prefix)">
     <rosparam command="load" file="$(find g500_onshore)/config/controller.yaml" ns="controller"/>
     <rosparam command="load" file="$(find g500_onshore)/config/topics.yaml" ns="topics"/>
-    <rosparam command="load" file="$(arg mission)" ns="mission"/>
+    <rosparam unless="$(eval arg('mission').lower().endswith('.xml'))" command="load" file="$(arg mission)" ns="mission"/>
+    <param if="$(eval arg('mission').lower().endswith('.xml'))" name="mission_file" value="$(arg mission)"/>
     <param name="bridge_file" value="$(find g500_onshore)/config/bridge.yaml"/>
     <param if="$(arg link)" name="topics/navigation" value="$(arg shore_nav)"/>
     <param if="$(arg link)" name="topics/thruster_setpoints" value="$(arg shore_sp)"/>

@@ -22,6 +22,11 @@ Emergency (``~emergency_at`` = t): the vehicle raises EMERGENCY_SURFACE at t (it
 ones; it must come within ``~takeover_bar`` of t and last to the end of the test; the bridge
 reports it (``vehicle_recovery`` on its progress), never drives autonomy again, and its
 resume service is refused while the action stands. Prints ``COLA2_RESULT ...`` figures.
+
+``~mission_like`` (a mission YAML, optional): the mission the bridge flies (its latched
+``onshore/mission``) has that file's waypoints within 1 cm — the launch gave the bridge a
+COLA2 mission in latitude/longitude stating no origin, which it read about the navigator's
+``NavSts.origin``.
 """
 from __future__ import annotations
 
@@ -74,10 +79,29 @@ class Cola2Bridge(unittest.TestCase):
         g.rec.add(VEHICLE_SP, rospy_class("Setpoints"), "vehicle_sp")
         g.rec.add(VEHICLE_BF, rospy_class("BodyForceReq"), "bf")
         g.rec.add("/girona500/safety_supervisor/status", rospy_class("SafetySupervisorStatus"), "safety")
+        like = rospy.get_param("~mission_like", "")
+        if like:
+            self._same_mission(like)
         if emergency_at >= 0.0:
             self._emergency(g, mode, emergency_at, wall)
         else:
             self._mission(g, mode, wall)
+
+    def _same_mission(self, path: str) -> None:
+        import json
+
+        from std_msgs.msg import String
+
+        from g500_onshore.gnc.coverage import mission_waypoints
+        from g500_onshore.params import load_mission, parse_mission
+
+        msg = rospy.wait_for_message("/girona500/onshore/mission", String, timeout=60.0)
+        flown = mission_waypoints(parse_mission(json.loads(msg.data)))
+        want = mission_waypoints(load_mission(path))
+        self.assertEqual(len(flown), len(want), "the waypoints of the COLA2 mission")
+        off = max(math.dist(a, b) for a, b in zip(flown, want))
+        print(f"COLA2_RESULT latlon_mission_waypoint_offset={off:.6f}", flush=True)
+        self.assertLess(off, 0.01, "the COLA2 mission read about the navigator's origin")
 
     # ------------------------------------------------------------------ the mission
     def _mission(self, g: BridgeGraph, mode: str, wall: float) -> None:

@@ -60,9 +60,12 @@ from g500_onshore.records import Command, JoySample, SafetySample
 from .joystick import JoystickInput
 from ..params import ArbiterSettings, load_bridge
 
-__all__ = ["SOURCES", "NavStatus", "AutonomyCommand", "Decision", "PriorityArbiter", "Allocator"]
+__all__ = ["SOURCES", "JOYSTICK_LOST", "NavStatus", "AutonomyCommand", "Decision", "PriorityArbiter", "Allocator"]
 
 SOURCES = ("joystick", "stop", "safety", "autonomy", "idle")
+#: how the reason of a "joystick" decision begins while the joystick holding control is lost
+#: (the output stage then no longer sends at the operator's open-loop rank: gnc/output.py)
+JOYSTICK_LOST = "joystick lost"
 _RECOVERY_NAMES = {0: "NONE", 1: "INFORMATIVE", 2: "ABORT", 3: "ABORT_AND_SURFACE", 4: "EMERGENCY_SURFACE",
                    5: "DROP_WEIGHT"}
 
@@ -528,7 +531,7 @@ class PriorityArbiter:
             js = self.settings.joystick
             if j.valid_stamp is None or now - j.valid_stamp > js.timeout:
                 age = math.inf if j.valid_stamp is None else now - j.valid_stamp
-                return self._decision(now, "joystick", f"joystick lost (no valid message for {age:.2f} s)",
+                return self._decision(now, "joystick", f"{JOYSTICK_LOST} (no valid message for {age:.2f} s)",
                                       safety_reason)
             sp, sat, err = self._allocate_wrench(j.wrench)
             return self._decision(now, "joystick", err, safety_reason, sp, j.wrench if not err else (0.0,) * 4, sat)

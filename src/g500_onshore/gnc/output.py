@@ -23,7 +23,12 @@ In both modes, per :class:`~..records.Command` source:
 
 * ``joystick`` (the operator holds take-control): setpoints framed ``open_loop``, COLA2's own
   ranking for open-loop teleoperation (above its safety, as COLA2 intends) — the only stream
-  that may outrank the vehicle, and only while the operator holds control;
+  that may outrank the vehicle, and only while the operator holds control: once the joystick
+  holding control is lost (no valid message for ``timeouts.joystick``, the arbiter's
+  "joystick lost"), the bridge treats it as its own failsafe below (zeros at the autonomy rank,
+  which never outranks the vehicle's safety, then silence; silence at once while the
+  vehicle's safety acts), so that a dead joystick never pins the thrusters above the vehicle's
+  emergency surface;
 * the vehicle's safety acts (a recovery action >= ABORT, or its status not fresh: ``vehicle``
   non-empty): nothing at all, so that the vehicle's own emergency surface or keep-position
   owns the thrusters;
@@ -46,6 +51,7 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from ..params import BodyForceSettings, OutputSettings
+from .arbiter import JOYSTICK_LOST
 from ..records import Command
 
 __all__ = ["Output", "TransitGuard", "OutputStage", "NOTHING", "SETPOINTS", "BODY_FORCE"]
@@ -161,13 +167,14 @@ class OutputStage:
         wrench behind an autonomy command, ``vehicle_safety`` the vehicle's safety acting
         (module docstring)."""
         source = cmd.source
-        if source not in ("stop", "safety"):
+        lost = source == "joystick" and cmd.reason.startswith(JOYSTICK_LOST)
+        if source not in ("stop", "safety") and not lost:
             self._zero_since, self._zero_source = None, ""
-        if source == "joystick":
+        if source == "joystick" and not lost:
             return Output(SETPOINTS, source, tuple(cmd.setpoints), cmd.frame_id, note=cmd.reason)
         if vehicle_safety:
             return Output(NOTHING, source, note=f"the vehicle's safety acts ({vehicle_safety}): the bridge is silent")
-        if source in ("stop", "safety"):
+        if source in ("stop", "safety") or lost:
             return self._zeros(now, source, cmd)
         if source != "autonomy":
             return Output(NOTHING, source, note=cmd.reason)

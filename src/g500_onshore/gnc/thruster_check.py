@@ -193,5 +193,16 @@ class ThrusterCheck:
                 hint = " (no response: are the thrusters enabled and the vehicle in the water?)"
             self._finish("failed", f"thruster check FAILED: {text}{hint}")
 
+    def refusal(self, service: str = "the thruster_check service") -> str:
+        """Why autonomy may not start or resume ("" when it may): the check runs, or it is
+        required (``thruster_check.required``) and has not passed; ``service``: its name, for
+        the message."""
+        if self.running:
+            return "the thruster check is running"
+        if self.settings.required and not self.passed:
+            return (f"the pre-dive thruster check has not passed ({self.message}): call {service} with the "
+                    f"vehicle in the water, or set thruster_check.required: false to override")
+        return ""
+
     def verdicts(self) -> dict[str, str]:
         return {r.axis: r.verdict.value for r in self.results}

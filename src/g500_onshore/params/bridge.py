@@ -256,14 +256,19 @@ class OutputSettings:
 class Cola2Settings:
     """``cola2`` section: the vehicle's own software (SPEC 12): answer the heartbeat as the
     ``station`` on shore, run as the captain's ``external_mission``, ``enable_thrusters`` on
-    start, the control loop's ``loop_timeout`` [s] for health, and the captain states
-    (``captain_busy``) that refuse a start."""
+    start, the control loop's ``loop_timeout`` [s] for health, the captain states
+    (``captain_busy``) that refuse a start, and for a mission in latitude/longitude the
+    largest distance [m] between its NED origin and the navigator's ``NavSts.origin``
+    (``origin_tolerance``) and how long [s] a bridge given one with no origin of its own waits
+    for the navigator's (``origin_wait``)."""
 
     station: bool
     external_mission: bool
     enable_thrusters: bool
     loop_timeout: float
     captain_busy: tuple[str, ...]
+    origin_tolerance: float
+    origin_wait: float
 
 
 @dataclass(frozen=True)
@@ -478,14 +483,17 @@ def parse_output(m: Any, name: str = f"{_P}.output") -> OutputSettings:
 def parse_cola2(m: Any, name: str = f"{_P}.cola2") -> Cola2Settings:
     """The ``cola2`` section (every key required)."""
     m = mapping(name, m)
-    _all_keys(name, m, ("station", "external_mission", "enable_thrusters", "loop_timeout", "captain_busy"))
+    _all_keys(name, m, ("station", "external_mission", "enable_thrusters", "loop_timeout", "captain_busy",
+                        "origin_tolerance", "origin_wait"))
     busy = m["captain_busy"]
     if not isinstance(busy, (list, tuple)) or any(b not in CAPTAIN_STATES for b in busy):
         raise ParameterError(f"{name}.captain_busy", f"must be a list of {', '.join(CAPTAIN_STATES)}, got {busy!r}")
     return Cola2Settings(boolean(f"{name}.station", m["station"]),
                          boolean(f"{name}.external_mission", m["external_mission"]),
                          boolean(f"{name}.enable_thrusters", m["enable_thrusters"]),
-                         number(f"{name}.loop_timeout", m["loop_timeout"], positive=True), tuple(busy))
+                         number(f"{name}.loop_timeout", m["loop_timeout"], positive=True), tuple(busy),
+                         number(f"{name}.origin_tolerance", m["origin_tolerance"], positive=True),
+                         number(f"{name}.origin_wait", m["origin_wait"], positive=True))
 
 
 def parse_thruster_check(m: Any, name: str = f"{_P}.thruster_check") -> ThrusterCheckSettings:

@@ -16,7 +16,10 @@ the file stays a valid COLA2 mission.
 
 **Reading** (:func:`read_cola2_mission`; :func:`~g500_onshore.params.load_mission` of a
 ``.xml`` file): the waypoints in NED about ``origin`` (else the file's ``<ned_origin>``, else
-the ``G500_ORIGIN=LAT,LON`` environment variable; with none of them it stops and says so).
+the ``G500_ORIGIN=LAT,LON`` environment variable; with none of them it stops and says so, with
+:class:`OriginNeeded`, on which the bridge node reads the file again about the navigator's
+live ``NavSts.origin``; the bridge refuses to fly a mission converted about an origin that is
+not the navigator's: ``gnc/origin.py``).
 What the bridge cannot fly as asked is mapped or refused, never dropped:
 
 ===================== ==================================================================
@@ -53,7 +56,7 @@ from xml.parsers import expat
 from .. import geodesy
 from .core import ParameterError
 
-__all__ = ["MISSION_KINDS", "write_cola2_mission", "read_cola2_mission", "is_cola2_mission_path"]
+__all__ = ["MISSION_KINDS", "OriginNeeded", "write_cola2_mission", "read_cola2_mission", "is_cola2_mission_path"]
 
 #: Step kinds ``write_cola2_mission`` can write.
 MISSION_KINDS = ("goto", "section")
@@ -67,6 +70,11 @@ _GOTO_TAGS = ("final_latitude", "final_longitude", "final_depth", "final_altitud
 _SECTION_TAGS = ("initial_latitude", "initial_longitude", "initial_depth") + _GOTO_TAGS
 _PARK_TAGS = ("final_latitude", "final_longitude", "final_depth", "final_altitude", "final_yaw", "use_yaw",
               "heave_mode", "surge_velocity", "time", "no_altitude_goes_up")
+
+
+class OriginNeeded(ParameterError):
+    """A COLA2 mission that states no NED origin, read with none given: the bridge node then
+    reads it about the navigator's ``NavSts.origin`` (``ros/onshore_node.py``)."""
 
 
 def is_cola2_mission_path(path: str | os.PathLike[str]) -> bool:
@@ -225,8 +233,9 @@ def _origin(doc: _Located, origin: Sequence[float] | None) -> tuple[tuple[float,
             return geodesy.parse_origin(env), "G500_ORIGIN"
         except ValueError as exc:
             raise ParameterError("G500_ORIGIN", str(exc)) from None
-    raise doc.error(doc.line(doc.root), "a COLA2 mission is in latitude/longitude and needs the NED origin "
-                    "(the navigator's NavSts.origin): give --origin LAT,LON, a <ned_origin> element or G500_ORIGIN=LAT,LON")
+    raise OriginNeeded("mission", f"{doc.where}:{doc.line(doc.root)}: a COLA2 mission is in latitude/longitude and "
+                       "needs the NED origin (the navigator's NavSts.origin): give --origin LAT,LON, a <ned_origin> "
+                       "element or G500_ORIGIN=LAT,LON")
 
 
 def read_cola2_mission(path: str | os.PathLike[str], origin: Sequence[float] | None = None, *,

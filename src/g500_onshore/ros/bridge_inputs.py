@@ -40,6 +40,8 @@ class BridgeInputs:
         #: called with a navigation message's age on arrival (now - corrected stamp) when the
         #: cycle accepted it: the link's one-way delay for the body_force guard (gnc/output.py)
         self.on_nav_age: Callable[[float], None] | None = None
+        #: each admitted, readable navigation message's NavSts.origin (lat, lon), before fusion
+        self.on_nav_origin: Callable[[float, float], None] | None = None
 
     def subscribe(self, topics: dict) -> None:
         """COLA2 navigation and the joystick (tcp_nodelay), the safety status when its topic is set."""
@@ -88,6 +90,8 @@ class BridgeInputs:
             sample, reason = safely(navsts_to_sample, msg)
             if reason is None:
                 with self.lock:
+                    if self.on_nav_origin is not None:
+                        self.on_nav_origin(sample.origin_latitude, sample.origin_longitude)
                     sample = self.admission.correct(sample, now)
                     verdict = self.cycle.on_navigation(sample, now)
                     if self.on_nav_age is not None and getattr(verdict, "accepted", False):

@@ -50,7 +50,11 @@ names a second station (publishers on that topic, from the master), reads the ca
 status (a start is refused while it runs a mission of its own), may enable the thrusters and
 run as the captain's external mission on start (``cola2``), and offers ``~disable`` (the
 captain ends our external mission: autonomy pauses) and ``~thruster_check`` (the pre-dive
-check; with ``thruster_check.required`` a start is refused until it passed).
+check; with ``thruster_check.required`` a start is refused until it passed). A mission in
+latitude/longitude (a COLA2 mission file) is flown only about the navigator's live
+``NavSts.origin``: a file stating no origin is read about it (waited for at start), and a start
+or resume is refused — a running mission paused — while the navigator's origin is unusable or
+farther than ``cola2.origin_tolerance`` from the mission's (:mod:`..gnc.origin`).
 
 Its parts: the subscriptions are :mod:`.bridge_inputs` (with :mod:`.admission`: who may
 drive, the clock offset), the RViz topics :mod:`.viz`, the ticks
@@ -80,6 +84,7 @@ from . import params as RP
 from .admission import InputAdmission
 from .bridge_inputs import BridgeInputs
 from ..gnc.cola2_link import Cola2Link
+from ..gnc.origin import NavigatorOrigin
 from ..gnc.output import OutputStage
 from ..gnc.thruster_check import ThrusterCheck
 from .convert import diagnostics_to_msg, values_to_setpoints, waypoints_to_path, wrench_to_body_force_req
@@ -109,6 +114,7 @@ class OnshoreNode:
         self._advertise()
         self.inputs = BridgeInputs(rospy, self.cycle, self._lock, self.admission)
         self.inputs.on_nav_age = self.output.transit.observe
+        self.inputs.on_nav_origin = self.origin_check.observe
         self.inputs.subscribe(self.topics)
         self._subscribe_vehicle()
         self.services = [rospy.Service(f"~{what}", Trigger, functools.partial(self._trigger, what))
@@ -127,10 +133,11 @@ class OnshoreNode:
 
         self.vehicle = RP.load_vehicle_params(get)
         self.controller = RP.load_controller_params(get)
-        self.mission = RP.load_mission_params(get)
         self.settings = RP.load_bridge_settings(get)
         self.topics = RP.topic_names(get)
         self.admission = InputAdmission.from_params(get)
+        self.mission = self._load_mission(get)
+        self.origin_check = NavigatorOrigin(self.mission.latlon_origin, self.settings.cola2.origin_tolerance)
         self.autostart = RP.get_bool(get, "autostart", True)
         self.diag_period = RP.get_number(get, "diagnostics_period", 1.0, positive=True)
         self.hardware_id = RP.get_str(get, "hardware_id", "girona500")
@@ -149,7 +156,9 @@ class OnshoreNode:
         self.output = OutputStage(self.settings.output, self.settings.arbiter.frame_ids)
         self.link = Cola2Link(self.settings.cola2)
         self.check = ThrusterCheck(self.settings.thruster_check)
-        blocker = self._start_blocker("start", 0.0) if self.autostart else ""
+        # (the navigator's origin is not known yet: an autostarted mission pauses at the first
+        # navigation message whose origin is not the mission's, _check_origin)
+        blocker = self._start_blocker("start", 0.0, autostart=True) if self.autostart else ""
         if blocker:
             self.autostart = False
             self._autostart_refused = blocker
@@ -158,6 +167,43 @@ class OnshoreNode:
         self.resume_after_restart = RP.get_bool(get, "resume_after_restart", False)   # opt-in (issue 21)
         self.waypoints = [tuple(float(c) for c in w) for w in mission_waypoints(self.mission)]
         self.state = StateFile(state_path, mission_key(self.waypoints, self.controller.mode))
+
+    def _load_mission(self, get: RP.Getter) -> P.MissionSpec:
+        """The mission; a COLA2 mission file that states no NED origin is read about the
+        navigator's own ``NavSts.origin``, waited for (``cola2.origin_wait``) on the navigation
+        topic from an admitted publisher (gnc/origin.py)."""
+        from ..params.cola2_mission import OriginNeeded
+
+        try:
+            return RP.load_mission_params(get)
+        except OriginNeeded as exc:
+            return RP.load_mission_params(get, self._navigator_origin(exc.detail))
+
+    def _navigator_origin(self, why: str) -> tuple[float, float]:
+        """The first usable ``NavSts.origin`` on the navigation topic (ParameterError when none
+        comes within ``cola2.origin_wait`` s of wall time)."""
+        from .. import geodesy
+        from ..interfaces import rospy_class
+
+        rospy, topic, wait = self.rospy, self.topics["navigation"], self.settings.cola2.origin_wait
+        rospy.loginfo(f"onshore: the mission states no NED origin: waiting up to {wait:g} s for the navigator's "
+                      f"NavSts.origin on {topic}")
+        deadline, seen = time.monotonic() + wait, None
+        while not rospy.is_shutdown() and (left := deadline - time.monotonic()) > 0.0:
+            try:
+                msg = rospy.wait_for_message(topic, rospy_class("NavSts"), timeout=max(0.1, left))
+            except rospy.ROSException:
+                break
+            if not self.admission.admit_navigation(msg).admitted:
+                continue
+            seen = (float(msg.origin.latitude), float(msg.origin.longitude))
+            if geodesy.origin_known(*seen):
+                rospy.loginfo(f"onshore: the mission is read about the navigator's origin {seen[0]:.7f}, {seen[1]:.7f}")
+                return seen
+        got = f"the newest was {seen[0]!r}, {seen[1]!r}, not a usable origin" if seen else "none arrived"
+        raise P.ParameterError("mission", f"{why.split(': ', 1)[0]}: states no NED origin and no navigation with "
+                               f"a usable NavSts.origin came on {topic} within cola2.origin_wait = {wait:g} s "
+                               f"({got}); give ~origin LAT,LON, a <ned_origin> element or G500_ORIGIN=LAT,LON")
 
     def _make_cycle(self) -> tuple[Any, bool]:
         """(the control cycle, restored?): restored from the state file, and paused, when the
@@ -309,18 +355,15 @@ class OnshoreNode:
             self.rospy.logerr(f"onshore: {what} failed: {exc!r}")
             return TriggerResponse(success=False, message=f"{what} failed: {exc}")
 
-    def _start_blocker(self, what: str, now: float) -> str:
-        """Why ``what`` (start / resume) may not hand the vehicle to autonomy ("" if it may)."""
+    def _start_blocker(self, what: str, now: float, autostart: bool = False) -> str:
+        """Why ``what`` (start / resume) may not hand the vehicle to autonomy ("" if it may);
+        ``autostart``: the node's own start, before any navigation arrived."""
         if what not in ("start", "resume"):
             return ""
-        if self.check.running:
-            return "the thruster check is running"
-        tc = self.settings.thruster_check
-        if tc.required and not self.check.passed:
-            return (f"the pre-dive thruster check has not passed ({self.check.message}): call "
-                    f"{self.rospy.get_name()}/thruster_check with the vehicle in the water, or set "
-                    f"thruster_check.required: false to override")
-        why = self.link.captain_blocks(now)
+        why = self.check.refusal(f"{self.rospy.get_name()}/thruster_check")
+        if why:
+            return why
+        why = self.link.captain_blocks(now) or ("" if autostart else self.origin_check.problem())
         if why:
             return why
         why = self.output.refusal()
@@ -483,6 +526,7 @@ class OnshoreNode:
             self._sent_this_tick = False
             w0, c0 = time.perf_counter(), time.thread_time()
             with self._lock:
+                self._check_origin(now)
                 result = self.cycle.step(now)
                 out = self._output(now, result)
             self._cycle_times.append(time.perf_counter() - w0)
@@ -509,6 +553,17 @@ class OnshoreNode:
                         self._send_zeros(now)
             except Exception:  # noqa: BLE001
                 pass
+
+    def _check_origin(self, now: float) -> None:
+        """A running mission in latitude/longitude pauses when the navigator's origin is not
+        the one it was converted about (gnc/origin.py; under the lock)."""
+        if self.cycle.arbiter.mode != "running":
+            return
+        why = self.origin_check.running_problem()
+        if why:
+            ok, _ = self.cycle.pause(now, why)
+            if ok:
+                self.rospy.logwarn(f"onshore: t={now:.1f} s: mission paused: {why}")
 
     def _output(self, now: float, result: Any) -> Any:
         """This cycle's :class:`~g500_onshore.gnc.output.Output` (under the lock): the
@@ -616,6 +671,7 @@ class OnshoreNode:
         values.update({"output_mode": self.output.describe(), "transit_p90": f"{self.output.transit.p90:.3f}",
                        "thruster_check": self.check.message, "vehicle_safety": self.cycle.arbiter.vehicle_safety,
                        "external_mission": str(self._external_active)})
+        values.update(self.origin_check.status())
         warn = self.link.second_station() or self.link.unanswered_reason or self.cycle.arbiter.vehicle_safety
         return ("g500_onshore: COLA2 vehicle", 1 if warn else 0, warn or "ok", values)
 

@@ -203,9 +203,10 @@ def load_bridge_settings(get: Getter) -> Any:
     return P.parse_bridge(data, origin=origin)
 
 
-def load_mission_params(get: Getter) -> P.MissionSpec:
+def load_mission_params(get: Getter, origin: Sequence[float] | None = None) -> P.MissionSpec:
     """``~mission`` (a mission file ``rosparam load``-ed there) or else ``~mission_file``
-    (default ``config/mission_harbour.yaml``)."""
+    (default ``config/mission_harbour.yaml``; a COLA2 mission ``.xml`` is read about ``~origin``
+    ("LAT,LON", when set), else ``origin``, else its own: :func:`g500_onshore.params.load_mission`)."""
     data = get("~mission", MISSING)
     if data is not MISSING and data is not None:
         if not isinstance(data, Mapping):
@@ -219,7 +220,15 @@ def load_mission_params(get: Getter) -> P.MissionSpec:
     p = P.config_path(path)
     if not p.is_file():
         raise P.ParameterError("mission_file", f"no such file: {path}")
-    return P.load_mission(p)
+    given = get("~origin", "")
+    if given not in ("", None):
+        from .. import geodesy
+
+        try:
+            origin = geodesy.parse_origin(given) if isinstance(given, str) else geodesy.check_origin(given)
+        except (TypeError, ValueError) as exc:
+            raise P.ParameterError("origin", str(exc)) from None
+    return P.load_mission(p, origin)
 
 
 def load_scenario_params(get: Getter) -> P.ScenarioParams:

@@ -159,7 +159,7 @@ class SimVehicleNode:
         self.start_time = RP.get_number(get, "start_time", 0.0, nonneg=True)
         origin = RP.finite_vector("origin", get("~origin", list(DEFAULT_ORIGIN)), 2)
         seabed = RP.get_number(get, "seabed_depth", 20.0, positive=True)
-        self.x: tuple[float, ...] = self._initial_state(get)
+        self.x: tuple[float, ...] = self._initial_state(get, origin)
         if self.publish_clock and not use_sim_time:
             rospy.logwarn("sim_vehicle: publish_clock is set but /use_sim_time is false: the other nodes "
                           "will not follow this node's clock")
@@ -492,10 +492,11 @@ class SimVehicleNode:
         except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
             self.rospy.logwarn_throttle(5.0, f"sim_vehicle: request callback failed: {exc!r}")
 
-    def _initial_state(self, get: RP.Getter) -> tuple[float, ...]:
+    def _initial_state(self, get: RP.Getter, origin: tuple[float, ...]) -> tuple[float, ...]:
         """``~initial_state`` ([N, E, D, psi] or 8 states); else the scenario's ``start``; else,
-        as the headless simulator, at the first waypoint of ``~mission_file`` facing the first
-        leg; else at the origin."""
+        as the headless simulator, at the first waypoint of ``~mission_file`` (a COLA2 mission
+        that states no origin: about this navigator's ``origin``) facing the first leg; else at
+        the origin."""
         x0 = get("~initial_state", "")
         if x0 not in ("", None, []):
             try:
@@ -512,7 +513,13 @@ class SimVehicleNode:
             path = P.config_path(str(mission_file))
             if not path.is_file():
                 raise P.ParameterError("mission_file", f"no such file: {mission_file}")
-            waypoints = mission_waypoints(P.load_mission(path))
+            from ..params.cola2_mission import OriginNeeded
+
+            try:
+                mission = P.load_mission(path)
+            except OriginNeeded:
+                mission = P.load_mission(path, origin)
+            waypoints = mission_waypoints(mission)
         from ..sim.loop import initial_state  # the headless simulator's rule, shared
 
         return tuple(float(v) for v in initial_state(self.scenario, waypoints))

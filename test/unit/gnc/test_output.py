@@ -101,3 +101,36 @@ def test_idle_is_silent(mode) -> None:
 def test_check_pulses_fly_in_the_mode() -> None:
     assert stage(SETPOINTS).for_check(W, SP).kind == SETPOINTS
     assert stage(BODY_FORCE).for_check(W, SP).wrench == W
+
+
+@pytest.mark.parametrize("mode", [SETPOINTS, BODY_FORCE])
+def test_open_loop_only_while_the_operator_holds_a_live_joystick(mode) -> None:
+    """Take-control keeps COLA2's open-loop rank; a lost joystick does not: zeros at the
+    autonomy rank (never above the vehicle's safety) for zero_hold, then silence; nothing at
+    all while the vehicle's safety acts. The operator's joystick back: open loop again."""
+    from g500_onshore.gnc.arbiter import JOYSTICK_LOST
+
+    s = stage(mode)
+    fast_link(s)
+    held = s.select(1.0, cmd("joystick", frame="open_loop"), None)
+    assert held.kind == SETPOINTS and held.frame_id == "open_loop"
+    lost = cmd("joystick", sp=(0.0,) * 5, frame="open_loop", reason=f"{JOYSTICK_LOST} (no valid message for 0.6 s)")
+    first = s.select(2.0, lost, None)
+    assert first.kind == mode and "open_loop" not in first.frame_id
+    assert first.setpoints in ((0.0,) * 5, ()) and first.wrench == (0.0,) * 4
+    assert s.select(2.0 + B.output.zero_hold + 0.1, lost, None).kind == NOTHING
+    assert s.select(3.0, lost, None, vehicle_safety="EMERGENCY_SURFACE").kind == NOTHING
+    assert s.select(5.0, cmd("joystick", frame="open_loop"), None).frame_id == "open_loop"
+
+
+@pytest.mark.parametrize("mode", [SETPOINTS, BODY_FORCE])
+def test_without_autonomy_nothing_outranks_the_vehicle(mode) -> None:
+    """Every source but a live joystick: silence, or zeros below the "open_loop" ranks."""
+    from g500_onshore.vehicle.cola2 import frame_rank
+
+    s = stage(mode)
+    fast_link(s)
+    safety_rank = frame_rank("safety")
+    for t, src in enumerate(("idle", "safety", "stop", "autonomy")):
+        o = s.select(float(t), cmd(src, sp=(0.0,) * 5, frame="open_loop"), (0.0,) * 4)
+        assert o.kind == NOTHING or o.kind == BODY_FORCE or frame_rank(o.frame_id) <= safety_rank

@@ -23,12 +23,40 @@ def flipped_yaw(v):
     return replace(v, thrusters=replace(v.thrusters, matrix=rows))
 
 
+def flipped_surge(v):
+    """The same vehicle with the surge row of T negated (a positive setpoint pushing ahead)."""
+    m = v.thrusters.matrix
+    rows = (tuple(-x for x in m[0]), m[1], m[2], m[3])
+    return replace(v, thrusters=replace(v.thrusters, matrix=rows))
+
+
+class _Cola2Allocation:
+    """body_force mode: each pulse a BodyForceReq (NORMAL, roll and pitch disabled, stamped at
+    send time) that COLA2's controller merges and allocates with the VEHICLE's configuration."""
+
+    def __init__(self) -> None:
+        from g500_onshore.params import load_cola2_side
+        from g500_onshore.vehicle.cola2 import Cola2Controller, vehicle_thrusters
+
+        self.ctrl = Cola2Controller(vehicle_thrusters(load_vehicle(), load_cola2_side()))
+
+    def __call__(self, t: float, w, x):
+        from g500_onshore.vehicle.cola2 import BodyForceRequest
+
+        self.ctrl.navigation(t, x[2], (x[4], x[5], x[6], x[7]))
+        self.ctrl.request(BodyForceRequest(t, "/onshore_bridge", 10, (w[0], w[1], w[2], 0.0, 0.0, w[3]),
+                                           (False, False, False, True, True, False)), t)
+        return self.ctrl.step(t, True).setpoints
+
+
 def fly_check(plant_params, *, thrusters_enabled: bool = True, abort_at: float | None = None,
-              lose_nav_at: float | None = None) -> ThrusterCheck:
-    """The check in setpoints mode: the bridge allocates with the configured matrix, the plant
-    (COLA2's 0.1 s thruster lag, previous coefficients) flies with ``plant_params``."""
+              lose_nav_at: float | None = None, allocate=None) -> ThrusterCheck:
+    """The check in setpoints mode (``allocate`` None: the bridge allocates with the configured
+    matrix) or through ``allocate(t, wrench, x)`` (body_force: COLA2's); the plant (COLA2's
+    0.1 s thruster lag, previous coefficients) flies with ``plant_params``."""
     model = load_vehicle()
-    alloc = shared_thruster_model(model.thrusters, "priority")
+    bridge_alloc = shared_thruster_model(model.thrusters, "priority")
+    alloc = allocate or (lambda t, w, x: bridge_alloc.allocate_setpoints(w)[0])
     plant = PlantParams(coefficients="previous", thruster_time_constant=0.1)
     veh = SimulatedVehicle(plant_vehicle(plant_params, plant), plant, seed=3,
                            noise=load_scenario("harsh").navigation_noise)
@@ -51,7 +79,7 @@ def fly_check(plant_params, *, thrusters_enabled: bool = True, abort_at: float |
             if w is None:
                 if not chk.running:
                     break
-            sp = alloc.allocate_setpoints(w)[0] if (w is not None and thrusters_enabled) else (0.0,) * 5
+            sp = alloc(t, w, x) if (w is not None and thrusters_enabled) else (0.0,) * 5
             veh.accept(t, sp)
         x = veh.step(t, x, DT)
         t += DT
@@ -72,6 +100,32 @@ def test_the_other_matrix_is_named_inverted_in_yaw() -> None:
     v = chk.verdicts()
     assert v["yaw"] == "inverted" and v["surge"] == v["sway"] == v["heave"] == "pass"
     assert "yaw inverted" in chk.message and "thrust matrix" in chk.message
+
+
+def test_a_vehicle_whose_surge_pushes_ahead_is_named_inverted_in_surge() -> None:
+    chk = fly_check(flipped_surge(load_vehicle()))
+    v = chk.verdicts()
+    assert chk.state == "failed" and v["surge"] == "inverted"
+    assert v["sway"] == v["heave"] == v["yaw"] == "pass" and "surge inverted" in chk.message
+
+
+def test_body_force_checks_cola2s_allocation_passes_on_its_matrix_names_the_other() -> None:
+    """In body_force the pulses are requests COLA2 allocates itself: a vehicle built as COLA2's
+    configuration says passes; one whose yaw is the other way round is named inverted."""
+    chk = fly_check(load_vehicle(), allocate=_Cola2Allocation())
+    assert chk.state == "passed", chk.message
+    chk = fly_check(flipped_yaw(load_vehicle()), allocate=_Cola2Allocation())
+    assert chk.state == "failed" and chk.verdicts()["yaw"] == "inverted"
+
+
+def test_autonomy_is_refused_until_it_passes_or_the_operator_overrides() -> None:
+    s = load_bridge().thruster_check
+    assert s.required                                    # the file's default
+    chk = ThrusterCheck(s)
+    assert "has not passed" in chk.refusal() and "thruster_check.required: false" in chk.refusal()
+    assert ThrusterCheck(replace(s, required=False)).refusal() == ""        # the operator's override
+    assert fly_check(load_vehicle(), thrusters_enabled=False).refusal()      # failed: still refused
+    assert fly_check(load_vehicle()).refusal() == ""
 
 
 def test_disabled_thrusters_give_no_response() -> None:

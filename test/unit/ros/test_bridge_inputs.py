@@ -92,6 +92,22 @@ def test_navigation_from_a_stranger_is_never_fused_and_is_named() -> None:
     assert "navigation" in name and level == 1 and values["ignored /spoofer"] == "2"
 
 
+def test_the_navigators_origin_reaches_the_origin_check_and_a_strangers_does_not() -> None:
+    from g500_onshore.gnc.origin import NavigatorOrigin
+
+    inputs, _, _ = _inputs(100.1)
+    check = NavigatorOrigin((41.7775, 3.0345), 1.0)
+    inputs.on_nav_origin = check.observe
+    spoof = _navsts(100.0, caller="/spoofer")
+    spoof.origin.latitude, spoof.origin.longitude = 41.7775, 3.0345
+    inputs.on_nav(spoof)
+    assert check.newest is None                           # a stranger's origin is not believed
+    msg = _navsts(100.05)
+    msg.origin.latitude, msg.origin.longitude = 41.7785, 3.0345   # 111 m north
+    inputs.on_nav(msg)
+    assert check.newest == (41.7785, 3.0345) and "111.1 m from the origin" in check.problem()
+
+
 def test_the_joystick_of_an_intruder_is_ignored_and_receive_times_increase() -> None:
     inputs, rospy, cycle = _inputs(10.0)
     inputs.on_joy(_joy("/op_joy"))

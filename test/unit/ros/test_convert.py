@@ -246,6 +246,25 @@ def test_controller_and_mission_from_param_server_shape() -> None:
     assert e.value.name == "mission_file"
 
 
+def test_a_cola2_mission_file_is_read_about_the_origin_given_or_else_asks_for_it(tmp_path, monkeypatch) -> None:
+    from g500_onshore.params.cola2_mission import OriginNeeded, write_cola2_mission
+
+    monkeypatch.delenv("G500_ORIGIN", raising=False)
+    wps = [(0.0, 0.0, 4.0), (40.0, 20.0, 4.0)]
+    text = write_cola2_mission(wps, (41.7775, 3.0345))
+    f = tmp_path / "m.xml"
+    f.write_text(text.replace(text[text.index("<ned_origin>"):text.index("</ned_origin>") + 13], ""))
+    with pytest.raises(OriginNeeded):                   # the node then waits for NavSts.origin
+        RP.load_mission_params(_getter({"mission_file": str(f)}))
+    m = RP.load_mission_params(_getter({"mission_file": str(f)}), (41.7775, 3.0345))   # the navigator's
+    assert m.latlon_origin == (41.7775, 3.0345) and m.waypoints[1] == pytest.approx(wps[1], abs=1e-4)
+    m = RP.load_mission_params(_getter({"mission_file": str(f), "origin": "41.7776,3.0345"}), (41.7775, 3.0345))
+    assert m.latlon_origin == (41.7776, 3.0345)         # ~origin wins
+    with pytest.raises(ParameterError, match="invalid-navigation") as e:
+        RP.load_mission_params(_getter({"mission_file": str(f), "origin": "0,0"}))
+    assert e.value.name == "origin"
+
+
 def test_scenario_overrides_key_by_key() -> None:
     s = RP.load_scenario_params(_getter({"scenario": "harsh", "link": {"loss": 0.0}, "seed": 7}))
     assert s.link.loss == 0.0 and s.link.delay == pytest.approx(0.150) and s.seed == 7
