@@ -23,6 +23,17 @@ both directions and the vehicle's side. Time is simulated:
   - ``passive``: the vehicle applies the newest setpoints younger than 0.3 s
     (``vehicle/cola2/watchdog.py``), whatever their frame.
 
+* the output mode (``output_mode``, COLA2 vehicle side only): ``setpoints`` (default) sends the
+  cycle's command as it is, every cycle; ``body_force`` runs the bridge node's output stage
+  (``gnc/output.py``: the transit measured from the navigation's age on arrival, silence
+  while idle or while the vehicle's safety acts, zeros then silence on our own failsafes)
+  and sends the controller's wrench as a ``BodyForceReq`` at ``output.body_force.priority``
+  under ``output.body_force.requester``, stamped at send time (one clock in the loop), sent
+  again at the plant steps between two cycles (``output.body_force.resend``, at most one
+  here: the loop steps at 0.05 s); COLA2's controller merges it (0.3 s expiry on the stamp)
+  and allocates it with the vehicle's own matrix. ``bridge_share`` is then the share of the
+  vehicle's control cycles whose merged request was the bridge's (``controller_wins``).
+
   Summary figures of the vehicle side: ``bridge_share`` (share of the mission's time, hence
   of its control cycles, in which the setpoints in force were the bridge's: the last message
   the selector passed was the bridge's), ``selector`` (messages passed / dropped by frame_id), ``controller_wins``
@@ -47,7 +58,7 @@ from ..gnc.cycle import ControlCycle
 from ..params import (BridgeSettings, ControllerParams, LinkParams, MissionSpec, ParameterError, ScenarioParams,
                       VehicleParams, load_bridge, load_controller, load_vehicle)
 from ..records import SafetySample
-from ..vehicle.cola2 import Cola2VehicleSide, heartbeat_answer
+from ..vehicle.cola2 import BodyForceRequest, Cola2VehicleSide, heartbeat_answer
 from ..vehicle.link import LinkModel
 from ..vehicle.model import DEFAULT_DT
 from ..vehicle.plant import SimulatedVehicle
@@ -57,6 +68,9 @@ from ..trials.indicators import depth_indicators, table4
 __all__ = ["SimulationResult", "MissionLoop", "initial_state", "simulate_mission"]
 
 NAV_RATE_HZ = 20.0
+#: the frame slot of a body force request on the loop's downlink (setpoints carry their frame_id)
+BODY_FORCE_ITEM = object()
+_ROLL_PITCH_OFF = (False, False, False, True, True, False)
 
 
 @dataclass
@@ -97,7 +111,7 @@ class MissionLoop:
                  controller: ControllerParams | None = None, bridge: BridgeSettings | None = None,
                  uplink: LinkParams | None = None, downlink: LinkParams | None = None,
                  autostart: bool = True, recorder: Any | None = None, keep_series: bool = False,
-                 kernels: bool = False) -> None:
+                 kernels: bool = False, output_mode: str = "setpoints") -> None:
         vehicle = vehicle or load_vehicle()
         mode = scenario.mode
         controller = controller or load_controller(mode=mode)
@@ -140,6 +154,19 @@ class MissionLoop:
         self.dt = DEFAULT_DT
         self.nav_every = max(1, round(1.0 / (NAV_RATE_HZ * self.dt)))
         self.ctrl_every = max(1, round(1.0 / (controller.rate_hz * self.dt)))
+        if output_mode not in ("setpoints", "body_force"):
+            raise ParameterError("output_mode", f"must be setpoints or body_force, got {output_mode!r}")
+        if output_mode == "body_force" and self.side is None:
+            raise ParameterError("output_mode", "body_force needs the COLA2 vehicle side (vehicle_side: cola2)")
+        self.output_mode = output_mode
+        self.output: Any = None
+        if output_mode == "body_force":
+            from ..gnc.output import OutputStage
+
+            self.output = OutputStage(bridge.output, bridge.arbiter.frame_ids, output_mode)
+            bf = bridge.output.body_force
+            self._bf = (bf.requester, bf.priority, min(bf.resend, self.ctrl_every - 1))
+        self._resend: tuple[int, tuple[float, ...]] = (0, ())
         self.x: tuple[float, ...] = tuple(initial_state(scenario, waypoints))
         if not all(math.isfinite(v) for v in self.x):
             raise ParameterError("scenario.start", f"the initial state must be finite, got {list(self.x)}")
@@ -227,6 +254,9 @@ class MissionLoop:
                         accept(t, item)
             else:
                 for _arrival, sent, (frame, item) in down_timed(t):
+                    if frame is BODY_FORCE_ITEM:
+                        side.body_force_in(t, self._request(sent, item))
+                        continue
                     if on_arrival is not None:
                         on_arrival(t, sent, item)
                     if side.setpoints_in(t, frame, item) is None:
@@ -239,7 +269,9 @@ class MissionLoop:
                     sample = tamper(sample, t)
                     if sample is None:
                         continue
-                on_navigation(sample, t)
+                verdict = on_navigation(sample, t)
+                if self.output is not None and verdict.accepted:
+                    self.output.transit.observe(t - sample.stamp)
                 self._last_nav_t = t
                 if rec is not None:
                     rec.nav(t, sample)
@@ -255,7 +287,10 @@ class MissionLoop:
                 if on_cycle is not None:
                     self.x, self.k = x, k
                     on_cycle(self, t, last)
-                down_send(t, cmd.setpoints if side is None else (cmd.frame_id, cmd.setpoints))
+                if self.output is None:
+                    down_send(t, cmd.setpoints if side is None else (cmd.frame_id, cmd.setpoints))
+                else:
+                    self._send_output(t, last)
                 if rec is not None:
                     rec.setpoints(t, cmd)
                     rec.progress(t, last.progress)
@@ -279,6 +314,9 @@ class MissionLoop:
                     self.done_at = t
                     if stop_when_done:
                         break
+            elif self._resend[0] > 0:       # body_force: the cycle's request again, stamped now
+                self._resend = (self._resend[0] - 1, self._resend[1])
+                down_send(t, (BODY_FORCE_ITEM, self._resend[1]))
             # --- plant ------------------------------------------------------------------------
             if on_step is not None:
                 self.x, self.k = x, k
@@ -288,6 +326,23 @@ class MissionLoop:
         self._tracking, self._leg, self._leg_frame = tracking, leg, leg_frame
         self.wall += time.perf_counter() - wall0
         return self
+
+    def _send_output(self, t: float, result: Any) -> None:
+        """body_force mode: the output stage's message for this cycle down the link (or none)."""
+        out = self.output.select(t, result.command, result.wrench, self.cycle.arbiter.vehicle_safety)
+        if out.kind == "body_force":
+            self.downlink.send_unchecked(t, (BODY_FORCE_ITEM, out.wrench))
+            self._resend = (self._bf[2], out.wrench)
+        else:
+            self._resend = (0, ())
+            if out.kind == "setpoints":           # the operator's joystick, a fallback
+                self.downlink.send_unchecked(t, (out.frame_id, out.setpoints))
+
+    def _request(self, sent: float, wrench: tuple[float, ...]) -> BodyForceRequest:
+        """The ``BodyForceReq`` of a wrench [X, Y, Z, N] sent at ``sent`` (its stamp)."""
+        requester, priority, _ = self._bf
+        return BodyForceRequest(sent, requester, priority, (wrench[0], wrench[1], wrench[2], 0.0, 0.0, wrench[3]),
+                                _ROLL_PITCH_OFF)
 
     def _charge(self, t: float, who: str) -> None:
         """The selector passed ``who``'s message at ``t``: time in charge accrues per source."""
@@ -353,7 +408,14 @@ class MissionLoop:
         s["vehicle_side"] = self.scenario.vehicle_side
         if self.side is not None:
             side = self.side
-            s["bridge_share"] = self.bridge_share(sim_time)
+            s["output_mode"] = self.output_mode if self.output is None else self.output.describe()
+            if self.output is None:
+                s["bridge_share"] = self.bridge_share(sim_time)
+            else:       # the merged request was the bridge's, per vehicle control cycle
+                s["bridge_share"] = side.controller.wins.get(self._bf[0], 0) / max(1, self.vehicle_cycles)
+                s["body_force"] = {"received": side.controller.merger.received,
+                                   "expired_on_arrival": side.controller.merger.expired_on_arrival,
+                                   "transit_p90": self.output.transit.p90}
             s["selector"] = {"passed": dict(side.selector.passed), "dropped": dict(side.selector.dropped),
                              "refused": side.selector.refused}
             s["controller_wins"] = dict(side.controller.wins)
@@ -379,6 +441,7 @@ def simulate_mission(
     recorder: Any | None = None,
     keep_series: bool = False,
     kernels: bool = False,
+    output_mode: str = "setpoints",
 ) -> SimulationResult:
     """Fly ``mission`` in ``scenario``; return the summary (and series if asked).
 
@@ -386,11 +449,12 @@ def simulate_mission(
     ``scenario.plant`` (its coefficients replaced by ``plant``'s or by the ``coefficients``
     file when given). ``recorder`` (a :class:`trials.bagio.BagWriter`) receives what a
     ``rosbag record`` on shore would: navigation as received, setpoints as sent, mission
-    progress, and the true state on the ground-truth topic. ``kernels``: see :class:`MissionLoop`.
+    progress, and the true state on the ground-truth topic. ``kernels``, ``output_mode``: see
+    :class:`MissionLoop`.
     """
     loop = MissionLoop(mission, scenario, vehicle=vehicle, plant=plant, coefficients=coefficients,
                        controller=controller, bridge=bridge, recorder=recorder, keep_series=keep_series,
-                       kernels=kernels)
+                       kernels=kernels, output_mode=output_mode)
     loop.run()
     series = {k: np.asarray(v) for k, v in loop.series.items()} if keep_series else {}
     return SimulationResult(loop.summary(), series)

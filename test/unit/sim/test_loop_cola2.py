@@ -95,3 +95,50 @@ def test_downlink_outage_hands_the_thrusters_to_the_vehicles_controller(mission)
     back = next(t for t, f in frames if t >= start + dur and f == bridge)
     assert back - (start + dur) <= 0.1 + 1e-9
     assert loop.side.controller.wins["controller/zero_velocity_hold"] > 0
+
+
+@pytest.fixture(scope="module")
+def harsh_body_force(mission):
+    loop = MissionLoop(mission, load_scenario("harsh", {"plant.model": "cola2_girona500"}), output_mode="body_force")
+    loop.run()
+    return loop.summary()
+
+
+def test_body_force_mode_flies_the_mission_through_cola2s_controller(harsh_body_force):
+    """Issue 20's bar in body_force mode, headless: COLA2's model, the harsh link, the requests
+    merged and allocated by the vehicle's controller."""
+    s = harsh_body_force
+    assert s["output_mode"] == "body_force" and s["completed"]
+    assert s["rmse"] <= 0.10 and s["recovery_actions"] == []
+    assert s["bridge_share"] >= 0.95                            # the merged request was ours
+    assert s["controller_wins"]["/onshore_bridge"] > 1500
+    assert s["body_force"]["transit_p90"] < load_bridge_output().body_force.max_transit
+    assert s["selector"]["passed"].get("girona500/onshore/safety", 0) == 0     # no setpoints of ours
+
+
+def load_bridge_output():
+    from g500_onshore.params import load_bridge
+
+    return load_bridge().output
+
+
+def test_body_force_needs_the_cola2_side_and_a_known_mode(mission):
+    with pytest.raises(ParameterError, match="output_mode"):
+        MissionLoop(mission, load_scenario("harsh", {"vehicle_side": "passive"}), output_mode="body_force")
+    with pytest.raises(ParameterError, match="output_mode"):
+        MissionLoop(mission, load_scenario("harsh"), output_mode="wrench")
+
+
+def test_body_force_emergency_surface_takes_the_thrusters_within_1_5_s_and_keeps_them(mission):
+    t_ev = 40.5
+    loop = MissionLoop(mission, load_scenario("harsh", {"plant.model": "cola2_girona500", "max_time": 60.0,
+                                                        "safety_events": [{"t": t_ev, "level": 4, "text": "leak"}]}),
+                       output_mode="body_force")
+    frames = []
+    loop.run(on_step=lambda lp, t: frames.append((t, lp.side.selector.frame_in_force(t))))
+    after = [(t, f) for t, f in frames if t >= t_ev]
+    took = next(t for t, f in after if f == "safety")
+    assert took - t_ev <= 1.5
+    assert all(f == "safety" for t, f in after if t >= took)        # for as long as it lasts
+    assert loop.cycle.arbiter.vehicle_safety and "EMERGENCY_SURFACE" in loop.cycle.arbiter.recovery_text
+    assert not loop.cycle.resume(60.0)[0]                            # no resume while it stands
