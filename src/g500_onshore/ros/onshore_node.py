@@ -185,7 +185,12 @@ class OnshoreNode:
         from .. import geodesy
         from ..interfaces import rospy_class
 
+        from std_msgs.msg import String
+
         rospy, topic, wait = self.rospy, self.topics["navigation"], self.settings.cola2.origin_wait
+        # the progress topic advertised already: a simulator in lockstep holds its clock and its
+        # navigation until a bridge publishes there (ros/sim_vehicle_node.py)
+        self._early_progress = rospy.Publisher(self.topics["mission_progress"], String, queue_size=1)
         rospy.loginfo(f"onshore: the mission states no NED origin: waiting up to {wait:g} s for the navigator's "
                       f"NavSts.origin on {topic}")
         deadline, seen = time.monotonic() + wait, None
