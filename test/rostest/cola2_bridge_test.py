@@ -69,6 +69,14 @@ def selector_trace(messages, since: float = -math.inf):
     return trace
 
 
+def _mode_flown() -> str:
+    import os
+
+    return (f"the mode flown (load average {os.getloadavg()[0]:.1f}: body_force falls back to setpoints when the "
+            f"navigation's age on arrival, 90th percentile, exceeds output.body_force.max_transit; a busy machine "
+            f"adds its scheduling delay to the link's)")
+
+
 class Cola2Bridge(unittest.TestCase):
     def test_cola2_bridge(self) -> None:
         rospy.init_node("cola2_bridge_test")
@@ -118,7 +126,7 @@ class Cola2Bridge(unittest.TestCase):
         t0 = auto[0]["t"]
         t1 = next(p["t"] for _, p in progress if p.get("phase") == "done")
         modes = {p.get("output_mode") for p in auto}
-        self.assertEqual(modes, {mode}, "the mode flown")
+        self.assertEqual(modes, {mode}, _mode_flown())
         # cross-track error of the true position to the leg in force (as mission_test.py)
         recs = [(p["t"], p) for _, p in progress]
         times = np.array([t for t, _ in recs])
@@ -183,7 +191,7 @@ class Cola2Bridge(unittest.TestCase):
         t_end = rospy.get_time()
         before = [p for _, p in g.progress() if p["t"] < t_ev and p.get("source") == "autonomy"]
         self.assertTrue(before, "autonomy drove before the emergency")
-        self.assertEqual({p.get("output_mode") for p in before}, {mode}, "the mode flown")
+        self.assertEqual({p.get("output_mode") for p in before}, {mode}, _mode_flown())
         trace = selector_trace(g.rec.messages("vehicle_sp"), t_ev)
         not_safety = [t for t, f in trace if f != "safety"]
         after = [t for t, _ in trace if not not_safety or t > not_safety[-1]]

@@ -23,12 +23,13 @@ In both modes, per :class:`~..records.Command` source:
 
 * ``joystick`` (the operator holds take-control): setpoints framed ``open_loop``, COLA2's own
   ranking for open-loop teleoperation (above its safety, as COLA2 intends) — the only stream
-  that may outrank the vehicle, and only while the operator holds control: once the joystick
-  holding control is lost (no valid message for ``timeouts.joystick``, the arbiter's
-  "joystick lost"), the bridge treats it as its own failsafe below (zeros at the autonomy rank,
-  which never outranks the vehicle's safety, then silence; silence at once while the
-  vehicle's safety acts), so that a dead joystick never pins the thrusters above the vehicle's
-  emergency surface;
+  that may outrank the vehicle, and only while the operator holds control with a live
+  joystick: once the joystick holding control is lost (no valid message for
+  ``timeouts.joystick``, the arbiter's "joystick lost") the bridge sends zero thrust at the
+  autonomy rank (zero setpoints framed like autonomy, which never outranks the vehicle's
+  safety, or a zero-wrench request) for as long as the operator keeps control, and nothing
+  while the vehicle's safety acts, so that a dead joystick never pins the thrusters above the
+  vehicle's emergency surface;
 * the vehicle's safety acts (a recovery action >= ABORT, or its status not fresh: ``vehicle``
   non-empty): nothing at all, so that the vehicle's own emergency surface or keep-position
   owns the thrusters;
@@ -167,14 +168,19 @@ class OutputStage:
         wrench behind an autonomy command, ``vehicle_safety`` the vehicle's safety acting
         (module docstring)."""
         source = cmd.source
-        lost = source == "joystick" and cmd.reason.startswith(JOYSTICK_LOST)
-        if source not in ("stop", "safety") and not lost:
+        if source not in ("stop", "safety"):
             self._zero_since, self._zero_source = None, ""
+        lost = source == "joystick" and cmd.reason.startswith(JOYSTICK_LOST)
         if source == "joystick" and not lost:
             return Output(SETPOINTS, source, tuple(cmd.setpoints), cmd.frame_id, note=cmd.reason)
         if vehicle_safety:
             return Output(NOTHING, source, note=f"the vehicle's safety acts ({vehicle_safety}): the bridge is silent")
-        if source in ("stop", "safety") or lost:
+        if lost:            # zero thrust while the operator keeps control, below the "open_loop" ranks
+            if self.mode == BODY_FORCE:
+                return Output(BODY_FORCE, source, wrench=_ZERO4, note=cmd.reason)
+            return Output(SETPOINTS, source, tuple(0.0 for _ in cmd.setpoints), self.frames["autonomy"],
+                          note=cmd.reason)
+        if source in ("stop", "safety"):
             return self._zeros(now, source, cmd)
         if source != "autonomy":
             return Output(NOTHING, source, note=cmd.reason)

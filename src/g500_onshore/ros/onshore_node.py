@@ -33,7 +33,8 @@ default; empty: no persistence), ``restore_state`` (true), ``diagnostics_period`
 ``max_mission_time`` (end it after this long; 0: never), ``clock_offset`` (``auto`` or a
 correction in seconds, over ``clock.offset`` of bridge.yaml: :mod:`..gnc.clock`),
 ``joystick_publishers`` and ``service_callers`` (node names, over ``access`` of bridge.yaml:
-:mod:`..gnc.access`).
+:mod:`..gnc.access`), ``origin`` ("LAT,LON": the NED origin a COLA2 mission file is read
+about, over the file's own; without it the file's, else ``G500_ORIGIN``, else the navigator's).
 
 Timing: the control cycle runs on its own thread at every multiple of the period of ROS time
 (simulated under ``/use_sim_time``); a tick missed because the process was late is skipped,

@@ -106,8 +106,8 @@ def test_check_pulses_fly_in_the_mode() -> None:
 @pytest.mark.parametrize("mode", [SETPOINTS, BODY_FORCE])
 def test_open_loop_only_while_the_operator_holds_a_live_joystick(mode) -> None:
     """Take-control keeps COLA2's open-loop rank; a lost joystick does not: zeros at the
-    autonomy rank (never above the vehicle's safety) for zero_hold, then silence; nothing at
-    all while the vehicle's safety acts. The operator's joystick back: open loop again."""
+    autonomy rank (never above the vehicle's safety) while the operator keeps control; nothing
+    at all while the vehicle's safety acts. The operator's joystick back: open loop again."""
     from g500_onshore.gnc.arbiter import JOYSTICK_LOST
 
     s = stage(mode)
@@ -118,7 +118,7 @@ def test_open_loop_only_while_the_operator_holds_a_live_joystick(mode) -> None:
     first = s.select(2.0, lost, None)
     assert first.kind == mode and "open_loop" not in first.frame_id
     assert first.setpoints in ((0.0,) * 5, ()) and first.wrench == (0.0,) * 4
-    assert s.select(2.0 + B.output.zero_hold + 0.1, lost, None).kind == NOTHING
+    assert s.select(2.0 + B.output.zero_hold + 10.0, lost, None).kind == mode      # as long as it is lost
     assert s.select(3.0, lost, None, vehicle_safety="EMERGENCY_SURFACE").kind == NOTHING
     assert s.select(5.0, cmd("joystick", frame="open_loop"), None).frame_id == "open_loop"
 
