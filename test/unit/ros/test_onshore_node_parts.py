@@ -4,6 +4,7 @@ refused (thruster check, captain, the navigator's origin); a running lat/lon mis
 when the navigator's origin moves."""
 from __future__ import annotations
 
+import threading
 from dataclasses import replace
 from types import SimpleNamespace
 
@@ -116,3 +117,12 @@ def test_a_running_mission_pauses_when_the_navigator_moves_its_origin() -> None:
     assert "50.0 m from the origin the mission was converted about" in why and "mission paused" in n.rospy.logs[-1]
     n._check_origin(4.0)                      # paused: once
     assert len(n.cycle.paused) == 1
+
+
+def test_the_captains_disable_pauses_autonomy_and_says_why() -> None:
+    n = node(mission_origin=None)
+    n._now = lambda: 12.0
+    n._external_active, n.state, n._lock = True, SimpleNamespace(path=""), threading.RLock()
+    res = n._on_disable()
+    assert res.success and "captain ended our external mission" in res.message
+    assert n.cycle.paused == [n.link.disabled_by_captain] and not n._external_active
