@@ -23,7 +23,13 @@ In both modes, per :class:`~..records.Command` source:
 
 * ``joystick`` (the operator holds take-control): setpoints framed ``open_loop``, COLA2's own
   ranking for open-loop teleoperation (above its safety, as COLA2 intends) — the only stream
-  that may outrank the vehicle, and only while the operator holds control;
+  that may outrank the vehicle, and only while the operator holds control with a live
+  joystick: once the joystick holding control is lost (no valid message for
+  ``timeouts.joystick``, the arbiter's "joystick lost") the bridge sends zero thrust at the
+  autonomy rank (zero setpoints framed like autonomy, which never outranks the vehicle's
+  safety, or a zero-wrench request) for as long as the operator keeps control, and nothing
+  while the vehicle's safety acts, so that a dead joystick never pins the thrusters above the
+  vehicle's emergency surface;
 * the vehicle's safety acts (a recovery action >= ABORT, or its status not fresh: ``vehicle``
   non-empty): nothing at all, so that the vehicle's own emergency surface or keep-position
   owns the thrusters;
@@ -46,6 +52,7 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from ..params import BodyForceSettings, OutputSettings
+from .arbiter import JOYSTICK_LOST
 from ..records import Command
 
 __all__ = ["Output", "TransitGuard", "OutputStage", "NOTHING", "SETPOINTS", "BODY_FORCE"]
@@ -163,10 +170,16 @@ class OutputStage:
         source = cmd.source
         if source not in ("stop", "safety"):
             self._zero_since, self._zero_source = None, ""
-        if source == "joystick":
+        lost = source == "joystick" and cmd.reason.startswith(JOYSTICK_LOST)
+        if source == "joystick" and not lost:
             return Output(SETPOINTS, source, tuple(cmd.setpoints), cmd.frame_id, note=cmd.reason)
         if vehicle_safety:
             return Output(NOTHING, source, note=f"the vehicle's safety acts ({vehicle_safety}): the bridge is silent")
+        if lost:            # zero thrust while the operator keeps control, below the "open_loop" ranks
+            if self.mode == BODY_FORCE:
+                return Output(BODY_FORCE, source, wrench=_ZERO4, note=cmd.reason)
+            return Output(SETPOINTS, source, tuple(0.0 for _ in cmd.setpoints), self.frames["autonomy"],
+                          note=cmd.reason)
         if source in ("stop", "safety"):
             return self._zeros(now, source, cmd)
         if source != "autonomy":
