@@ -92,7 +92,8 @@ class Crash(unittest.TestCase):
         self.assertNotEqual(first.get("source"), "autonomy", f"a restarted bridge comes back paused: {first}")
         self.assertEqual(first.get("mission_state"), "paused", first)
         self.assertEqual(first.get("active_waypoint"), k_before, first)
-        self.assertTrue(log.find("onshore", f"was on waypoint {k_before}"), "the restart names the waypoint")
+        # waypoints as a person counts them (records.waypoint_number: 1..n, the 0-based target + 1)
+        self.assertTrue(log.find("onshore", f"was on waypoint {k_before + 1}"), "the restart names the waypoint")
         self.assertLessEqual(w_ready, 5.0, f"restarted bridge ready {w_ready:.1f} s (wall) after the kill")
         # ---- the operator resumes; the mission completes
         ok, message = call_trigger(f"{BRIDGE}/resume")
