@@ -20,7 +20,7 @@
   <arg name="restore_state" default="false" doc="a (re)started bridge restores the state file's unfinished mission, paused"/>
   <arg name="resume_after_restart" default="false" doc="a restarted bridge resumes by itself when its state is fresh and the vehicle near the path (opt-in)"/>
   <arg name="bridge_output" default="screen"/>
-  <arg name="output_mode" default="setpoints" doc="setpoints | body_force (empty: config/bridge.yaml's, body_force). setpoints by default here: the lockstep keys on the bridge's setpoints (body_force: lockstep:=false)"/>
+  <arg name="output_mode" default="setpoints" doc="setpoints | body_force (empty: config/bridge.yaml's, body_force). setpoints by default here (most rostests watch the setpoints topic); the lockstep works in both (body_force: the requests, and the progress of a cycle that sent nothing, answer the cycle)"/>
   <arg name="thruster_check_required" default="false" doc="the simulated vehicle starts without the pre-dive check"/>
   <arg name="bridge_prefix" default="" doc="launch-prefix of the bridge (tests: start it late)"/>
   <arg name="bridge_respawn" default="false" doc="roslaunch restarts the bridge when it dies (the crash test)"/>

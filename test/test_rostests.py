@@ -102,7 +102,7 @@ def _run_rostest(rostest: str, test_file: Path, ros_home: Path, timeout: float, 
     # mission_test.py's figures (tools/mission_repeat.py reads them), from the JUnit files' output
     for f in sorted((ros_home / "test_results" / PACKAGE).glob("*.xml")):
         for line in f.read_text(errors="replace").splitlines():
-            for tag in ("MISSION_RESULT", "SPOOF_RESULT", "CRASH_RESULT"):
+            for tag in ("MISSION_RESULT", "SPOOF_RESULT", "CRASH_RESULT", "COLA2_RESULT"):
                 if tag in line:
                     print(line[line.index(tag):])
     cases, problems = _results(ros_home)

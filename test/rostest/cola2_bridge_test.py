@@ -22,6 +22,8 @@ Emergency (``~emergency_at`` = t): the vehicle raises EMERGENCY_SURFACE at t (it
 ones; it must come within ``~takeover_bar`` of t and last to the end of the test; the bridge
 reports it (``vehicle_recovery`` on its progress), never drives autonomy again, and its
 resume service is refused while the action stands. Prints ``COLA2_RESULT ...`` figures.
+The mission also fails on any navigation the bridge rejected as stale or future-stamped (its
+``/diagnostics`` counters; issue 21: the lockstep covers the whole loop).
 """
 from __future__ import annotations
 
@@ -81,7 +83,10 @@ class Cola2Bridge(unittest.TestCase):
 
     # ------------------------------------------------------------------ the mission
     def _mission(self, g: BridgeGraph, mode: str, wall: float) -> None:
+        from diagnostic_msgs.msg import DiagnosticArray
+
         max_time = float(rospy.get_param("~max_mission_time", 400.0))
+        g.rec.add("/diagnostics", DiagnosticArray, "diag")
 
         def done():
             p = g.last_progress()
@@ -132,15 +137,22 @@ class Cola2Bridge(unittest.TestCase):
             self.assertTrue(reqs, "the bridge sent BodyForceReq")
             m = g.rec.messages("bf")[-1][1]
             self.assertEqual((m.goal.priority, m.disable_axis.roll, m.disable_axis.pitch), (10, True, True))
+        # issue 21: in lockstep no fix is stale or future-stamped in simulated time
+        rejected = {kv.key: kv.value for _, m in g.rec.messages("diag") for st in m.status
+                    if st.name == "g500_onshore: bridge node" for kv in st.values
+                    if kv.key.startswith("navigation_rejected_") and ("stale" in kv.key or "future" in kv.key)}
+        rejected = {k: v for k, v in rejected.items() if str(v) not in ("0", "0.0")}
         levels = [m.recovery_action.error_level for _, m in g.rec.messages("safety")]
         hb = [p.get("heartbeat_age") for _, p in progress if t0 <= p["t"] <= t1]
         hb_max = max((h for h in hb if isinstance(h, (int, float))), default=math.inf)
         print(f"COLA2_RESULT mode={mode} mission_time={t1 - t0:.1f} rmse={ind['rmse']:.4f} "
               f"max_abs={ind['max_abs']:.3f} samples={ind['samples']} bridge_share={share:.4f} "
-              f"cycles={n_cycles} max_recovery={max(levels) if levels else None} heartbeat_age_max={hb_max:.2f}",
+              f"cycles={n_cycles} max_recovery={max(levels) if levels else None} heartbeat_age_max={hb_max:.2f} "
+              f"stale_future={rejected or 0}",
               flush=True)
         rospy.loginfo(f"cola2_bridge_test: {mode}: rmse {ind['rmse']:.4f} m, in charge {share:.1%} of "
                       f"{n_cycles} vehicle cycles, mission {t1 - t0:.1f} s")
+        self.assertFalse(rejected, "navigation rejected as stale/future-stamped")
         self.assertTrue(levels, "safety_supervisor/status published")
         self.assertEqual(max(levels), 0, "no recovery action raised")
         self.assertLess(hb_max, 1.5, "the bridge answered the heartbeat all along")

@@ -40,6 +40,9 @@ class BridgeInputs:
         #: called with a navigation message's age on arrival (now - corrected stamp) when the
         #: cycle accepted it: the link's one-way delay for the body_force guard (gnc/output.py)
         self.on_nav_age: Callable[[float], None] | None = None
+        #: header.stamp [s] of the newest navigation message received and processed from an
+        #: allowed publisher, whatever the filter's verdict (progress' ``nav_received``)
+        self.nav_received = -math.inf
 
     def subscribe(self, topics: dict) -> None:
         """COLA2 navigation and the joystick (tcp_nodelay), the safety status when its topic is set."""
@@ -98,6 +101,9 @@ class BridgeInputs:
                 n = self.nav_rejects[reason] = self.nav_rejects.get(reason, 0) + 1
                 self.rospy.logwarn_throttle(5.0, f"onshore: navigation message ignored: {reason} "
                                                  f"({n} so far for this reason)")
+            stamp = msg.header.stamp.to_sec()
+            if math.isfinite(stamp) and stamp > self.nav_received:
+                self.nav_received = stamp
         except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
             self.rospy.logwarn_throttle(5.0, f"onshore: navigation callback failed: {exc!r}")
 

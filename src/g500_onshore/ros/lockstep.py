@@ -25,6 +25,19 @@ It may not while
    time only). Conditions 3 and 4 hold only while an emulator reports navigation (the first
    report turns them on; a guard expiry turns them off until the next report: a dead
    emulator must not cost a guard per fix).
+5. **navigation due at the bridge has not been received by it**: a fix due ashore (delivered
+   by the emulator at its arrival time; without an emulator, published by the vehicle) two
+   control periods or more before ``t`` is newer than the newest navigation stamp the bridge
+   says it has received and processed (``nav_received`` of its ``mission_progress``, published
+   each cycle): a bridge whose receiving thread lacked CPU would otherwise see the fix stale
+   in simulated time only. A lost fix is covered by the next one received. Only while the
+   bridge reports ``nav_received`` (a guard expiry turns it off until its next report).
+
+A cycle in which the bridge sent nothing (its ``mission_progress`` record says ``"sent":
+"nothing"``: body_force mode before the link's transit is measured, or while the vehicle's
+own safety acts and the bridge stays silent) is answered by that record
+(:func:`progress_answer`): nothing is in flight, so the clock need not wait for a message that
+will not come (it would otherwise cost a guard per cycle).
 
 A setpoint (or body force request) the link model lost (random loss, outage) is reported as
 lost: it answers the cycle and is never waited for, so loss never stalls the clock; a lost
@@ -38,15 +51,42 @@ Times are simulated seconds (the vehicle's clock); the caller measures the wall-
 """
 from __future__ import annotations
 
+import json
 import math
 
-__all__ = ["LockstepGate", "stamp_key"]
+__all__ = ["LockstepGate", "stamp_key", "progress_answer"]
+
+
+#: [s] a stamp the bridge reports received matches the vehicle's float time within this
+ACK_TOLERANCE = 1e-6
 
 
 def stamp_key(stamp: float) -> int:
     """A stamp as whole nanoseconds (what a ROS time holds): the key matching a setpoint the
     link emulator reported with the one that arrives."""
     return int(round(float(stamp) * 1e9))
+
+
+def _finite(value: object) -> float | None:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        return None
+    return float(value)
+
+
+def progress_answer(progress_json: str) -> tuple[float | None, float | None]:
+    """What a bridge ``mission_progress`` record tells the lockstep: ``(silent, received)``:
+    the cycle time ``t`` when that cycle sent nothing (``"sent": "nothing"``; None when it sent
+    setpoints or a request, which answer the cycle themselves when they reach the emulator or
+    the vehicle), and ``nav_received``, the newest navigation stamp the bridge has processed
+    (None: not said). (None, None) for a record that cannot be read."""
+    try:
+        rec = json.loads(progress_json)
+    except ValueError:
+        return None, None
+    if not isinstance(rec, dict):
+        return None, None
+    silent = _finite(rec.get("t")) if rec.get("sent") == "nothing" else None
+    return silent, _finite(rec.get("nav_received"))
 
 
 def _nav_key(stamp: float) -> int:
@@ -80,9 +120,14 @@ class LockstepGate:
         # navigation through the link emulator (conditions 3 and 4)
         self.nav_active = False             # an emulator reports navigation
         self._nav_published: dict[int, float] = {}   # stamp key -> stamp, not reported yet
-        self._nav_in_flight: list[float] = []        # arrival times not delivered yet
+        self._nav_in_flight: list[tuple[float, float]] = []   # (arrival, stamp) not delivered yet
         self.delivered = -math.inf          # the emulator delivered everything due up to this
         self.nav_lost = 0
+        # navigation received by the bridge (condition 5)
+        self.ack_active = False             # the bridge reports what it received
+        self.received = -math.inf           # the newest navigation stamp the bridge processed
+        self.ack_margin = 2.0 * self.period  # [s] after it is due ashore
+        self._ack_wait: list[tuple[float, float]] = []        # (due ashore, stamp) not received yet
 
     # ------------------------------------------------------------------ what happened
     def answer(self, stamp: float, now: float) -> None:
@@ -125,19 +170,28 @@ class LockstepGate:
     def nav_published(self, stamp: float) -> None:
         """The vehicle published a navigation message stamped ``stamp`` (awaited by the emulator
         only while it reports navigation)."""
-        if self.nav_active and math.isfinite(stamp) and len(self._nav_published) < 10000:
-            self._nav_published[_nav_key(stamp)] = float(stamp)
+        if not math.isfinite(stamp):
+            return
+        if self.nav_active:
+            if len(self._nav_published) < 10000:
+                self._nav_published[_nav_key(stamp)] = float(stamp)
+        elif self.ack_active:               # no emulator in between: due ashore at once
+            self._await_bridge(float(stamp), float(stamp))
 
     def nav_in_flight(self, stamp: float, arrival: float | None) -> None:
         """The link emulator received the navigation message stamped ``stamp``: it reaches the
         shore at ``arrival`` (None or NaN: the link lost it)."""
+        if not self.nav_active:
+            self._ack_wait.clear()          # published fixes go through the emulator after all
         self.nav_active = True
         self._nav_published.pop(_nav_key(stamp), None)
         if arrival is None or not math.isfinite(arrival):
             self.nav_lost += 1
             return
         if arrival > self.delivered:
-            self._nav_in_flight.append(float(arrival))
+            self._nav_in_flight.append((float(arrival), float(stamp)))
+        else:
+            self._await_bridge(float(arrival), float(stamp))
 
     def nav_delivered(self, until: float) -> None:
         """The link emulator delivered every message due up to ``until`` (its clock)."""
@@ -145,7 +199,26 @@ class LockstepGate:
             return
         self.delivered = max(self.delivered, float(until))
         if self._nav_in_flight:
-            self._nav_in_flight = [a for a in self._nav_in_flight if a > self.delivered]
+            kept = []
+            for a, s in self._nav_in_flight:
+                if a > self.delivered:
+                    kept.append((a, s))
+                else:
+                    self._await_bridge(a, s)
+            self._nav_in_flight = kept
+
+    def bridge_received(self, stamp: float) -> None:
+        """The bridge reports the newest navigation stamp it has received and processed."""
+        if not math.isfinite(stamp):
+            return
+        self.ack_active = True
+        self.received = max(self.received, float(stamp))
+        if self._ack_wait:
+            self._ack_wait = [w for w in self._ack_wait if w[1] > self.received + ACK_TOLERANCE]
+
+    def _await_bridge(self, due: float, stamp: float) -> None:
+        if self.ack_active and stamp > self.received + ACK_TOLERANCE and len(self._ack_wait) < 10000:
+            self._ack_wait.append((due, stamp))
 
     # ------------------------------------------------------------------ the decision
     def blocked(self, t: float) -> str | None:
@@ -156,13 +229,19 @@ class LockstepGate:
         if due is not None:
             return f"the setpoints due at t = {due:.3f} s"
         if self.nav_active:
-            nav = min((a for a in self._nav_in_flight if a <= t), default=None)
+            nav = min((a for a, _ in self._nav_in_flight if a <= t), default=None)
             if nav is not None:
                 return f"the navigation due ashore at t = {nav:.3f} s"
             late = t - 0.5 * self.period + 0.5 * self.dt
             sent = min((s for s in self._nav_published.values() if s <= late), default=None)
             if sent is not None:
                 return f"the link emulator's receipt of the navigation stamped {sent:.3f} s"
+        if self.ack_active and self._ack_wait:
+            late = t - self.ack_margin + 0.5 * self.dt
+            waited = min((s for due, s in self._ack_wait if due <= late and s > self.received + ACK_TOLERANCE),
+                         default=None)
+            if waited is not None:
+                return f"the bridge's receipt of the navigation stamped {waited:.3f} s"
         return None
 
     def _due(self, t: float) -> float | None:
@@ -187,8 +266,12 @@ class LockstepGate:
         if self._nav_in_flight or self._nav_published:
             # an emulator that stopped answering: stop waiting on it until it reports again
             self.nav_active = False
-            self._nav_in_flight = [a for a in self._nav_in_flight if a > t]
+            self._nav_in_flight = [w for w in self._nav_in_flight if w[0] > t]
             self._nav_published.clear()
+        if self._ack_wait:
+            # a bridge that stopped saying what it received: stop waiting on it until it does
+            self.ack_active = False
+            self._ack_wait.clear()
 
     def pending(self) -> int:
         """Setpoints reported in flight and not arrived yet."""

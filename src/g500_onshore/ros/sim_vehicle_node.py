@@ -60,10 +60,14 @@ holds ``/clock`` (see :class:`~g500_onshore.ros.lockstep.LockstepGate`) while
 
 * navigation is due ashore and the link emulator has not delivered it yet, or a fix this node
   published half a control period ago has not reached the emulator yet (issue 21: the
-  emulator's ``~nav_ledger_topic`` and ``~delivered_topic``; only while an emulator reports).
+  emulator's ``~nav_ledger_topic`` and ``~delivered_topic``; only while an emulator reports);
+* a fix due ashore two control periods ago is newer than the newest navigation the bridge
+  says it received (``nav_received`` of its ``mission_progress``; only while it says so).
 
 Body force requests (``~lockstep_request_topic``, ``/girona500/controller/body_force_req``:
-COLA2's request output mode) answer the bridge's cycle as setpoints do.
+COLA2's request output mode) answer the bridge's cycle as setpoints do; so does the bridge's
+``mission_progress`` record of a cycle that sent nothing (``"sent": "nothing"``: body_force
+before the link's transit is measured, or while the vehicle's safety acts).
 
 The link emulator reports every setpoint it receives on ``~ledger_topic``
 (``std_msgs/Float64MultiArray`` ``[stamp, arrival]``, arrival NaN when the link model lost it):
@@ -113,7 +117,7 @@ from ..vehicle.sensors import DEFAULT_ORIGIN
 from . import params as RP
 from .convert import ConversionError, safely, sample_to_navsts, setpoints_to_values, to_sec, to_stamp
 from .link_emulator_node import DELIVERED_TOPIC, LEDGER_TOPIC, NAV_LEDGER_TOPIC, header_stamp
-from .lockstep import LockstepGate
+from .lockstep import LockstepGate, progress_answer
 
 __all__ = ["SimVehicleNode", "main"]
 
@@ -459,6 +463,26 @@ class SimVehicleNode:
         req = RP.get_str(get, "lockstep_request_topic", "/girona500/controller/body_force_req")
         self.sub_requests = rospy.Subscriber(req, rospy.AnyMsg, self._on_request, queue_size=20,
                                              tcp_nodelay=True) if req else None
+        from std_msgs.msg import String
+
+        self.sub_progress = rospy.Subscriber(self.topics["mission_progress"], String, self._on_progress,
+                                             queue_size=20, tcp_nodelay=True)
+
+    def _on_progress(self, msg: Any) -> None:
+        """The bridge's progress record: a cycle that sent nothing is answered by it; the
+        newest navigation it received lets the clock past the fixes due to it."""
+        try:
+            silent, received = progress_answer(msg.data)
+            if silent is None and received is None:
+                return
+            with self._cond:
+                if silent is not None:
+                    self.gate.answer(silent, self.now())
+                if received is not None:
+                    self.gate.bridge_received(received)
+                self._cond.notify_all()
+        except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
+            self.rospy.logwarn_throttle(5.0, f"sim_vehicle: progress callback failed: {exc!r}")
 
     def _on_nav_ledger(self, msg: Any) -> None:
         """The link emulator received a fix: [stamp, arrival ashore (NaN: lost)]."""
@@ -484,6 +508,10 @@ class SimVehicleNode:
         """A body force request reached the vehicle: it answers the cycle it is stamped for."""
         try:
             stamp = header_stamp(getattr(msg, "_buff", None))
+            if stamp is None and hasattr(msg, "header"):
+                # rospy shares one subscription per topic and node: with the COLA2 controller's
+                # typed subscriber on the same topic, this callback gets its typed message
+                stamp = to_sec(msg.header.stamp)
             if stamp is None:
                 return
             with self._cond:

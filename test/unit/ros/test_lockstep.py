@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-from g500_onshore.ros.lockstep import LockstepGate, stamp_key
+from g500_onshore.ros.lockstep import LockstepGate, progress_answer, stamp_key
 
 P, DT = 0.1, 0.01
 
@@ -150,3 +150,62 @@ def test_expiry_stops_waiting_on_a_silent_emulator_until_it_reports_again() -> N
     assert g.blocked(0.95) is None
     g.nav_in_flight(0.8, 0.9)
     assert g.nav_active and g.blocked(0.95) is not None
+
+
+def test_a_cycle_that_sent_nothing_is_answered_by_its_progress_record() -> None:
+    """body_force before the transit is measured (or the vehicle's safety acting): the bridge
+    sends nothing; its progress record answers the cycle, so the clock does not wait a guard."""
+    from g500_onshore.records import Progress
+
+    g = LockstepGate(P, DT)
+    assert g.blocked(0.1) is not None
+    t, received = progress_answer(Progress(t=0.1, sent="nothing", reason="transit not measured yet").to_json())
+    assert t == pytest.approx(0.1) and received is None
+    g.answer(t, now=0.1)
+    assert g.blocked(0.1) is None
+    # a cycle that sent something is answered by what it sent, not by its record
+    assert progress_answer(Progress(t=0.2, sent="body_force", nav_received=0.15).to_json()) == (None, 0.15)
+    assert progress_answer(Progress(t=0.2, sent="setpoints").to_json()) == (None, None)
+    # unreadable records answer nothing
+    for bad in ('{"sent": "nothing"', '{"sent": "nothing", "t": null}', '["nothing"]', '{"sent":"nothing","t":true}'):
+        assert progress_answer(bad) == (None, None)
+
+
+def test_waits_for_the_bridge_to_receive_the_navigation_due_to_it() -> None:
+    """Condition 5: a fix due ashore two periods ago and not received by the bridge holds the
+    clock (a starved receiving thread); a lost fix is covered by the next one received."""
+    g = LockstepGate(P, DT)
+    g.bridge_received(0.0)                        # the bridge reports: condition 5 on
+    g.answer(0.1, now=0.1)
+    g.answer(0.2, now=0.2)
+    # no emulator: due ashore when published
+    g.nav_published(0.05)
+    assert g.blocked(0.24) is None                # not yet two periods after it
+    assert "bridge's receipt of the navigation stamped 0.050" in g.blocked(0.25)
+    g.bridge_received(0.05 + 1e-9)                # its ROS time, rounded
+    assert g.blocked(0.25) is None
+    g.nav_published(0.10)                         # lost on the way ...
+    g.nav_published(0.15)
+    g.bridge_received(0.15)                       # ... the next one received covers it
+    g.answer(0.3, now=0.3)
+    assert g.blocked(0.35) is None
+
+
+def test_through_the_emulator_the_bridge_is_awaited_from_the_fix_s_arrival() -> None:
+    g = LockstepGate(P, DT)
+    g.bridge_received(0.0)
+    g.nav_in_flight(0.05, 0.20)                   # reaches the shore at 0.20
+    g.nav_in_flight(0.10, math.nan)               # lost: never awaited
+    for k in range(1, 5):
+        g.answer(0.1 * k, now=0.1 * k)
+    g.nav_delivered(0.20)
+    assert g.blocked(0.39) is None
+    assert "stamped 0.050" in g.blocked(0.40)
+    g.expire(0.40)                                # a bridge that stopped answering: not awaited
+    assert not g.ack_active
+    g.nav_in_flight(0.15, 0.30)
+    g.nav_delivered(0.30)
+    g.answer(0.5, now=0.5)
+    assert g.blocked(0.55) is None
+    g.bridge_received(0.15)                       # it reports again: on again
+    assert g.ack_active
