@@ -12,6 +12,8 @@
   <arg name="use_sim_time" default="false" doc="true: set /use_sim_time (bag replay, simulators); false: leave the master's setting alone"/>
   <arg name="required" default="false"/>
   <arg name="output_mode" default="" doc="setpoints | body_force (empty: config/bridge.yaml's output.mode)"/>
+  <arg name="thruster_check_required" default="true" doc="false: the operator overrides the pre-dive thruster check (autonomy allowed before it passed)"/>
+  <arg name="enable_thrusters" default="false" doc="call the vehicle's controller/enable_thrusters when autonomy starts"/>
 
   <param if="$(arg use_sim_time)" name="/use_sim_time" value="true"/>
   <node pkg="g500_onshore" type="onshore_node" name="onshore" output="screen" required="$(arg required)">
@@ -26,5 +28,7 @@
     <param name="state_file" value="$(arg state_file)"/>
     <param name="restore_state" value="$(arg restore_state)"/>
     <param name="output_mode" value="$(arg output_mode)"/>
+    <param name="bridge/thruster_check/required" value="$(arg thruster_check_required)"/>
+    <param name="bridge/cola2/enable_thrusters" value="$(arg enable_thrusters)"/>
   </node>
 </launch>

@@ -74,5 +74,7 @@
     <param name="bridge/cola2/enable_thrusters" value="true"/>
     <param name="bridge/thruster_check/required" value="$(arg thruster_check_required)"/>
     <rosparam param="navigation_publishers" subst_value="true">$(arg navigation_publishers)</rosparam>
+    <!-- the simulated vehicle co-publishes COLA2's controller output under its own name -->
+    <rosparam param="output_expected_nodes">[/girona500/navigator]</rosparam>
   </node>
 </launch>

@@ -160,7 +160,9 @@ def test_mission_across_namespaces(netem: str, tmp_path: Path) -> None:
         procs.start("roscore", link.argv(link.vehicle_ns, ["roscore", "-p", str(MASTER_PORT)]), env_v)
         bridge = procs.start("bridge", link.argv(link.shore_ns, [
             "roslaunch", "--wait", str(ONSHORE_LAUNCH), f"mission:={MISSION}", "autostart:=true",
-            "state_file:=", "restore_state:=false", "use_sim_time:=true"]), env_s)
+            "state_file:=", "restore_state:=false", "use_sim_time:=true",
+            # a simulated vehicle: the operator overrides the pre-dive check (issue 20)
+            "thruster_check_required:=false", "enable_thrusters:=true"]), env_s)
         assert _wait_log(procs, "bridge", "waypoints, ", BRIDGE_START_TIMEOUT, bridge), \
             f"the bridge did not start within {BRIDGE_START_TIMEOUT:g} s\n{procs.tails()}"
         probe_out, check_out = tmp_path / "vehicle_probe.json", tmp_path / "check.json"

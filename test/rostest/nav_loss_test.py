@@ -55,8 +55,12 @@ class NavLoss(unittest.TestCase):
         g.rec.wait_until(back + 6.0)
         returned = [to_sec(m.header.stamp) for _, m in g.rec.messages("nav", back)]
         self.assertTrue([s for s in returned if s >= back], "navigation came back")
+        # (zeros for output.zero_hold, then nothing: the vehicle's own controller holds, issue 20)
         after = g.setpoints(back)
-        self.assertTrue(after and all(is_zero(v) for _, v, _, _ in after),
+        self.assertTrue(all(is_zero(v) for _, v, _, _ in after),
+                        "autonomy must not resume by itself after a navigation loss")
+        later = [p for _, p in g.progress(back) if p["t"] >= back]
+        self.assertTrue(later and all(p.get("source") != "autonomy" for p in later),
                         "autonomy must not resume by itself after a navigation loss")
         ok, message = call_trigger("/onshore/resume")
         self.assertTrue(ok, message)

@@ -86,8 +86,12 @@ class Rate(unittest.TestCase):
                 t_hit = self._wait_source(t, lambda p: p.get("source") != "autonomy" and p.get("reason"),
                                           f"autonomy off after {service}")
                 g.rec.wait_sim(1.0)
+                # with no autonomy the bridge sends nothing that drives (issue 20: idle is
+                # silence, the vehicle's own selector or watchdog then holds its thrusters)
                 later = [v for s, v, _, _ in g.setpoints(t_hit) if s > t_hit]
-                self.assertTrue(later and all(is_zero(v) for v in later), f"zero thrust after {service}")
+                self.assertTrue(all(is_zero(v) for v in later), f"zero thrust after {service}")
+                sent = {p.get("sent") for _, p in g.progress(t_hit) if p["t"] > t_hit + 2 * CYCLE}
+                self.assertTrue(sent and sent <= {"nothing", "setpoints"}, f"sent after {service}: {sent}")
             self.assertLessEqual(t_hit - t, 2 * CYCLE + SLACK, f"{service} took effect after {t_hit - t:.2f} s")
         ok, message = call_trigger("/onshore/start")
         self.assertFalse(ok, "start while running is refused")
@@ -104,6 +108,13 @@ class Rate(unittest.TestCase):
         msg.recovery_action.error_string = "test: battery low"
         t = rospy.get_time()
         pub.publish(msg)
+        # as COLA2's supervisor, the status goes on at 1 Hz (once seen, a status that stops
+        # is the vehicle's safety lost: the bridge would stay silent, issue 20)
+        def republish(_event) -> None:
+            msg.header.stamp = to_stamp(rospy.get_time())
+            pub.publish(msg)
+        timer = rospy.Timer(rospy.Duration(1.0), republish)
+        self.addCleanup(timer.shutdown)
         t_hit = self._wait_source(t, lambda p: p.get("source") != "autonomy" and p.get("reason"),
                                   "autonomy off after a supervisor abort")
         self.assertLessEqual(t_hit - t, 2 * CYCLE + SLACK)

@@ -19,8 +19,6 @@ import rostest
 from rostest_helpers import BridgeGraph, RosoutWatch, call_trigger, is_zero
 
 NODE = "/onshore_restart"
-#: the COLA2 vehicle side's own controller co-publishes on the setpoints topic (SPEC 12)
-VEHICLE_FRAME = "girona500/base_link"
 SCRIPT = Path(__file__).resolve().parents[2] / "scripts" / "onshore_node"
 
 
@@ -62,7 +60,7 @@ class Restart(unittest.TestCase):
         rc = self._stop_bridge(b1)
         self.assertEqual(rc, 0, Path(self.logfile.name).read_text())
         g.rec.wait_sim(0.5)
-        last = [s for s in g.setpoints(t_stop) if s[2] != VEHICLE_FRAME]
+        last = g.setpoints(t_stop)
         self.assertTrue(last, "setpoints up to the shutdown")
         self.assertTrue(is_zero(last[-1][1]), f"the last setpoints of a stopped bridge are zero: {last[-1]}")
         saved = json.loads(Path(state).read_text())
@@ -80,7 +78,7 @@ class Restart(unittest.TestCase):
         g.rec.wait_sim(3.0)
         back = g.progress(t_restart)
         self.assertTrue(all(p.get("source") != "autonomy" for _, p in back), "autonomy off after a restart")
-        self.assertTrue(all(is_zero(v) for _, v, f, _ in g.setpoints(t_restart) if f != VEHICLE_FRAME))
+        self.assertTrue(all(is_zero(v) for _, v, _, _ in g.setpoints(t_restart)))
         self.assertEqual(back[-1][1]["active_waypoint"], k_saved, back[-1][1])
         g.rec.wait_for(lambda: log.find(NODE.lstrip("/"), f"was on waypoint {k_saved + 1}"), 5.0,
                        what="the restart warning naming the waypoint")

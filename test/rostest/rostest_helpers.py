@@ -152,7 +152,7 @@ class BridgeGraph:
         self.rec = Recorder()
         # the bridge's setpoints only: the COLA2 vehicle side's own controller co-publishes on the
         # vehicle's topic (SPEC 12; ros/sim_vehicle_node.py)
-        self.rec.add(setpoints_topic, rospy_class("Setpoints"), "sp", skip_callers=("/sim_vehicle",))
+        self.rec.add(setpoints_topic, rospy_class("Setpoints"), "sp", skip_callers=("/girona500/navigator", "/sim_vehicle"))
         self.rec.add("/girona500/onshore/mission_progress", String, "progress", lambda m: json.loads(m.data))
         self.rec.add(navigation_topic, rospy_class("NavSts"), "nav")
         self.rec.add("/girona500/sim/ground_truth", rospy_class("NavSts"), "truth")

@@ -97,11 +97,12 @@ class OutputPublishers(NamedTuple):
 def output_publishers(topic: str, publishers: Sequence[str], own: Sequence[str],
                       expected: Sequence[str] = EXPECTED_COLA2) -> OutputPublishers:
     """Sort the publishers of ``topic`` (node names, as the master lists them) other than the
-    bridge's own (``own``: the bridge, and in simulation the link emulator relaying it)."""
+    bridge's own (``own``: the bridge, and in simulation the link emulator relaying it);
+    ``expected`` holds COLA2's node base names (``controller``, ...) or whole node names."""
     mine = {node_name(o) for o in own}
     exp, strange = [], []
     for p in sorted({node_name(p) for p in publishers} - mine):
-        (exp if p.rstrip("/").rsplit("/", 1)[-1] in expected else strange).append(p)
+        (exp if p in expected or p.rstrip("/").rsplit("/", 1)[-1] in expected else strange).append(p)
     return OutputPublishers(topic, tuple(exp), tuple(strange))
 
 

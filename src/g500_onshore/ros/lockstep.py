@@ -34,10 +34,11 @@ It may not while
    bridge reports ``nav_received`` (a guard expiry turns it off until its next report).
 
 A cycle in which the bridge sent nothing (its ``mission_progress`` record says ``"sent":
-"nothing"``: body_force mode before the link's transit is measured, or while the vehicle's
-own safety acts and the bridge stays silent) is answered by that record
-(:func:`progress_answer`): nothing is in flight, so the clock need not wait for a message that
-will not come (it would otherwise cost a guard per cycle).
+"nothing"``: idle, paused, body_force before the link's transit is measured, or silent while
+the vehicle's own safety acts) or a body force request (stamped at its send time in the
+vehicle's clock, which names no tick when a clock offset is corrected) is answered by that
+record (:func:`progress_answer`): the clock need not wait for a message that will not come
+(it would otherwise cost a guard per cycle).
 
 A setpoint (or body force request) the link model lost (random loss, outage) is reported as
 lost: it answers the cycle and is never waited for, so loss never stalls the clock; a lost
@@ -74,19 +75,19 @@ def _finite(value: object) -> float | None:
 
 
 def progress_answer(progress_json: str) -> tuple[float | None, float | None]:
-    """What a bridge ``mission_progress`` record tells the lockstep: ``(silent, received)``:
-    the cycle time ``t`` when that cycle sent nothing (``"sent": "nothing"``; None when it sent
-    setpoints or a request, which answer the cycle themselves when they reach the emulator or
-    the vehicle), and ``nav_received``, the newest navigation stamp the bridge has processed
-    (None: not said). (None, None) for a record that cannot be read."""
+    """What a bridge ``mission_progress`` record tells the lockstep: ``(answered, received)``:
+    the cycle time ``t`` when that cycle sent nothing or a body force request (``"sent"``:
+    ``nothing`` / ``body_force``; None when it sent setpoints, which carry their cycle's time
+    and answer it themselves), and ``nav_received``, the newest navigation stamp the bridge has
+    processed (None: not said). (None, None) for a record that cannot be read."""
     try:
         rec = json.loads(progress_json)
     except ValueError:
         return None, None
     if not isinstance(rec, dict):
         return None, None
-    silent = _finite(rec.get("t")) if rec.get("sent") == "nothing" else None
-    return silent, _finite(rec.get("nav_received"))
+    answered = _finite(rec.get("t")) if rec.get("sent") in ("nothing", "body_force") else None
+    return answered, _finite(rec.get("nav_received"))
 
 
 def _nav_key(stamp: float) -> int:

@@ -224,7 +224,12 @@ class OnshoreNode:
 
         t = self.topics
         own = [self.name, RP.get_str(self.rospy.get_param, "link_emulator_node", "/link_emulator")]
-        return OutputWatch(self.rospy, [t["thruster_setpoints"], t.get("body_force_req", BODY_FORCE_REQ)], own)
+        # ~output_expected_nodes: more nodes expected on the outputs (the simulated vehicle plays
+        # COLA2's controller under its navigator's name: sim.launch)
+        extra = self.rospy.get_param("~output_expected_nodes", [])
+        extra = [str(x) for x in extra] if isinstance(extra, (list, tuple)) else []
+        return OutputWatch(self.rospy, [t["thruster_setpoints"], t.get("body_force_req", BODY_FORCE_REQ)], own,
+                           expected=extra)
 
     def _advertise(self) -> None:
         from diagnostic_msgs.msg import DiagnosticArray

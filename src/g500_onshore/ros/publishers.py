@@ -15,7 +15,7 @@ import threading
 import time
 from typing import Any, Sequence
 
-from ..gnc.access import OutputPublishers, output_publishers, output_status
+from ..gnc.access import EXPECTED_COLA2, OutputPublishers, output_publishers, output_status
 
 __all__ = ["OutputWatch", "BODY_FORCE_REQ"]
 
@@ -25,10 +25,12 @@ BODY_FORCE_REQ = "/girona500/controller/body_force_req"
 class OutputWatch:
     """The publishers of ``topics`` other than ``own`` (node names), refreshed in the background."""
 
-    def __init__(self, rospy: Any, topics: Sequence[str], own: Sequence[str], period: float = 5.0) -> None:
+    def __init__(self, rospy: Any, topics: Sequence[str], own: Sequence[str], period: float = 5.0,
+                 expected: Sequence[str] = ()) -> None:
         self.rospy = rospy
         self.topics = tuple(rospy.resolve_name(t) for t in topics if t)
         self.own = tuple(own)
+        self.expected = tuple(EXPECTED_COLA2) + tuple(expected)
         self.period = float(period)
         self._lock = threading.Lock()
         self._found: list[OutputPublishers] = []
@@ -44,7 +46,7 @@ class OutputWatch:
         while not self._stop.is_set() and not self.rospy.is_shutdown():
             try:
                 pubs = dict(master.getSystemState()[0])
-                found = [output_publishers(t, pubs.get(t, []), self.own) for t in self.topics]
+                found = [output_publishers(t, pubs.get(t, []), self.own, self.expected) for t in self.topics]
                 with self._lock:
                     self._found = found
                 for f in found:

@@ -65,9 +65,10 @@ holds ``/clock`` (see :class:`~g500_onshore.ros.lockstep.LockstepGate`) while
   says it received (``nav_received`` of its ``mission_progress``; only while it says so).
 
 Body force requests (``~lockstep_request_topic``, ``/girona500/controller/body_force_req``:
-COLA2's request output mode) answer the bridge's cycle as setpoints do; so does the bridge's
-``mission_progress`` record of a cycle that sent nothing (``"sent": "nothing"``: body_force
-before the link's transit is measured, or while the vehicle's safety acts).
+COLA2's request output mode) reaching the vehicle are counted like setpoints; a cycle in which
+the bridge sent a request (whose stamp is its send time in the vehicle's clock, not the cycle's)
+or nothing at all (idle, paused, silent while the vehicle's safety acts: issue 20) is answered
+by its progress record on ``topics.mission_progress`` (``"sent"``: ``body_force`` or ``nothing``).
 
 The link emulator reports every setpoint it receives on ``~ledger_topic``
 (``std_msgs/Float64MultiArray`` ``[stamp, arrival]``, arrival NaN when the link model lost it):
@@ -103,6 +104,7 @@ seconds at t = start_time before time starts moving, so that the graph can conne
 """
 from __future__ import annotations
 
+import json
 import math
 import sys
 import threading
@@ -465,24 +467,11 @@ class SimVehicleNode:
                                              tcp_nodelay=True) if req else None
         from std_msgs.msg import String
 
-        self.sub_progress = rospy.Subscriber(self.topics["mission_progress"], String, self._on_progress,
-                                             queue_size=20, tcp_nodelay=True)
-
-    def _on_progress(self, msg: Any) -> None:
-        """The bridge's progress record: a cycle that sent nothing is answered by it; the
-        newest navigation it received lets the clock past the fixes due to it."""
-        try:
-            silent, received = progress_answer(msg.data)
-            if silent is None and received is None:
-                return
-            with self._cond:
-                if silent is not None:
-                    self.gate.answer(silent, self.now())
-                if received is not None:
-                    self.gate.bridge_received(received)
-                self._cond.notify_all()
-        except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
-            self.rospy.logwarn_throttle(5.0, f"sim_vehicle: progress callback failed: {exc!r}")
+        # a cycle in which the bridge sent nothing (idle, paused, the vehicle's safety acting:
+        # issue 20) or a body force request is answered by its progress record; its
+        # nav_received lets the clock past the fixes the bridge has received (issue 21)
+        self.sub_silent = rospy.Subscriber(self.topics["mission_progress"], String, self._on_progress,
+                                           queue_size=50, tcp_nodelay=True)
 
     def _on_nav_ledger(self, msg: Any) -> None:
         """The link emulator received a fix: [stamp, arrival ashore (NaN: lost)]."""
@@ -503,6 +492,26 @@ class SimVehicleNode:
                 self._cond.notify_all()
         except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
             self.rospy.logwarn_throttle(5.0, f"sim_vehicle: delivery watermark callback failed: {exc!r}")
+
+    def _on_progress(self, msg: Any) -> None:
+        """The bridge's progress record answers its cycle's tick when that cycle sent nothing or a
+        body force request: a request is stamped at its send time in the vehicle's clock (the
+        bridge's time less the measured clock offset, which holds the link's minimum delay), so
+        its stamp names no tick. Setpoints carry their cycle's time and answer it themselves.
+        Its ``nav_received`` (the newest fix the bridge processed) lets the clock past the fixes
+        due to the bridge (:meth:`LockstepGate.bridge_received`)."""
+        try:
+            answered, received = progress_answer(msg.data)
+            if answered is None and received is None:
+                return
+            with self._cond:
+                if answered is not None:
+                    self.gate.answer(answered, self.now())
+                if received is not None:
+                    self.gate.bridge_received(received)
+                self._cond.notify_all()
+        except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
+            self.rospy.logwarn_throttle(5.0, f"sim_vehicle: progress callback failed: {exc!r}")
 
     def _on_request(self, msg: Any) -> None:
         """A body force request reached the vehicle: it answers the cycle it is stamped for."""

@@ -92,3 +92,13 @@ def test_output_publishers_sorted_into_colas_own_and_strangers():
     assert values["strangers"] == "1" and "expected /girona500/controller" in values
     quiet = output_status([output_publishers("/t", ["/onshore", "/girona500/controller"], own=["/onshore"])])
     assert quiet[1] == 0 and "expected" in quiet[2] and "/girona500/controller" in quiet[2]
+
+
+def test_output_publishers_whole_node_names_expected():
+    """The simulated vehicle plays COLA2's controller under its navigator's name: named whole,
+    that node is expected; the same base name elsewhere stays a stranger."""
+    from g500_onshore.gnc.access import EXPECTED_COLA2, output_publishers
+
+    found = output_publishers("/t", ["/girona500/navigator", "/laptop/navigator"], own=[],
+                              expected=EXPECTED_COLA2 + ("/girona500/navigator",))
+    assert found.expected == ("/girona500/navigator",) and found.strangers == ("/laptop/navigator",)

@@ -163,8 +163,9 @@ def test_a_cycle_that_sent_nothing_is_answered_by_its_progress_record() -> None:
     assert t == pytest.approx(0.1) and received is None
     g.answer(t, now=0.1)
     assert g.blocked(0.1) is None
-    # a cycle that sent something is answered by what it sent, not by its record
-    assert progress_answer(Progress(t=0.2, sent="body_force", nav_received=0.15).to_json()) == (None, 0.15)
+    # setpoints carry their cycle's time and answer it themselves
+    # a request is stamped at its send time in the vehicle's clock: its record answers the cycle
+    assert progress_answer(Progress(t=0.2, sent="body_force", nav_received=0.15).to_json()) == (0.2, 0.15)
     assert progress_answer(Progress(t=0.2, sent="setpoints").to_json()) == (None, None)
     # unreadable records answer nothing
     for bad in ('{"sent": "nothing"', '{"sent": "nothing", "t": null}', '["nothing"]', '{"sent":"nothing","t":true}'):
