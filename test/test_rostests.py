@@ -23,7 +23,10 @@ from g500_onshore.ros.processes import ros_env
 
 ROOT = Path(__file__).resolve().parents[1]
 ROSTEST_DIR = ROOT / "test" / "rostest"
-TESTS = sorted(ROSTEST_DIR.glob("*.test"))
+#: ``G500_ROSTEST_EXTRA=1`` adds ``test/rostest/extra/*.test``: rostests too long for ``make test``
+#: (the crash rostest in the body_force output mode).
+TESTS = sorted(ROSTEST_DIR.glob("*.test")) + (sorted((ROSTEST_DIR / "extra").glob("*.test"))
+                                              if os.environ.get("G500_ROSTEST_EXTRA") == "1" else [])
 PACKAGE = "g500_onshore"
 
 #: Busy processes beside each rostest (``G500_CPU_HOG=2``: two ``while 1: pass`` loops, issue
@@ -33,7 +36,7 @@ CPU_HOG = int(os.environ.get("G500_CPU_HOG", "0") or 0)
 
 #: Wall-clock limit per rostest [s] (the graphs run 10-20x faster than real time).
 DEFAULT_TIMEOUT = 150.0
-TIMEOUTS = {"crash": 180.0, "mission_paper": 180.0, "mission_harsh": 200.0, "robust_plant": 200.0}
+TIMEOUTS = {"crash": 180.0, "crash_body_force": 240.0, "mission_paper": 180.0, "mission_harsh": 200.0, "robust_plant": 200.0}
 
 
 def _results(ros_home: Path) -> tuple[int, list[str]]:

@@ -268,9 +268,7 @@ class Progress:
     horizontal path left (from the vehicle's estimate to the active waypoint, then the legs
     after it) and in all [m], ``eta`` the time left [s] as the bridge estimates it
     (:mod:`~g500_onshore.gnc.eta`; NaN: not known yet): the monitor's elapsed time and ETA
-    (issue 21). ``nav_received`` is the ``header.stamp`` [s] of the newest navigation message
-    the bridge has received and processed from the vehicle's navigator (NaN: none yet; the
-    simulated vehicle's lockstep waits on it, ``ros/lockstep.py``).
+    (issue 21).
 
     JSON (:meth:`to_json` / :meth:`from_json`): NaN <-> ``null``, enums as their value.
     Records written before this type (a ``mode`` key meaning who drives or the mission
@@ -302,7 +300,6 @@ class Progress:
     path_remaining: float = math.nan
     path_length: float = math.nan
     eta: float = math.nan
-    nav_received: float = math.nan
 
     def as_dict(self) -> dict[str, Any]:
         """The record as a mapping of plain values (NaN kept; enums as strings)."""
@@ -317,7 +314,7 @@ class Progress:
             "output_mode": self.output_mode, "sent": self.sent, "heartbeat_age": self.heartbeat_age,
             "captain": self.captain, "vehicle_recovery": self.vehicle_recovery,
             "mission_start": self.mission_start, "path_remaining": self.path_remaining,
-            "path_length": self.path_length, "eta": self.eta, "nav_received": self.nav_received,
+            "path_length": self.path_length, "eta": self.eta,
         }
 
     def to_json(self) -> str:
@@ -380,7 +377,6 @@ class Progress:
             path_remaining=_num(data.get("path_remaining")),
             path_length=_num(data.get("path_length")),
             eta=_num(data.get("eta")),
-            nav_received=_num(data.get("nav_received")),
         )
 
     @classmethod

@@ -41,8 +41,11 @@ class BridgeInputs:
         #: cycle accepted it: the link's one-way delay for the body_force guard (gnc/output.py)
         self.on_nav_age: Callable[[float], None] | None = None
         #: header.stamp [s] of the newest navigation message received and processed from an
-        #: allowed publisher, whatever the filter's verdict (progress' ``nav_received``)
+        #: allowed publisher, whatever the filter's verdict; published on ``~navigation_received``
+        #: (std_msgs/Float64) as each is processed: the simulated vehicle's lockstep waits on it
+        #: (ros/lockstep.py, issue 21)
         self.nav_received = -math.inf
+        self.pub_received: Any = None
 
     def subscribe(self, topics: dict) -> None:
         """COLA2 navigation and the joystick (tcp_nodelay), the safety status when its topic is set."""
@@ -50,7 +53,11 @@ class BridgeInputs:
 
         from ..interfaces import rospy_class
 
+        from std_msgs.msg import Float64
+
         rospy, t = self.rospy, topics
+        self._float64 = Float64
+        self.pub_received = rospy.Publisher("~navigation_received", Float64, queue_size=20)
         self.subs = [
             rospy.Subscriber(t["navigation"], rospy_class("NavSts"), self.on_nav, queue_size=20,
                              tcp_nodelay=True),
@@ -104,6 +111,8 @@ class BridgeInputs:
             stamp = msg.header.stamp.to_sec()
             if math.isfinite(stamp) and stamp > self.nav_received:
                 self.nav_received = stamp
+                if self.pub_received is not None:
+                    self.pub_received.publish(self._float64(data=stamp))
         except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
             self.rospy.logwarn_throttle(5.0, f"onshore: navigation callback failed: {exc!r}")
 

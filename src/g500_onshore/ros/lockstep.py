@@ -28,10 +28,11 @@ It may not while
 5. **navigation due at the bridge has not been received by it**: a fix due ashore (delivered
    by the emulator at its arrival time; without an emulator, published by the vehicle) two
    control periods or more before ``t`` is newer than the newest navigation stamp the bridge
-   says it has received and processed (``nav_received`` of its ``mission_progress``, published
-   each cycle): a bridge whose receiving thread lacked CPU would otherwise see the fix stale
-   in simulated time only. A lost fix is covered by the next one received. Only while the
-   bridge reports ``nav_received`` (a guard expiry turns it off until its next report).
+   says it has received and processed (its ``~navigation_received``, published as each fix is
+   processed, not at its cycles: a wait on a cycle's report would stand the clock before the
+   cycle that sends it): a bridge whose receiving thread lacked CPU would otherwise see the
+   fix stale in simulated time only. A lost fix is covered by the next one received. Only
+   while the bridge reports (a guard expiry turns it off until its next report).
 
 A cycle in which the bridge sent nothing (its ``mission_progress`` record says ``"sent":
 "nothing"``: idle, paused, body_force before the link's transit is measured, or silent while
@@ -55,7 +56,10 @@ from __future__ import annotations
 import json
 import math
 
-__all__ = ["LockstepGate", "stamp_key", "progress_answer"]
+__all__ = ["LockstepGate", "stamp_key", "progress_answer", "BRIDGE_RECEIVED_TOPIC"]
+
+#: Where the bridge says which navigation it has received (its ``~navigation_received``).
+BRIDGE_RECEIVED_TOPIC = "/onshore/navigation_received"
 
 
 #: [s] a stamp the bridge reports received matches the vehicle's float time within this
@@ -74,20 +78,20 @@ def _finite(value: object) -> float | None:
     return float(value)
 
 
-def progress_answer(progress_json: str) -> tuple[float | None, float | None]:
-    """What a bridge ``mission_progress`` record tells the lockstep: ``(answered, received)``:
-    the cycle time ``t`` when that cycle sent nothing or a body force request (``"sent"``:
-    ``nothing`` / ``body_force``; None when it sent setpoints, which carry their cycle's time
-    and answer it themselves), and ``nav_received``, the newest navigation stamp the bridge has
-    processed (None: not said). (None, None) for a record that cannot be read."""
+def progress_answer(progress_json: str) -> float | None:
+    """The cycle a bridge ``mission_progress`` record answers: its time ``t`` when that cycle
+    sent nothing or a body force request (``"sent"``: ``nothing`` / ``body_force``); None when
+    it sent setpoints (they carry their cycle's time and answer it themselves) or the record
+    cannot be read."""
+    if '"nothing"' not in progress_json and '"body_force"' not in progress_json:
+        return None                          # the common case, without parsing
     try:
         rec = json.loads(progress_json)
     except ValueError:
-        return None, None
-    if not isinstance(rec, dict):
-        return None, None
-    answered = _finite(rec.get("t")) if rec.get("sent") in ("nothing", "body_force") else None
-    return answered, _finite(rec.get("nav_received"))
+        return None
+    if not isinstance(rec, dict) or rec.get("sent") not in ("nothing", "body_force"):
+        return None
+    return _finite(rec.get("t"))
 
 
 def _nav_key(stamp: float) -> int:

@@ -598,8 +598,7 @@ class OnshoreNode:
                 clock=self.admission.clock.describe(),     # the measured clock offset ("" when fine)
                 output_mode=self.output.describe(), sent=out.kind,
                 heartbeat_age=hb if math.isfinite(hb) else math.nan, captain=self.link.captain(now),
-                vehicle_recovery=self.cycle.arbiter.recovery_text,
-                nav_received=self.inputs.nav_received if math.isfinite(self.inputs.nav_received) else math.nan)
+                vehicle_recovery=self.cycle.arbiter.recovery_text)
         self.pub_progress.publish(String(data=rec.to_json()))
         if math.isfinite(result.cross_track):
             self.pub_xte.publish(Float64(data=float(result.cross_track)))

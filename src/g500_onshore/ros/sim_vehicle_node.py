@@ -62,7 +62,8 @@ holds ``/clock`` (see :class:`~g500_onshore.ros.lockstep.LockstepGate`) while
   published half a control period ago has not reached the emulator yet (issue 21: the
   emulator's ``~nav_ledger_topic`` and ``~delivered_topic``; only while an emulator reports);
 * a fix due ashore two control periods ago is newer than the newest navigation the bridge
-  says it received (``nav_received`` of its ``mission_progress``; only while it says so).
+  says it received (``~bridge_received_topic``, the bridge's ``/onshore/navigation_received``;
+  only while it says so).
 
 Body force requests (``~lockstep_request_topic``, ``/girona500/controller/body_force_req``:
 COLA2's request output mode) reaching the vehicle are counted like setpoints; a cycle in which
@@ -119,7 +120,7 @@ from ..vehicle.sensors import DEFAULT_ORIGIN
 from . import params as RP
 from .convert import ConversionError, safely, sample_to_navsts, setpoints_to_values, to_sec, to_stamp
 from .link_emulator_node import DELIVERED_TOPIC, LEDGER_TOPIC, NAV_LEDGER_TOPIC, header_stamp
-from .lockstep import LockstepGate, progress_answer
+from .lockstep import BRIDGE_RECEIVED_TOPIC, LockstepGate, progress_answer
 
 __all__ = ["SimVehicleNode", "main"]
 
@@ -468,10 +469,22 @@ class SimVehicleNode:
         from std_msgs.msg import String
 
         # a cycle in which the bridge sent nothing (idle, paused, the vehicle's safety acting:
-        # issue 20) or a body force request is answered by its progress record; its
-        # nav_received lets the clock past the fixes the bridge has received (issue 21)
+        # issue 20) or a body force request is answered by its progress record
         self.sub_silent = rospy.Subscriber(self.topics["mission_progress"], String, self._on_progress,
                                            queue_size=50, tcp_nodelay=True)
+        # the navigation the bridge has received lets the clock past the fixes due to it (issue 21)
+        self.sub_received = rospy.Subscriber(RP.get_str(get, "bridge_received_topic", BRIDGE_RECEIVED_TOPIC),
+                                             Float64, self._on_bridge_received, queue_size=200,
+                                             tcp_nodelay=True)
+
+    def _on_bridge_received(self, msg: Any) -> None:
+        """The bridge processed the navigation stamped ``msg.data`` (its ``~navigation_received``)."""
+        try:
+            with self._cond:
+                self.gate.bridge_received(float(msg.data))
+                self._cond.notify_all()
+        except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
+            self.rospy.logwarn_throttle(5.0, f"sim_vehicle: bridge receipt callback failed: {exc!r}")
 
     def _on_nav_ledger(self, msg: Any) -> None:
         """The link emulator received a fix: [stamp, arrival ashore (NaN: lost)]."""
@@ -497,18 +510,13 @@ class SimVehicleNode:
         """The bridge's progress record answers its cycle's tick when that cycle sent nothing or a
         body force request: a request is stamped at its send time in the vehicle's clock (the
         bridge's time less the measured clock offset, which holds the link's minimum delay), so
-        its stamp names no tick. Setpoints carry their cycle's time and answer it themselves.
-        Its ``nav_received`` (the newest fix the bridge processed) lets the clock past the fixes
-        due to the bridge (:meth:`LockstepGate.bridge_received`)."""
+        its stamp names no tick. Setpoints carry their cycle's time and answer it themselves."""
         try:
-            answered, received = progress_answer(msg.data)
-            if answered is None and received is None:
+            answered = progress_answer(msg.data)
+            if answered is None:
                 return
             with self._cond:
-                if answered is not None:
-                    self.gate.answer(answered, self.now())
-                if received is not None:
-                    self.gate.bridge_received(received)
+                self.gate.answer(answered, self.now())
                 self._cond.notify_all()
         except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
             self.rospy.logwarn_throttle(5.0, f"sim_vehicle: progress callback failed: {exc!r}")

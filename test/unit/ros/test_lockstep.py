@@ -152,24 +152,25 @@ def test_expiry_stops_waiting_on_a_silent_emulator_until_it_reports_again() -> N
     assert g.nav_active and g.blocked(0.95) is not None
 
 
-def test_a_cycle_that_sent_nothing_is_answered_by_its_progress_record() -> None:
+def test_a_cycle_that_sent_nothing_or_a_request_is_answered_by_its_progress_record() -> None:
     """body_force before the transit is measured (or the vehicle's safety acting): the bridge
-    sends nothing; its progress record answers the cycle, so the clock does not wait a guard."""
+    sends nothing; its progress record answers the cycle, so the clock does not wait a guard.
+    A body force request is stamped at its send time in the vehicle's clock: its cycle's
+    record answers too."""
     from g500_onshore.records import Progress
 
     g = LockstepGate(P, DT)
     assert g.blocked(0.1) is not None
-    t, received = progress_answer(Progress(t=0.1, sent="nothing", reason="transit not measured yet").to_json())
-    assert t == pytest.approx(0.1) and received is None
+    t = progress_answer(Progress(t=0.1, sent="nothing", reason="transit not measured yet").to_json())
+    assert t == pytest.approx(0.1)
     g.answer(t, now=0.1)
     assert g.blocked(0.1) is None
+    assert progress_answer(Progress(t=0.2, sent="body_force").to_json()) == pytest.approx(0.2)
     # setpoints carry their cycle's time and answer it themselves
-    # a request is stamped at its send time in the vehicle's clock: its record answers the cycle
-    assert progress_answer(Progress(t=0.2, sent="body_force", nav_received=0.15).to_json()) == (0.2, 0.15)
-    assert progress_answer(Progress(t=0.2, sent="setpoints").to_json()) == (None, None)
+    assert progress_answer(Progress(t=0.2, sent="setpoints").to_json()) is None
     # unreadable records answer nothing
     for bad in ('{"sent": "nothing"', '{"sent": "nothing", "t": null}', '["nothing"]', '{"sent":"nothing","t":true}'):
-        assert progress_answer(bad) == (None, None)
+        assert progress_answer(bad) is None
 
 
 def test_waits_for_the_bridge_to_receive_the_navigation_due_to_it() -> None:
