@@ -113,8 +113,14 @@ class Mission(unittest.TestCase):
             # the bridge hears none before it starts, and its last status is a second old
             self.assertGreaterEqual(ignored, 0.9 * seen[s], f"{s}: {ignored} ignored of {seen[s]} seen")
         self.assertEqual(last.get("allowed"), "/girona500/navigator")
-        # the filter took nothing but the navigator's fixes
-        self.assertLessEqual(int(float(last.get("admitted", 0))), seen.get("/girona500/navigator", 0))
+        # the filter took nothing but the navigator's fixes: it publishes at 20 Hz of simulated
+        # time (this node, short of CPU, may miss some of them: the bound is the clock's), and
+        # each stranger adds as many again
+        t_last = max(to_sec(m.header.stamp) for _, m in g.rec.messages("diag"))
+        admitted = int(float(last.get("admitted", 0)))
+        print(f"SPOOF_RESULT admitted {admitted} by t={t_last:.1f} s (the navigator: {20.0 * t_last + 21:.0f} at most)",
+              flush=True)
+        self.assertLessEqual(admitted, 20.0 * t_last + 21)
 
 
 if __name__ == "__main__":
