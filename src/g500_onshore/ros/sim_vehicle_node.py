@@ -60,10 +60,16 @@ holds ``/clock`` (see :class:`~g500_onshore.ros.lockstep.LockstepGate`) while
 
 * navigation is due ashore and the link emulator has not delivered it yet, or a fix this node
   published half a control period ago has not reached the emulator yet (issue 21: the
-  emulator's ``~nav_ledger_topic`` and ``~delivered_topic``; only while an emulator reports).
+  emulator's ``~nav_ledger_topic`` and ``~delivered_topic``; only while an emulator reports);
+* a fix due ashore two control periods ago is newer than the newest navigation the bridge
+  says it received (``~bridge_received_topic``, the bridge's ``/onshore/navigation_received``;
+  only while it says so).
 
 Body force requests (``~lockstep_request_topic``, ``/girona500/controller/body_force_req``:
-COLA2's request output mode) answer the bridge's cycle as setpoints do.
+COLA2's request output mode) reaching the vehicle are counted like setpoints; a cycle in which
+the bridge sent a request (whose stamp is its send time in the vehicle's clock, not the cycle's)
+or nothing at all (idle, paused, silent while the vehicle's safety acts: issue 20) is answered
+by its progress record on ``topics.mission_progress`` (``"sent"``: ``body_force`` or ``nothing``).
 
 The link emulator reports every setpoint it receives on ``~ledger_topic``
 (``std_msgs/Float64MultiArray`` ``[stamp, arrival]``, arrival NaN when the link model lost it):
@@ -99,6 +105,7 @@ seconds at t = start_time before time starts moving, so that the graph can conne
 """
 from __future__ import annotations
 
+import json
 import math
 import sys
 import threading
@@ -113,7 +120,7 @@ from ..vehicle.sensors import DEFAULT_ORIGIN
 from . import params as RP
 from .convert import ConversionError, safely, sample_to_navsts, setpoints_to_values, to_sec, to_stamp
 from .link_emulator_node import DELIVERED_TOPIC, LEDGER_TOPIC, NAV_LEDGER_TOPIC, header_stamp
-from .lockstep import LockstepGate
+from .lockstep import BRIDGE_RECEIVED_TOPIC, LockstepGate, progress_answer
 
 __all__ = ["SimVehicleNode", "main"]
 
@@ -459,6 +466,25 @@ class SimVehicleNode:
         req = RP.get_str(get, "lockstep_request_topic", "/girona500/controller/body_force_req")
         self.sub_requests = rospy.Subscriber(req, rospy.AnyMsg, self._on_request, queue_size=20,
                                              tcp_nodelay=True) if req else None
+        from std_msgs.msg import String
+
+        # a cycle in which the bridge sent nothing (idle, paused, the vehicle's safety acting:
+        # issue 20) or a body force request is answered by its progress record
+        self.sub_silent = rospy.Subscriber(self.topics["mission_progress"], String, self._on_progress,
+                                           queue_size=50, tcp_nodelay=True)
+        # the navigation the bridge has received lets the clock past the fixes due to it (issue 21)
+        self.sub_received = rospy.Subscriber(RP.get_str(get, "bridge_received_topic", BRIDGE_RECEIVED_TOPIC),
+                                             Float64, self._on_bridge_received, queue_size=200,
+                                             tcp_nodelay=True)
+
+    def _on_bridge_received(self, msg: Any) -> None:
+        """The bridge processed the navigation stamped ``msg.data`` (its ``~navigation_received``)."""
+        try:
+            with self._cond:
+                self.gate.bridge_received(float(msg.data))
+                self._cond.notify_all()
+        except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
+            self.rospy.logwarn_throttle(5.0, f"sim_vehicle: bridge receipt callback failed: {exc!r}")
 
     def _on_nav_ledger(self, msg: Any) -> None:
         """The link emulator received a fix: [stamp, arrival ashore (NaN: lost)]."""
@@ -480,10 +506,29 @@ class SimVehicleNode:
         except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
             self.rospy.logwarn_throttle(5.0, f"sim_vehicle: delivery watermark callback failed: {exc!r}")
 
+    def _on_progress(self, msg: Any) -> None:
+        """The bridge's progress record answers its cycle's tick when that cycle sent nothing or a
+        body force request: a request is stamped at its send time in the vehicle's clock (the
+        bridge's time less the measured clock offset, which holds the link's minimum delay), so
+        its stamp names no tick. Setpoints carry their cycle's time and answer it themselves."""
+        try:
+            answered = progress_answer(msg.data)
+            if answered is None:
+                return
+            with self._cond:
+                self.gate.answer(answered, self.now())
+                self._cond.notify_all()
+        except Exception as exc:  # noqa: BLE001 - never raise into rospy's callback thread
+            self.rospy.logwarn_throttle(5.0, f"sim_vehicle: progress callback failed: {exc!r}")
+
     def _on_request(self, msg: Any) -> None:
         """A body force request reached the vehicle: it answers the cycle it is stamped for."""
         try:
             stamp = header_stamp(getattr(msg, "_buff", None))
+            if stamp is None and hasattr(msg, "header"):
+                # rospy shares one subscription per topic and node: with the COLA2 controller's
+                # typed subscriber on the same topic, this callback gets its typed message
+                stamp = to_sec(msg.header.stamp)
             if stamp is None:
                 return
             with self._cond:
