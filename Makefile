@@ -9,6 +9,9 @@ SHELL := /bin/bash
 VENV     := $(CURDIR)/.venv
 PY       := $(VENV)/bin/python
 STAMP    := $(VENV)/.g500-setup
+# numba's disk cache of the compiled loop (sim/kernels.py, sim/fastloop.py): rebuilt when their sources change
+NUMBA_STAMP := $(VENV)/.g500-numba
+NUMBA_SRC := $(addprefix src/g500_onshore/sim/,kernels.py _numba_kernels.py fastloop.py _numba_fastloop.py)
 COLA2_MSGS := $(CURDIR)/build/cola2_msgs
 # Debian's rospy only imports under Debian's /usr/bin/python3: the venv is made from it and
 # comes first on PATH, /usr/bin next (catkin's PYTHON_EXECUTABLE trap).
@@ -30,7 +33,7 @@ help:
 	@echo "make onshore - start the onshore bridge against \$$ROS_MASTER_URI"
 	@echo "make rviz    - the operator's view (RViz, config/onshore.rviz) against \$$ROS_MASTER_URI"
 
-setup: $(STAMP)
+setup: $(STAMP) $(NUMBA_STAMP)
 
 $(STAMP): requirements.txt setup.py tools/debian-packages.txt tools/install-debian-packages.sh
 	tools/install-debian-packages.sh
@@ -38,11 +41,14 @@ $(STAMP): requirements.txt setup.py tools/debian-packages.txt tools/install-debi
 	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt
 	$(PY) -m pip install -q --disable-pip-version-check --no-build-isolation --no-deps -e .
 	$(PY) -m compileall -q -j 0 src test scripts   # the bytecode every test process would compile
-	$(PY) -c "from g500_onshore.sim.kernels import compile_all; compile_all()"   # numba's disk cache: never compiled in a mission
 	@mkdir -p $(ROS_HOME)
 	@# the operator's rostopic/rosmsg/rqt_plot on the COLA2 topics: a cola2_msgs package built
 	@# from the shipped definitions, only where no real cola2_msgs is installed
 	/usr/bin/python3 -c "import cola2_msgs.msg" 2>/dev/null || $(PY) -m g500_onshore.interfaces.package $(COLA2_MSGS)
+	touch $@
+
+$(NUMBA_STAMP): $(STAMP) $(NUMBA_SRC)
+	$(PY) -c "from g500_onshore.sim.kernels import compile_all; compile_all()"   # numba's disk cache: never compiled in a mission
 	touch $@
 
 # Both parts run on 2 processes (pytest-xdist). The unit part deals tests out one by one (a

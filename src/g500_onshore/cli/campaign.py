@@ -1,4 +1,5 @@
-"""``g500 campaign FILE.yaml [--workers N] [--scheduler ADDRESS [--connect-timeout S]] [--out DIR] [--force] [--json]``.
+"""``g500 campaign FILE.yaml [--workers N] [--scheduler ADDRESS [--connect-timeout S]] [--out DIR] [--force] [--json]
+[--engine fast|readable]``.
 
 A grid of headless missions (SPEC section 10) on a local process pool (``--workers``, default
 the number of CPUs; more than the CPUs are clamped to them, with a note) or on a running Dask
@@ -46,6 +47,9 @@ def register(subparsers: Any) -> argparse.ArgumentParser:
                    help="start over in --out even if it holds another campaign (its outputs are moved to "
                         "--out/previous-<time>/)")
     p.add_argument("--json", action="store_true", help="print one JSON summary with every run's results")
+    p.add_argument("--engine", choices=("fast", "readable"), default="fast",
+                   help="fast (default): each mission in one compiled call where it is supported, else the "
+                        "readable loop; readable: the readable loop only (the same figures, docs/performance.md)")
     p.set_defaults(run=run)
     return p
 
@@ -67,11 +71,14 @@ def run(args: argparse.Namespace) -> int:
         except (ConnectionError, ValueError) as exc:
             raise CommandError(str(exc)) from None
     else:
-        warm_up(fly_once=True)         # config/ read and code warmed here: the forked workers inherit it
+        # config/ read and code warmed here (the fast engine's kernel loaded): the forked workers inherit it
+        warm_up(fly_once=True, engine=args.engine)
         executor = LocalPool(clamp_workers(args.workers, default_workers(), "campaign"), initializer=warm_up)
-    print(f"campaign {spec.name}: {spec.runs} runs on a {executor.description}, results in {out}", file=sys.stderr)
+    print(f"campaign {spec.name}: {spec.runs} runs on a {executor.description}, results in {out} "
+          f"(engine {args.engine})", file=sys.stderr)
     try:
-        outcome = run_campaign(spec, executor, out, clock=time.perf_counter, progress=True, force=force)
+        outcome = run_campaign(spec, executor, out, clock=time.perf_counter, progress=True, force=force,
+                               engine=args.engine)
     except CampaignMismatch as exc:
         raise CommandError(str(exc)) from None
     finally:

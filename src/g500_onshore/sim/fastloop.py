@@ -75,13 +75,20 @@ def load() -> Any:
     return _K
 
 
-def compile_all() -> None:
-    """Compile the whole-mission kernel into numba's disk cache (``make setup``): one short
-    mission flown, so that no mission ever compiles."""
+def compile_all(recompile: bool = False) -> None:
+    """Compile the whole-mission kernel into numba's disk cache (``make setup``, through
+    :func:`.kernels.compile_all`): one short mission flown, so that no mission ever compiles.
+    ``recompile``: compile again even when the cache holds it (numba's cache checks this
+    kernel's own file only, not the ``_numba_kernels`` functions compiled into it)."""
     from ..params import parse_mission, parse_scenario
 
     mission = parse_mission({"waypoints": [[0.0, 0.0, 1.0], [10.0, 0.0, 1.0]]}, "warm-up")
-    simulate_fast(mission, parse_scenario({"name": "warm-up", "max_time": 1.0}))
+    scenario = parse_scenario({"name": "warm-up", "max_time": 1.0})
+    summary = simulate_fast(mission, scenario).summary
+    if summary["engine"] != "fast":
+        raise RuntimeError(f"the fast loop did not fly the warm-up mission: {summary['engine_reason']}")
+    if recompile:
+        load().fly.recompile()
 
 
 def supports(mission: MissionSpec, scenario: ScenarioParams, controller: ControllerParams | None = None,
@@ -302,6 +309,8 @@ def simulate_fast(mission: MissionSpec, scenario: ScenarioParams, *, vehicle: Ve
     ``engine`` ("fast" | "readable") and ``engine_reason`` (why readable, "" when fast)."""
     kw = dict(vehicle=vehicle, plant=plant, coefficients=coefficients, controller=controller, bridge=bridge)
     ok, why = supports(mission, scenario, controller)
+    if ok and not available():
+        ok, why = False, "numba is not installed"
     if ok:
         wall0 = time.perf_counter()
         loop = MissionLoop(mission, scenario, **kw)

@@ -55,8 +55,13 @@ def load() -> Any:
 
 
 def compile_all() -> None:
-    """Compile every kernel into numba's disk cache (``make setup``)."""
+    """Compile every kernel into numba's disk cache (``make setup``): these three and the
+    whole-mission kernel of :mod:`.fastloop` (recompiled: it is built from these three, whose
+    changes numba's cache of it would not see)."""
     load()
+    from . import fastloop
+
+    fastloop.compile_all(recompile=True)
 
 
 # --------------------------------------------------------------------------- installers

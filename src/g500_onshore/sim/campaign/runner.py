@@ -25,7 +25,7 @@ from .executors import Executor
 from .fingerprint import differences, fingerprint
 from .grid import CampaignSpec, Run, expand
 from .results import ResultsFile, columns, round_float
-from .runs import RunTask, error_row, fly, verdict
+from .runs import DEFAULT_ENGINE, ENGINES, RunTask, error_row, fly, verdict
 
 __all__ = ["CampaignOutcome", "CampaignMismatch", "OUTPUTS", "run_campaign", "summary", "check_out", "mismatch",
            "move_aside"]
@@ -52,6 +52,7 @@ class CampaignOutcome:
     executor: str = ""
     fingerprint: dict[str, Any] = field(default_factory=dict)
     moved_to: Path | None = None   # where ``force`` put an earlier campaign's outputs
+    engine: str = DEFAULT_ENGINE   # the loop the runs were flown on (the same figures either way)
 
     def ordered(self) -> list[dict[str, Any]]:
         return [self.rows[i] for i in sorted(self.rows)]
@@ -86,6 +87,7 @@ def summary(outcome: CampaignOutcome, *, with_results: bool = True) -> dict[str,
         "interrupted": outcome.interrupted,
         "skipped": outcome.skipped,
         "executor": outcome.executor,
+        "engine": outcome.engine,
         "scenario": spec.scenario_source,
         "mission": spec.mission_source or "default",
         "mode": spec.mode,
@@ -150,7 +152,8 @@ def move_aside(out: str | Path, now: datetime.datetime | None = None) -> Path | 
 
 
 def run_campaign(spec: CampaignSpec, executor: Executor, out: str | Path, *, clock: Callable[[], float],
-                 progress: bool = True, report: bool = True, force: bool = False) -> CampaignOutcome:
+                 progress: bool = True, report: bool = True, force: bool = False,
+                 engine: str = DEFAULT_ENGINE) -> CampaignOutcome:
     """Fly every run of ``spec`` not yet in ``out/results.csv`` on ``executor``.
 
     ``clock`` gives the wall time [s] (``time.perf_counter``). A run that raises is recorded
@@ -158,7 +161,10 @@ def run_campaign(spec: CampaignSpec, executor: Executor, out: str | Path, *, clo
     every finished row (running again with the same ``out`` flies only the rest). A folder of
     another campaign raises :class:`CampaignMismatch` before any run, unless ``force`` (its
     outputs are then moved to ``out/previous-<time>/`` and the campaign starts over).
+    ``engine``: ``fast`` or ``readable`` (:mod:`.runs`; the same figures).
     """
+    if engine not in ENGINES:
+        raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
     runs = expand(spec)
     outdir = Path(out)
     fp, diffs = check_out(spec, outdir)
@@ -167,7 +173,8 @@ def run_campaign(spec: CampaignSpec, executor: Executor, out: str | Path, *, clo
     moved = move_aside(outdir) if force else None
     outdir.mkdir(parents=True, exist_ok=True)
     results = ResultsFile(outdir / "results.csv", spec.keys)
-    outcome = CampaignOutcome(spec, outdir, runs, executor=executor.description, fingerprint=fp, moved_to=moved)
+    outcome = CampaignOutcome(spec, outdir, runs, executor=executor.description, fingerprint=fp, moved_to=moved,
+                              engine=engine)
     done = results.finished()
     for r in runs:
         got = done.get(r.key())
@@ -200,7 +207,8 @@ def run_campaign(spec: CampaignSpec, executor: Executor, out: str | Path, *, clo
 
     t0 = clock()
     try:
-        for pos, res in executor.unordered(fly, [RunTask(r.index, spec.mission, r.scenario) for r in todo]):
+        for pos, res in executor.unordered(fly, [RunTask(r.index, spec.mission, r.scenario, engine=engine)
+                                                     for r in todo]):
             record(pos, res)
     except KeyboardInterrupt:
         outcome.interrupted = True

@@ -2,7 +2,11 @@
 applied scenario, in whichever process the executor chose.
 
 A run's randomness comes only from its scenario mapping (its case and its seed, see
-``grid.expand``), so the same run gives the same figures in any worker, pool or cluster. The
+``grid.expand``), so the same run gives the same figures in any worker, pool or cluster, and
+on either engine: ``fast`` (the default: :func:`sim.fastloop.simulate_fast`, one compiled call
+per mission where :func:`sim.fastloop.supports` says so, else the readable loop) or
+``readable`` (:func:`sim.loop.simulate_mission`); the two give identical figures
+(``test/unit/sim/test_fastloop.py``, ``docs/performance.md``). The
 configuration the controller believes (vehicle, controller, bridge) is read once per worker
 process and reused by every mission that worker flies.
 """
@@ -18,7 +22,12 @@ from ...params import (ControllerParams, MissionSpec, VehicleParams, load_contro
                        parse_scenario)
 from ..loop import simulate_mission
 
-__all__ = ["RunTask", "METRICS", "fly", "error_row", "verdict", "warm_up"]
+__all__ = ["RunTask", "METRICS", "ENGINES", "DEFAULT_ENGINE", "fly", "error_row", "verdict", "warm_up"]
+
+#: the campaign engines (``g500 campaign --engine``): the same figures, the fast one in one
+#: compiled call per mission (``sim/fastloop.py``)
+ENGINES = ("fast", "readable")
+DEFAULT_ENGINE = "fast"
 
 #: The figures of a run, as results.csv names them (after the grid keys and the seed).
 METRICS = ("completed", "mission_time", "rmse", "mae", "sd", "max_abs", "depth_rmse", "saturation_share",
@@ -32,7 +41,8 @@ class RunTask:
     index: int
     mission: MissionSpec
     scenario: dict[str, Any]
-    kernels: bool = False          # fly on sim/kernels.py's compiled kernels (the same figures)
+    kernels: bool = False          # readable engine: on sim/kernels.py's compiled kernels (the same figures)
+    engine: str = DEFAULT_ENGINE   # "fast" (sim/fastloop.py, where it supports the run) | "readable"
 
 
 @lru_cache(maxsize=None)
@@ -50,15 +60,21 @@ def _controller(mode: str | None) -> ControllerParams:
     return load_controller(mode=mode)
 
 
-def warm_up(fly_once: bool = False) -> None:
+def warm_up(fly_once: bool = False, engine: str = "readable") -> None:
     """Read the configuration once in this process (a pool worker's initializer); with
     ``fly_once``, also fly one second of a short mission, so that a process forked from this
-    one starts its first real mission warm (caches filled, code paths run once)."""
+    one starts its first real mission warm (caches filled, code paths run once; with the
+    ``fast`` engine, numba imported and the compiled kernel loaded from its disk cache)."""
     _vehicle(), _bridge(), _controller(None)
     if fly_once:
         mission = parse_mission({"waypoints": [[0.0, 0.0, 1.0], [10.0, 0.0, 1.0]]}, "warm-up")
-        simulate_mission(mission, parse_scenario({"name": "warm-up", "max_time": 1.0}), vehicle=_vehicle(),
-                         controller=_controller(None), bridge=_bridge())
+        scenario = parse_scenario({"name": "warm-up", "max_time": 1.0})
+        simulate_mission(mission, scenario, vehicle=_vehicle(), controller=_controller(None), bridge=_bridge())
+        if engine == "fast":
+            from ..fastloop import available, simulate_fast
+
+            if available():
+                simulate_fast(mission, scenario, vehicle=_vehicle(), controller=_controller(None), bridge=_bridge())
 
 
 def error_row(message: str) -> dict[str, Any]:
@@ -75,8 +91,13 @@ def fly(task: RunTask) -> tuple[int, dict[str, Any]]:
     try:
         scenario = parse_scenario(task.scenario)
         # the plant (coefficients, thruster lag, thrust scale) is the scenario's own
-        s = simulate_mission(task.mission, scenario, vehicle=_vehicle(), controller=_controller(scenario.mode),
-                             bridge=_bridge(), kernels=task.kernels).summary
+        kw = dict(vehicle=_vehicle(), controller=_controller(scenario.mode), bridge=_bridge())
+        if task.engine == "fast" and not task.kernels:
+            from ..fastloop import simulate_fast
+
+            s = simulate_fast(task.mission, scenario, **kw).summary
+        else:
+            s = simulate_mission(task.mission, scenario, kernels=task.kernels, **kw).summary
     except Exception as exc:  # noqa: BLE001 - a run's failure is data of the campaign
         return task.index, error_row(f"{type(exc).__name__}: {exc}")
     row = {k: s[k] for k in METRICS}
