@@ -99,9 +99,11 @@ output:                      # what the bridge sends the vehicle (gnc/output.py;
                              # (the harsh link, 150 +/- 50 ms, measures 0.22-0.26 s through ROS)
     transit_window: 100      # navigation ages the percentile is taken over
     min_samples: 20          # the first this-many are not counted (the graph connecting), then this many needed
-    resend: 2                # the cycle's request sent again this many times between two cycles (evenly,
+    resend: 3                # the cycle's request sent again this many times between two cycles (evenly,
                              # each stamped at its own send time): at 10 Hz alone, the harsh link's jitter and
-                             # loss let 11 % of COLA2's cycles find our request expired (rostest figure)
+                             # loss let 11 % of COLA2's cycles find our request expired; the merged request
+                             # was ours in 95.2-95.5 % of them with 2 resends, 96.2-97.1 % with 3 (rostest
+                             # cola2_body_force_mission, the vehicle's merged_body_force_req, 19 Dec)
 
 cola2:                       # the vehicle's own software (SPEC section 12)
   station: true              # answer the teleoperation heartbeat "N ok" with "N+1 ack" (while healthy)

@@ -17,6 +17,7 @@ tf: /tf                                                 # tf2_msgs/TFMessage: wo
 navigator_odometry: /girona500/navigator/odometry      # nav_msgs/Odometry of COLA2's own navigator (vehicle side; shown in RViz)
 # COLA2 vehicle side (SPEC 12): what the vehicle's own software publishes and takes
 body_force_req: /girona500/controller/body_force_req    # cola2_msgs/BodyForceReq (in to the vehicle's controller)
+merged_body_force_req: /girona500/controller/merged_body_force_req  # cola2_msgs/BodyForceReq: the controller's merged request each cycle (requester: who won)
 teleoperation_ack: /girona500/teleoperation/ack         # std_msgs/String "N ok" each second (vehicle -> shore)
 teleoperation_answer: /girona500/input_to_teleoperation/ack  # std_msgs/String "N+1 ack" (shore -> vehicle)
 captain_status: /girona500/captain/captain_status       # cola2_msgs/CaptainStatus (~2 Hz)

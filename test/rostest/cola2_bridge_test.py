@@ -12,9 +12,11 @@ cycles during the mission:
   (a replica of COLA2's selector, ``vehicle/cola2/selector.py``, fed every message seen on
   the vehicle's topic: the bridge's at their arrival, the vehicle's at their stamp) are the
   bridge's;
-* body_force: at each of those instants a request of the bridge's requester, arrived on the
-  vehicle's ``controller/body_force_req``, is younger than 0.3 s by its stamp (it is then the
-  merged request: nothing else asks at NORMAL or above in this graph).
+* body_force: at each of the vehicle controller's cycles, the request it merged (its
+  ``controller/merged_body_force_req``, as COLA2's controller publishes it) was the bridge's
+  (``goal.requester``, config/bridge.yaml's ``output.body_force.requester``). Beside it, as
+  this test node saw them: the cycles at which the newest bridge request it had received
+  was younger than 0.3 s by its stamp (a node short of CPU receives late, so this reads low).
 
 Emergency (``~emergency_at`` = t): the vehicle raises EMERGENCY_SURFACE at t (its
 ``~safety_events``). Take-over: the first vehicle cycle from which on the setpoints in force
@@ -50,6 +52,7 @@ from g500_onshore.vehicle.cola2.selector import SetpointsSelector
 
 VEHICLE_SP = "/girona500/controller/thruster_setpoints"
 VEHICLE_BF = "/girona500/controller/body_force_req"
+VEHICLE_MERGED = "/girona500/controller/merged_body_force_req"
 BRIDGE_FRAMES = ("girona500/onshore/safety", "open_loop")
 
 
@@ -89,6 +92,7 @@ class Cola2Bridge(unittest.TestCase):
         g = BridgeGraph(setpoints_topic=rospy.get_param("~setpoints_topic", VEHICLE_SP))
         g.rec.add(VEHICLE_SP, rospy_class("Setpoints"), "vehicle_sp")
         g.rec.add(VEHICLE_BF, rospy_class("BodyForceReq"), "bf")
+        g.rec.add(VEHICLE_MERGED, rospy_class("BodyForceReq"), "merged")
         g.rec.add("/girona500/safety_supervisor/status", rospy_class("SafetySupervisorStatus"), "safety")
         like = rospy.get_param("~mission_like", "")
         if like:
@@ -155,6 +159,13 @@ class Cola2Bridge(unittest.TestCase):
             share = sum(f in BRIDGE_FRAMES for _, f in trace) / max(1, len(trace))
             n_cycles = len(trace)
         else:
+            from g500_onshore.params import load_bridge
+
+            me = load_bridge().output.body_force.requester
+            merged = [(to_sec(m.header.stamp), m.goal.requester) for _, m in g.rec.messages("merged")]
+            merged = [(t, who) for t, who in merged if t0 <= t <= t1]
+            share = sum(who == me for _, who in merged) / max(1, len(merged))
+            n_cycles = len(merged)
             ticks = [to_sec(m.header.stamp) for _, m in g.rec.messages("vehicle_sp")
                      if m.header.frame_id == "girona500/base_link"]
             ticks = [t for t in ticks if t0 <= t <= t1]
@@ -165,8 +176,7 @@ class Cola2Bridge(unittest.TestCase):
             for t in ticks:
                 i = int(np.searchsorted(rx, t, side="right")) - 1
                 fresh += i >= 0 and t - stamps[i] <= 0.3
-            share = fresh / max(1, len(ticks))
-            n_cycles = len(ticks)
+            seen_share = fresh / max(1, len(ticks))
             self.assertTrue(reqs, "the bridge sent BodyForceReq")
             m = g.rec.messages("bf")[-1][1]
             self.assertEqual((m.goal.priority, m.disable_axis.roll, m.disable_axis.pitch), (10, True, True))
@@ -181,7 +191,8 @@ class Cola2Bridge(unittest.TestCase):
         print(f"COLA2_RESULT mode={mode} mission_time={t1 - t0:.1f} rmse={ind['rmse']:.4f} "
               f"max_abs={ind['max_abs']:.3f} samples={ind['samples']} bridge_share={share:.4f} "
               f"cycles={n_cycles} max_recovery={max(levels) if levels else None} heartbeat_age_max={hb_max:.2f} "
-              f"stale_future={rejected or 0}",
+              f"stale_future={rejected or 0}"
+              + (f" fresh_as_received_here={seen_share:.4f}" if mode == "body_force" else ""),
               flush=True)
         rospy.loginfo(f"cola2_bridge_test: {mode}: rmse {ind['rmse']:.4f} m, in charge {share:.1%} of "
                       f"{n_cycles} vehicle cycles, mission {t1 - t0:.1f} s")

@@ -159,15 +159,24 @@ class ControlCycle:
         return self.arbiter.abort()
 
     def snapshot(self) -> dict[str, Any]:
-        """Mission progress to persist (survives a bridge restart)."""
-        return {"guidance": self.guidance.snapshot(), "waypoints": [list(w) for w in self.waypoints],
+        """Mission progress to persist (survives a bridge restart), with the loop predictor's
+        estimate of what the model misses (a property of the vehicle and the water, not of the
+        leg: a restarted bridge need not learn it again)."""
+        snap = {"guidance": self.guidance.snapshot(), "waypoints": [list(w) for w in self.waypoints],
                 "mission_clock": self.clock.snapshot(), "latches": self.arbiter.latches()}
+        if self.predictor is not None:
+            snap["disturbance"] = [round(float(v), 6) for v in self.predictor.disturbance]
+        return snap
 
     def restore(self, state: dict[str, Any]) -> None:
         """Restore persisted progress: the mission is paused on the saved waypoint (whether or
         not it had been started) and autonomy stays off until the resume service."""
         self.guidance.restore(state["guidance"])
         self.clock.restore(state.get("mission_clock"))
+        dist = state.get("disturbance")
+        if (self.predictor is not None and isinstance(dist, list) and len(dist) == 4
+                and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in dist)):
+            self.predictor.disturbance = [float(v) for v in dist]
         self._needs_start = False
         self._resume_pending = True
         latches = state.get("latches")

@@ -36,6 +36,7 @@ class Topics:
     navigator_odometry: str
     # the COLA2 vehicle side (SPEC 12): topics, then the Trigger services
     body_force_req: str = "/girona500/controller/body_force_req"
+    merged_body_force_req: str = "/girona500/controller/merged_body_force_req"
     teleoperation_ack: str = "/girona500/teleoperation/ack"
     teleoperation_answer: str = "/girona500/input_to_teleoperation/ack"
     captain_status: str = "/girona500/captain/captain_status"

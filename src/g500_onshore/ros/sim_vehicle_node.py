@@ -22,7 +22,9 @@ The vehicle side (``~vehicle_side``, default: the scenario's ``vehicle_side``, `
     (``std_msgs/String`` "N+1 ack");
   - publishes its controller's setpoints on ``controller/thruster_setpoints`` at 10 Hz of
     simulated time framed ``girona500/base_link`` (zeros while the thrusters are disabled,
-    the zero-velocity hold below 1 m with no request), the emergency surface framed
+    the zero-velocity hold below 1 m with no request) and what it merged on
+    ``controller/merged_body_force_req`` (``goal.requester``: whose request won, "" for the
+    hold), the emergency surface framed
     ``safety`` while EMERGENCY_SURFACE is in force, ``teleoperation/ack`` "N ok" each second,
     ``safety_supervisor/status`` (``cola2_msgs/SafetySupervisorStatus``) every
     ``safety_status_period`` (1 s, ``config/cola2_girona500.yaml``) and
@@ -145,7 +147,8 @@ class SimVehicleNode:
         self.scenario = RP.load_scenario_params(get)
         self.vehicle = RP.load_vehicle_params(get)
         self.topics = RP.topic_names(get, ["navigation", "thruster_setpoints", "ground_truth", "mission_progress",
-                                           "safety_status", "body_force_req", "teleoperation_ack",
+                                           "safety_status", "body_force_req", "merged_body_force_req",
+                                           "teleoperation_ack",
                                            "teleoperation_answer", "captain_status", "enable_thrusters",
                                            "disable_thrusters", "enable_external_mission",
                                            "disable_external_mission"])
@@ -282,6 +285,10 @@ class SimVehicleNode:
         # the controller's output goes on the same topic the bridge writes (SPEC 12)
         self.pub_sp = rospy.Publisher(t["thruster_setpoints"], Setpoints, queue_size=20, tcp_nodelay=True)
         self.pub_ack = rospy.Publisher(t["teleoperation_ack"], String, queue_size=10)
+        # what the controller merged each cycle, its winner as goal.requester (COLA2 publishes
+        # controller/merged_body_force_req too): who was in charge, seen from the vehicle
+        self._BodyForceReq = rospy_class("BodyForceReq")
+        self.pub_merged = rospy.Publisher(t["merged_body_force_req"], self._BodyForceReq, queue_size=20)
         self.pub_safety = (rospy.Publisher(t["safety_status"], self._SafetyStatus, queue_size=10)
                            if t["safety_status"] else None)
         self.pub_captain = rospy.Publisher(t["captain_status"], self._CaptainStatus, queue_size=10)
@@ -365,6 +372,7 @@ class SimVehicleNode:
             if tick.emergency is not None:
                 self._publish_setpoints(stamp, *tick.emergency)
             self._publish_setpoints(stamp, tick.controller.frame_id, tick.controller.setpoints)
+            self._publish_merged(stamp, tick.controller)
             if tick.heartbeat is not None:
                 self.pub_ack.publish(self._String(data=tick.heartbeat))
             for at, level, text in tick.actions:
@@ -383,6 +391,18 @@ class SimVehicleNode:
             msg.header.stamp = stamp
             msg.state, msg.message = captain
             self.pub_captain.publish(msg)
+
+    def _publish_merged(self, stamp: Any, out: Any) -> None:
+        """The controller's merged request of this cycle: its wrench (X, Y, Z, N) and, as
+        ``goal.requester``, the requester whose request won ("" for the hold or zeros)."""
+        msg = self._BodyForceReq()
+        msg.header.stamp = stamp
+        msg.header.frame_id = out.frame_id
+        msg.goal.requester = out.winner
+        x, y, z, n = out.wrench
+        msg.wrench.force.x, msg.wrench.force.y, msg.wrench.force.z = x, y, z
+        msg.wrench.torque.z = n
+        self.pub_merged.publish(msg)
 
     def _publish_setpoints(self, stamp: Any, frame_id: str, values: tuple[float, ...]) -> None:
         msg = self._Setpoints()

@@ -61,6 +61,11 @@ def cluster(tmp_path: Path):
         with Client(address, timeout=60) as c:
             c.wait_for_workers(2, timeout=120)
         yield address
+        try:   # as a cluster's users stop it: the scheduler closes its workers (SIGTERM takes ~20 s)
+            with Client(address, timeout=10) as c:
+                c.shutdown()
+        except OSError:
+            pass
     finally:
         _stop(procs)
         log.close()
