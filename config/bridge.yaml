@@ -6,11 +6,13 @@
 timeouts:
   navigation: 1.0        # [s] newest accepted fix older than this -> no autonomous thrust (COLA2: 1 s)
   joystick: 0.5          # [s] joystick holding control sends nothing valid for this long -> zero thrust
-  safety_status: 4.5     # [s] a supervisor status seen, then none for this long while navigation arrives ->
+  safety_status: 9.5     # [s] a supervisor status seen, then none for this long while navigation arrives ->
                          # the vehicle's safety is not fresh: autonomy stops publishing and latches (null:
-                         # never; a whole link outage is navigation's: stale, then navigation_latch). COLA2 sends it at 1 Hz;
-                         # on the harsh link (5 % loss) two or three in a row go missing (gaps of 3.0 s seen
-                         # in 600 s): 4.5 s needs four lost in a row, so a mission is not ended by the link
+                         # never; a whole link outage is navigation's: stale, then navigation_latch). COLA2 sends it at 1 Hz,
+                         # so this is nine statuses lost in a row. 4.5 s (four in a row) held on the harsh link
+                         # (5 % loss) but ended 2 of 3 seeds' missions of the robustness grid at 30 % loss (1728 of
+                         # 5184 runs latched, every one by this rule); at 9.5 s, 0.3^9 = 2e-5 per second. The price:
+                         # a vehicle whose safety acts while its status is lost is followed up to 9.5 s later
   navigation_latch: 5.0  # [s] navigation unusable this long -> autonomy latched off until resume (null: never)
 
 navigation_filter:

@@ -113,7 +113,10 @@ def analyse_trial(data: TrialData, mission: MissionSpec | None = None, *, includ
     thrusters, teleop_sp = _thruster_figures(full, t_start, t_end, started)
     res.update(thrusters)
     res.update(_stream_health(nav, nv["valid"], gap_threshold))
-    res.update(_what_happened(full, t0, t_start, t_end, started, teleop_sp, nav_timeout, warnings))
+    # a mission that did not complete: what stopped it (e.g. a latched safety stop) runs on
+    # past the last autonomy record, to the end of the bag
+    t_what = t_end if timing["completed"] else math.inf
+    res.update(_what_happened(full, t0, t_start, t_what, started, teleop_sp, nav_timeout, warnings))
 
     res.update({"bag": data.path, "navigation_topic": data.navigation_topic, "t0_abs": t0,
                 "duration": float(nav.t[-1] - nav.t[0]), "messages": data.messages, "recovered": data.recovered,

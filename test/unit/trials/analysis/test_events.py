@@ -172,3 +172,27 @@ def test_a_bridge_that_went_silent_is_an_interval() -> None:
     gap = [iv for iv in ivs if iv["kind"] == SILENT]
     assert len(gap) == 1 and gap[0]["start"] == pytest.approx(9.9) and gap[0]["end"] == pytest.approx(21.0)
     assert any(iv["kind"] == "autonomy off" and iv["start"] == pytest.approx(21.0) for iv in ivs)
+
+
+def test_the_latched_stop_that_ended_an_unfinished_mission_is_an_interval(tmp_path) -> None:
+    """A mission that never completes (the bridge latched a safety stop at 20 s and nobody
+    resumed): what stopped it runs past the last autonomy record to the end of the bag and
+    is in "what happened" with its reason (it was cut at the last autonomy record before)."""
+    path = tmp_path / "latched.bag"
+    why = "safety: safety supervisor status lost (none for more than 9.5 s) (latched: call resume)"
+    with BagWriter(path) as w:
+        for i in range(int(40.0 * 20)):
+            t = i / 20.0
+            stamp = BASE + t
+            w.nav(stamp, NavSample(stamp=stamp, north=0.5 * min(t, 20.0), east=0.0, depth=4.0, yaw=0.0,
+                                   u=0.5 if t < 20.0 else 0.0, latitude=41.78, longitude=3.03))
+            if i % 2 == 0:
+                source = "autonomy" if t < 20.0 else "safety"
+                rec = tf.progress_record(stamp, source, "tracking")
+                rec.update(reason="" if t < 20.0 else why, n_waypoints=N_WAYPOINTS, active_waypoint=1)
+                w.progress(stamp, rec)
+    res = analyse_trial(read_trial(path))
+    assert not res["completed"]
+    (iv,) = res["interruptions"]
+    assert iv["kind"] == "safety stop" and iv["reason"] == why
+    assert iv["start"] == pytest.approx(20.0, abs=0.11) and iv["end"] == pytest.approx(39.9, abs=0.11)
