@@ -48,22 +48,8 @@ def bridge_pid() -> int:
 
 
 def cross_track_rmse(g: BridgeGraph) -> tuple[float, int]:
-    """Cross-track RMSE of the true position against the leg in force (as mission_test.py)."""
-    recs = [(p["t"], p) for _, p in g.progress()]
-    times = np.array([t for t, _ in recs])
-    e = []
-    for _, m in g.rec.messages("truth"):
-        t = to_sec(m.header.stamp)
-        i = int(np.searchsorted(times, t, side="right")) - 1
-        if i < 0 or t - times[i] > 0.2:
-            continue
-        p = recs[i][1]
-        if p.get("source") != "autonomy" or p.get("phase") == "done" or not p.get("start"):
-            continue
-        (n0, e0, _), (n1, e1, _) = p["start"], p["target"]
-        chi = math.atan2(e1 - e0, n1 - n0)
-        e.append(-(m.position.north - n0) * math.sin(chi) + (m.position.east - e0) * math.cos(chi))
-    ind = table4(np.array(e))
+    """Cross-track RMSE of the true position against the leg in force (``BridgeGraph.leg_errors``)."""
+    ind = table4(np.array(g.leg_errors()[1]))
     return float(ind["rmse"]), int(ind["samples"])
 
 

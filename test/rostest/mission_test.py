@@ -10,7 +10,6 @@ the mission started, and no navigation rejected as stale or future-stamped (the 
 ``/diagnostics`` counters)."""
 from __future__ import annotations
 
-import math
 import sys
 import unittest
 
@@ -48,23 +47,8 @@ class Mission(unittest.TestCase):
         t_start = auto[0]["t"]
         t_done = next(p["t"] for _, p in progress if p.get("phase") == "done")
         mission_time = t_done - t_start
-        # the leg in force at each ground-truth instant: the latest progress record before it
-        recs = [(p["t"], p) for _, p in progress]
-        times = np.array([t for t, _ in recs])
-        e, dt_, de = [], [], []
-        for _, m in g.rec.messages("truth"):
-            t = to_sec(m.header.stamp)
-            i = int(np.searchsorted(times, t, side="right")) - 1
-            if i < 0 or t - times[i] > 0.2:
-                continue
-            p = recs[i][1]
-            if p.get("source") != "autonomy" or p.get("phase") == "done" or not p.get("start"):
-                continue
-            (n0, e0, _), (n1, e1, d1) = p["start"], p["target"]
-            chi = math.atan2(e1 - e0, n1 - n0)
-            e.append(-(m.position.north - n0) * math.sin(chi) + (m.position.east - e0) * math.cos(chi))
-            dt_.append(t)
-            de.append(m.position.depth - d1)
+        # the leg in force at each ground-truth instant (rostest_helpers.BridgeGraph.leg_errors)
+        dt_, e, de = g.leg_errors()
         ind = table4(np.array(e))
         dep = depth_indicators(np.array(dt_), np.array(de))
         sat = sum(bool(p.get("saturated")) for p in auto) / len(auto)

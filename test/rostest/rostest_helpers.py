@@ -7,6 +7,7 @@ notify (the wall-clock timeout only guards against a dead graph).
 """
 from __future__ import annotations
 
+import bisect
 import json
 import math
 import threading
@@ -61,8 +62,6 @@ class Recorder:
 
     def messages(self, key: str, since: float = -math.inf) -> list[tuple[float, Any]]:
         """``(receive time, message)`` received at or after ``since`` (binary search: cheap)."""
-        import bisect
-
         with self.cond:
             d = self.data.get(key, [])
             times = self.times.get(key, [])
@@ -180,6 +179,31 @@ class BridgeGraph:
         m = sp[1]
         return m.header.frame_id != "open_loop" and any(abs(v) > 1e-3 for v in m.setpoints) and \
             pr[1].get("source") == "autonomy"
+
+    def leg_errors(self) -> tuple[list[float], list[float], list[float]]:
+        """(times, cross-track errors (Eq. 16), depth errors) of the TRUE position against the
+        leg in force at each ground-truth instant: the latest progress record before it, when
+        autonomy tracks a leg (records older than 0.2 s do not count)."""
+        from g500_onshore.gnc.guidance import cross_track_error
+        from g500_onshore.ros.convert import to_sec
+
+        recs = [p for _, p in self.progress()]
+        times = [p["t"] for p in recs]
+
+        ts, e, de = [], [], []
+        for _, m in self.rec.messages("truth"):
+            t = to_sec(m.header.stamp)
+            i = bisect.bisect_right(times, t) - 1
+            if i < 0 or t - times[i] > 0.2:
+                continue
+            p = recs[i]
+            if p.get("source") != "autonomy" or p.get("phase") == "done" or not p.get("start"):
+                continue
+            start, target = p["start"], p["target"]
+            ts.append(t)
+            e.append(cross_track_error(m.position.north, m.position.east, start[:2], target[:2]))
+            de.append(m.position.depth - target[2])
+        return ts, e, de
 
     def wait_autonomy(self, after: float = 0.0, sim_timeout: float = 60.0) -> float:
         self.rec.wait_until(after)

@@ -7,7 +7,7 @@ import math
 import sys
 from typing import Any
 
-from .common import CommandError, emit_json, number_option, parse_pair, workers_option
+from .common import CommandError, emit_json, given_origin, number_option, parse_pair, workers_option
 
 #: ``--from``/``--to`` [s]: from the bag start (its first navigation message), >= 0
 _bag_seconds = number_option("seconds from the bag start", lo=0.0, unit="s")
@@ -77,18 +77,6 @@ def summary_text(m: dict[str, Any]) -> str:
     for w in m["warnings"]:
         lines.append(f"warning: {w}")
     return "\n".join(lines)
-
-
-def given_origin(args: argparse.Namespace) -> tuple[float, float] | None:
-    """``--origin LAT,LON``, checked (None when not given)."""
-    if getattr(args, "origin", None) is None:
-        return None
-    from ..geodesy import check_origin
-
-    try:
-        return check_origin(tuple(args.origin))
-    except ValueError as exc:
-        raise CommandError(f"--origin: {exc}") from None
 
 
 def run(args: argparse.Namespace) -> int:

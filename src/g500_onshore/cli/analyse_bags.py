@@ -27,7 +27,7 @@ def run(args: argparse.Namespace) -> int:
     if not getattr(args, "out", None):
         raise CommandError("several bags need --out DIR (summary.csv and a report per bag go there)")
     workers = clamp_workers(getattr(args, "workers", None), default_workers(), "analyse")
-    from .analyse import given_origin
+    from .common import given_origin
 
     mission = load_mission(args.mission, given_origin(args)) if getattr(args, "mission", None) else None
     t0 = time.perf_counter()

@@ -21,7 +21,7 @@ from typing import Any, Callable, Sequence
 from ..records import json_safe
 
 __all__ = ["CommandError", "Parser", "emit_json", "parse_pair", "finite_float", "join_pair_values", "PAIR_OPTIONS",
-           "workers_option", "clamp_workers", "number_option"]
+           "workers_option", "clamp_workers", "number_option", "given_origin"]
 
 
 class CommandError(Exception):
@@ -148,3 +148,15 @@ def join_pair_values(argv: Sequence[str]) -> list[str]:
         out.append(tok)
         i += 1
     return out
+
+
+def given_origin(args: argparse.Namespace) -> tuple[float, float] | None:
+    """``--origin LAT,LON``, checked (None when not given): one line on a bad value."""
+    if getattr(args, "origin", None) is None:
+        return None
+    from ..geodesy import check_origin
+
+    try:
+        return check_origin(tuple(args.origin))
+    except ValueError as exc:
+        raise CommandError(f"--origin: {exc}") from None

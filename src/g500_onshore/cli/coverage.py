@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from ..params import ParameterError
-from .common import CommandError, emit_json, finite_float, number_option, parse_pair
+from .common import CommandError, emit_json, finite_float, given_origin, number_option, parse_pair
 
 #: Parameter names of :func:`~g500_onshore.gnc.coverage.coverage_path` -> this command's options.
 _PREFIX = "coverage."
@@ -67,24 +67,13 @@ def option_error(exc: ParameterError) -> ParameterError:
     return ParameterError("--" + exc.name[len(_PREFIX):], detail)
 
 
-def _origin(args: argparse.Namespace) -> tuple[float, float] | None:
-    from ..geodesy import check_origin
-
-    if getattr(args, "origin", None) is None:
-        return None
-    try:
-        return check_origin(tuple(args.origin))
-    except ValueError as exc:
-        raise CommandError(f"--origin: {exc}") from None
-
-
 def corners_ne(args: argparse.Namespace) -> tuple[tuple[float, float], tuple[float, float], tuple[float, float] | None]:
     """(corner 1, corner 2) in NED and the origin, from either form of the corner options."""
     from ..geodesy import MAX_DISTANCE, check_origin, latlon_to_ned
 
     ned = [getattr(args, "corner1", None), getattr(args, "corner2", None)]
     geo = [getattr(args, "corner1_latlon", None), getattr(args, "corner2_latlon", None)]
-    origin = _origin(args)
+    origin = given_origin(args)
     if all(v is not None for v in ned) and all(v is None for v in geo):
         return tuple(ned[0]), tuple(ned[1]), origin  # type: ignore[return-value]
     if all(v is not None for v in geo) and all(v is None for v in ned):

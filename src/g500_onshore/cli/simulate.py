@@ -14,7 +14,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from .common import CommandError, emit_json, parse_pair
+from .common import CommandError, emit_json, given_origin, parse_pair
 from .ident_data import SEED
 
 
@@ -96,14 +96,7 @@ def run(args: argparse.Namespace) -> int:
     from ..params import ParameterError, load_mission, load_scenario, load_vehicle, scenario_from_mapping
     from ..sim.loop import simulate_mission
 
-    origin = None
-    if getattr(args, "origin", None) is not None:
-        from ..geodesy import check_origin
-
-        try:
-            origin = check_origin(tuple(args.origin))
-        except ValueError as exc:
-            raise CommandError(f"--origin: {exc}") from None
+    origin = given_origin(args)
     mission = load_mission(args.mission, origin)
     origin = origin or mission.latlon_origin      # a COLA2 mission's own origin is the navigator's
     settings = list(getattr(args, "settings", None) or [])
