@@ -23,8 +23,8 @@ The vehicle side (``~vehicle_side``, default: the scenario's ``vehicle_side``, `
   - publishes its controller's setpoints on ``controller/thruster_setpoints`` at 10 Hz of
     simulated time framed ``girona500/base_link`` (zeros while the thrusters are disabled,
     the zero-velocity hold below 1 m with no request) and what it merged on
-    ``controller/merged_body_force_req`` (``goal.requester``: whose request won, "" for the
-    hold), the emergency surface framed
+    ``controller/merged_body_force_req`` (``goal.requester``: whose request won,
+    ``controller/zero_velocity_hold`` for the hold, "" for zeros), the emergency surface framed
     ``safety`` while EMERGENCY_SURFACE is in force, ``teleoperation/ack`` "N ok" each second,
     ``safety_supervisor/status`` (``cola2_msgs/SafetySupervisorStatus``) every
     ``safety_status_period`` (1 s, ``config/cola2_girona500.yaml``) and
@@ -394,7 +394,8 @@ class SimVehicleNode:
 
     def _publish_merged(self, stamp: Any, out: Any) -> None:
         """The controller's merged request of this cycle: its wrench (X, Y, Z, N) and, as
-        ``goal.requester``, the requester whose request won ("" for the hold or zeros)."""
+        ``goal.requester``, the requester whose request won (``controller/zero_velocity_hold``
+        for the controller's own hold, "" while it outputs zeros)."""
         msg = self._BodyForceReq()
         msg.header.stamp = stamp
         msg.header.frame_id = out.frame_id

@@ -236,3 +236,22 @@ def test_the_controller_wrench_comes_with_an_autonomy_command() -> None:
     r = c.step(1.0)
     assert r.command.source == "autonomy" and r.wrench is not None and len(r.wrench) == 4
     assert r.wrench[0] > 0.0                      # forward along the first leg
+
+
+def test_the_predictors_disturbance_estimate_survives_a_restart() -> None:
+    """What the model misses (the loop predictor's disturbance estimate) is a property of the
+    vehicle and the water: a restarted bridge takes it back from the state file instead of
+    learning it again; a malformed value is ignored (the estimate starts from zero)."""
+    c = make_cycle()
+    assert c.predictor is not None
+    c.predictor.disturbance = [1.5, -2.0, 40.0, 0.25]
+    state = c.snapshot()
+    assert state["disturbance"] == [1.5, -2.0, 40.0, 0.25]
+    c2 = make_cycle()
+    c2.restore(state)
+    assert list(c2.predictor.disturbance) == [1.5, -2.0, 40.0, 0.25]
+    for bad in ([1.0, 2.0, 3.0], [1.0, float("nan"), 0.0, 0.0], [True, 0.0, 0.0, 0.0], "x", None):
+        c3 = make_cycle()
+        before = list(c3.predictor.disturbance)
+        c3.restore(dict(state, disturbance=bad))
+        assert list(c3.predictor.disturbance) == before

@@ -142,3 +142,17 @@ def test_body_force_emergency_surface_takes_the_thrusters_within_1_5_s_and_keeps
     assert all(f == "safety" for t, f in after if t >= took)        # for as long as it lasts
     assert loop.cycle.arbiter.vehicle_safety and "EMERGENCY_SURFACE" in loop.cycle.arbiter.recovery_text
     assert not loop.cycle.resume(60.0)[0]                            # no resume while it stands
+
+
+def test_a_lossy_link_does_not_end_the_mission_through_the_safety_status_rule(mission):
+    """The robustness grid's 30 % loss: the vehicle's 1 Hz supervisor status is lost four in a
+    row often enough that the old 4.5 s freshness latch ended this mission at t = 138.6 s
+    (seed 2); with config/bridge.yaml's timeouts.safety_status (9.5 s: nine in a row) it
+    completes. The rule itself still acts: with 4.5 s the same run latches."""
+    from g500_onshore.params import load_bridge
+
+    lossy = load_scenario("paper", {"link.loss": 0.3, "seed": 2})
+    s = simulate_mission(mission, lossy).summary
+    assert s["completed"], s.get("stop")
+    strict = simulate_mission(mission, lossy, bridge=load_bridge(overrides={"timeouts.safety_status": 4.5})).summary
+    assert not strict["completed"]
