@@ -14,6 +14,7 @@
   <arg name="output_mode" default="" doc="setpoints | body_force (empty: config/bridge.yaml's output.mode)"/>
   <arg name="thruster_check_required" default="true" doc="false: the operator overrides the pre-dive thruster check (autonomy allowed before it passed)"/>
   <arg name="enable_thrusters" default="false" doc="call the vehicle's controller/enable_thrusters when autonomy starts"/>
+  <arg name="navigation_publishers" default="" doc="YAML list of the node names whose NavSts is fused, e.g. [/girona500/navigator] (empty: config/bridge.yaml's access.navigation_publishers)"/>
 
   <param if="$(arg use_sim_time)" name="/use_sim_time" value="true"/>
   <node pkg="g500_onshore" type="onshore_node" name="onshore" output="screen" required="$(arg required)">
@@ -30,5 +31,6 @@
     <param name="output_mode" value="$(arg output_mode)"/>
     <param name="bridge/thruster_check/required" value="$(arg thruster_check_required)"/>
     <param name="bridge/cola2/enable_thrusters" value="$(arg enable_thrusters)"/>
+    <rosparam if="$(eval navigation_publishers != '')" param="navigation_publishers" subst_value="true">$(arg navigation_publishers)</rosparam>
   </node>
 </launch>

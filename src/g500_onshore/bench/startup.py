@@ -61,10 +61,55 @@ def startup_times(runs: int = RUNS) -> tuple[list[float], list[float]]:
     return sim, peer
 
 
+#: this process's node name: the bridge's subscriber of setpoints and its navigator
+READY_NODE = "g500_bench_ready"
+
+
+class _Navigator:
+    """A COLA2 navigator at rest (4 m deep, a valid fix, centimetre noise) publishing NavSts
+    at 20 Hz of wall time from a thread of this process, until :meth:`stop`."""
+
+    def __init__(self, topic: str) -> None:
+        import threading
+
+        import rospy
+
+        from ..interfaces import rospy_class
+
+        self._pub = rospy.Publisher(topic, rospy_class("NavSts"), queue_size=10, tcp_nodelay=True)
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, name="bench-navigator", daemon=True)
+        self._thread.start()
+
+    def _run(self) -> None:
+        from ..records import NavSample
+        from ..ros.convert import sample_to_navsts
+
+        import random
+
+        rng = random.Random(8)       # centimetre noise: a stream of identical fixes is "frozen"
+        while not self._stop.wait(0.05):
+            t = time.time()
+            self._pub.publish(sample_to_navsts(NavSample(
+                stamp=t, north=rng.gauss(0.0, 0.01), east=rng.gauss(0.0, 0.01), depth=4.0 + rng.gauss(0.0, 0.005),
+                yaw=rng.gauss(0.0, 0.002), latitude=41.777, longitude=3.033,
+                origin_latitude=41.777, origin_longitude=3.033, altitude=10.0,
+                position_variance=(0.01, 0.01, 0.0025), orientation_variance=(1e-4, 1e-4, 1e-4))))
+
+    def stop(self) -> None:
+        self._stop.set()
+        self._thread.join(timeout=1.0)
+        self._pub.unregister()
+
+
 def bridge_ready_times(runs: int = 3, timeout: float = 30.0) -> list[float]:
     """Wall seconds from starting ``scripts/onshore_node`` to the first of its setpoints that
-    a subscriber in this process receives (the bridge streams setpoints from its first cycle,
-    zeros while it has no navigation), ``runs`` times against one private ``roscore``."""
+    a subscriber in this process receives, ``runs`` times against one private ``roscore``.
+    A bridge with no autonomy publishes nothing (issue 20: nothing that outranks the
+    vehicle), so this process is the vehicle's navigator too (a NavSts at rest at 20 Hz) and
+    the bridge starts its mission at once in ``setpoints`` mode, with no pre-dive check (no
+    vehicle in the water): the first setpoints with thrust (the zeros of its "no navigation"
+    failsafe before the first fix do not count) are its first autonomous cycle."""
     import os
     import tempfile
 
@@ -91,13 +136,18 @@ def bridge_ready_times(runs: int = 3, timeout: float = 30.0) -> list[float]:
                 raise RuntimeError("roscore did not come up")
             time.sleep(0.1)
         got: list[float] = []
-        rospy.init_node("g500_bench_ready", anonymous=True, disable_signals=True)
-        sub = rospy.Subscriber(load_topics().thruster_setpoints, rospy_class("Setpoints"),
-                               lambda _m: got.append(time.monotonic()), queue_size=10)
+        rospy.init_node(READY_NODE, disable_signals=True)
+        topics = load_topics()
+        sub = rospy.Subscriber(topics.thruster_setpoints, rospy_class("Setpoints"),
+                               lambda m: any(m.setpoints) and got.append(time.monotonic()), queue_size=10)
+        navigator = _Navigator(topics.navigation)
         for _ in range(runs):
             got.clear()
             t0 = time.monotonic()
-            node = subprocess.Popen([sys.executable, str(PACKAGE_ROOT / "scripts" / "onshore_node"), "_state_file:="],
+            node = subprocess.Popen([sys.executable, str(PACKAGE_ROOT / "scripts" / "onshore_node"), "_state_file:=",
+                                     "_restore_state:=false", "_autostart:=true", "_output_mode:=setpoints",
+                                     "_bridge/thruster_check/required:=false",
+                                     f"_navigation_publishers:=[/{READY_NODE}]"],
                                     env=env, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT,
                                     start_new_session=True)
             while not got and time.monotonic() - t0 < timeout:
@@ -105,6 +155,7 @@ def bridge_ready_times(runs: int = 3, timeout: float = 30.0) -> list[float]:
             out.append(got[0] - t0 if got else float("inf"))
             stop_group(node, grace=5.0)
         sub.unregister()
+        navigator.stop()
         rospy.signal_shutdown("bench done")
     finally:
         stop_group(core, grace=5.0)

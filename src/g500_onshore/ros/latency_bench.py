@@ -4,8 +4,10 @@
 group, also on error):
 
 1. ``roscore`` on a free port of 127.0.0.1 (its own ``ROS_HOME`` in a temporary folder);
-2. the real onshore bridge, ``roslaunch launch_xml/onshore.launch autostart:=true`` (default
-   harbour mission, wall clock: no ``/use_sim_time``, no state file);
+2. the real onshore bridge, ``roslaunch launch_xml/onshore.launch autostart:=true
+   output_mode:=setpoints thruster_check_required:=false navigation_publishers:=[/latency_bench_client]``
+   (default harbour mission, wall clock: no ``/use_sim_time``, no state file; the article's
+   output, no pre-dive check with no vehicle in the water, the client as the navigator);
 3. an *echo* node (``python -m g500_onshore.ros.latency_bench echo``): a second subscriber of
    the navigation topic (tcp_nodelay) that republishes, for every NavSts, its stamp and the
    wall time its callback started;
@@ -57,6 +59,8 @@ __all__ = ["measure", "analyse", "main"]
 
 ROOT = PACKAGE_ROOT
 ONSHORE_LAUNCH = ROOT / "launch_xml" / "onshore.launch"
+#: the client's node name: the navigator whose NavSts the bridge fuses (``navigation_publishers``)
+CLIENT_NODE = "latency_bench_client"
 ECHO_TOPIC = "/latency_bench/navigation_echo"
 NAV_TOPIC = "/girona500/navigator/navigation"
 SP_TOPIC = "/girona500/controller/thruster_setpoints"
@@ -178,8 +182,11 @@ def measure(duration: float = DEFAULT_DURATION, warmup: float = DEFAULT_WARMUP,
         try:
             core = procs.start("roscore", ["roscore", "-p", str(port)])
             _wait_master(env["ROS_MASTER_URI"], core, start_timeout)
+            # the article's mode (NavSts -> the setpoints it causes), no pre-dive check: there
+            # is no vehicle in the water here (onshore.launch defaults to a real vehicle's)
             procs.start("bridge", ["roslaunch", "--wait", str(ONSHORE_LAUNCH), "autostart:=true",
-                                   "state_file:=", "restore_state:=false"])
+                                   "state_file:=", "restore_state:=false", "output_mode:=setpoints",
+                                   "thruster_check_required:=false", f"navigation_publishers:=[/{CLIENT_NODE}]"])
             procs.start("echo", [sys.executable, "-m", "g500_onshore.ros.latency_bench", "echo"])
             client = procs.start("client", [sys.executable, "-m", "g500_onshore.ros.latency_bench", "client",
                                             "--duration", str(duration), "--warmup", str(warmup),
@@ -194,6 +201,9 @@ def measure(duration: float = DEFAULT_DURATION, warmup: float = DEFAULT_WARMUP,
                 raise RuntimeError(f"latency client failed (exit {client.returncode}):\n{procs.tail('client')}\n"
                                    f"bridge log:\n{procs.tail('bridge')}")
             res = json.loads(result_file.read_text())
+            if not res.get("matched"):
+                raise RuntimeError(f"no setpoints matched a navigation message ({res.get('setpoints', 0)} setpoints "
+                                   f"received): the bridge did not drive; bridge log:\n{procs.tail('bridge')}")
         finally:
             procs.stop_all()
     res["wall_time"] = time.monotonic() - t0
@@ -230,7 +240,7 @@ def _client(duration: float, warmup: float, start_timeout: float, out: str, seed
     from ..records import NavSample
     from .convert import sample_to_navsts, to_sec
 
-    rospy.init_node("latency_bench_client", disable_signals=True)
+    rospy.init_node(CLIENT_NODE, disable_signals=True)
     lock = threading.Lock()
     setpoints: list[tuple[float, float]] = []
     echoes: dict[float, float] = {}

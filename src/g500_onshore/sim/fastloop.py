@@ -78,8 +78,10 @@ def load() -> Any:
 def compile_all(recompile: bool = False) -> None:
     """Compile the whole-mission kernel into numba's disk cache (``make setup``, through
     :func:`.kernels.compile_all`): one short mission flown, so that no mission ever compiles.
-    ``recompile``: compile again even when the cache holds it (numba's cache checks this
-    kernel's own file only, not the ``_numba_kernels`` functions compiled into it)."""
+    ``recompile``: compile again when the warm-up loaded the kernel from the cache (numba's
+    cache checks this kernel's own file only, not the ``_numba_kernels`` functions compiled
+    into it); a warm-up that compiled it (a fresh clone: no cache) has nothing to redo, which
+    saves ~25 s of ``make setup``."""
     from ..params import parse_mission, parse_scenario
 
     mission = parse_mission({"waypoints": [[0.0, 0.0, 1.0], [10.0, 0.0, 1.0]]}, "warm-up")
@@ -87,8 +89,10 @@ def compile_all(recompile: bool = False) -> None:
     summary = simulate_fast(mission, scenario).summary
     if summary["engine"] != "fast":
         raise RuntimeError(f"the fast loop did not fly the warm-up mission: {summary['engine_reason']}")
-    if recompile:
-        load().fly.recompile()
+    fly = load().fly
+    stats = getattr(fly, "stats", None)          # numba's Dispatcher.stats: cache hits / misses
+    if recompile and (stats is None or stats.cache_hits):
+        fly.recompile()
 
 
 def supports(mission: MissionSpec, scenario: ScenarioParams, controller: ControllerParams | None = None,

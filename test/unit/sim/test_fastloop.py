@@ -107,3 +107,19 @@ def test_a_campaign_run_gives_the_same_row_on_both_engines() -> None:
     _, readable = fly(RunTask(run.index, GRID.mission, run.scenario, engine="readable"))
     assert {k: v for k, v in fast.items() if k != "wall_time"} == \
         {k: v for k, v in readable.items() if k != "wall_time"}
+
+
+@pytest.mark.parametrize("hits, recompiled", [({}, False), ({"sig": 1}, True)])
+def test_make_setup_recompiles_only_a_kernel_loaded_from_the_cache(monkeypatch, hits, recompiled) -> None:
+    """``compile_all(recompile=True)`` (make setup): a warm-up that compiled the kernel (no
+    cache, a fresh clone) is not compiled twice; one that loaded it from numba's cache is
+    compiled again (that cache does not see changes to the helper kernels compiled into it)."""
+    from collections import Counter
+    from types import SimpleNamespace
+
+    calls = []
+    fly = SimpleNamespace(stats=SimpleNamespace(cache_hits=Counter(hits)), recompile=lambda: calls.append(1))
+    monkeypatch.setattr(fastloop, "load", lambda: SimpleNamespace(fly=fly))
+    monkeypatch.setattr(fastloop, "simulate_fast", lambda m, s: SimpleNamespace(summary={"engine": "fast"}))
+    fastloop.compile_all(recompile=True)
+    assert bool(calls) is recompiled
