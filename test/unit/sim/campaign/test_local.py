@@ -122,7 +122,10 @@ def test_another_campaigns_out_is_refused(campaign_file: Path, tmp_path: Path, c
 def test_ctrl_c_keeps_finished_rows_and_the_rerun_finishes(tmp_path: Path) -> None:
     f = write_campaign(tmp_path / "c.yaml", grid={"link.delay": [0.0, 0.1]}, seeds=30)
     out = tmp_path / "out"
-    g500 = [str(Path(sys.executable).with_name("g500")), "campaign", str(f), "--workers", "1", "--out", str(out)]
+    # the readable engine (~0.3 s a run): the fast one flies these 60 runs in about a second,
+    # so the interrupt could land after the last (the runner's Ctrl-C handling is the same)
+    g500 = [str(Path(sys.executable).with_name("g500")), "campaign", str(f), "--workers", "1", "--out", str(out),
+            "--engine", "readable"]
     proc = subprocess.Popen(g500, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         deadline = time.monotonic() + 120
