@@ -119,6 +119,15 @@ def test_another_campaigns_out_is_refused(campaign_file: Path, tmp_path: Path, c
     assert "another campaign" in capsys.readouterr().err
 
 
+def _interruptible() -> None:
+    """In the child before exec: SIGINT delivered and at its default, as at a terminal, whatever
+    this test process (a pytest-xdist worker that ran other tests) did to its own disposition
+    or mask; both are inherited across exec. Twice on a fresh clone's full unit part the
+    campaign ran all 60 runs and exited 0 after the SIGINT, which never happens alone."""
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, [signal.SIGINT])
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_ctrl_c_keeps_finished_rows_and_the_rerun_finishes(tmp_path: Path) -> None:
     f = write_campaign(tmp_path / "c.yaml", grid={"link.delay": [0.0, 0.1]}, seeds=30)
     out = tmp_path / "out"
@@ -126,7 +135,8 @@ def test_ctrl_c_keeps_finished_rows_and_the_rerun_finishes(tmp_path: Path) -> No
     # so the interrupt could land after the last (the runner's Ctrl-C handling is the same)
     g500 = [str(Path(sys.executable).with_name("g500")), "campaign", str(f), "--workers", "1", "--out", str(out),
             "--engine", "readable"]
-    proc = subprocess.Popen(g500, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(g500, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=_interruptible)
     try:
         deadline = time.monotonic() + 120
         while time.monotonic() < deadline and proc.poll() is None:
