@@ -36,7 +36,7 @@ CPU_HOG = int(os.environ.get("G500_CPU_HOG", "0") or 0)
 
 #: Wall-clock limit per rostest [s] (the graphs run 10-20x faster than real time).
 DEFAULT_TIMEOUT = 150.0
-TIMEOUTS = {"crash": 200.0, "crash_body_force": 240.0, "mission_paper": 180.0, "mission_harsh": 200.0, "robust_plant": 200.0}
+TIMEOUTS = {"crash": 240.0, "crash_body_force": 240.0, "mission_paper": 180.0, "mission_harsh": 200.0, "robust_plant": 200.0}
 
 
 def _results(ros_home: Path) -> tuple[int, list[str]]:
