@@ -11,6 +11,7 @@ loop. Bar: start-up <= 3x the numpy import.
 from __future__ import annotations
 
 import json
+import random
 import shutil
 import subprocess
 import sys
@@ -84,8 +85,6 @@ class _Navigator:
     def _run(self) -> None:
         from ..records import NavSample
         from ..ros.convert import sample_to_navsts
-
-        import random
 
         rng = random.Random(8)       # centimetre noise: a stream of identical fixes is "frozen"
         while not self._stop.wait(0.05):

@@ -15,7 +15,7 @@ import json
 import math
 import os
 import tempfile
-from typing import Any, Mapping
+from typing import Any, Callable, Mapping
 
 from ..records import waypoint_number
 
@@ -94,16 +94,18 @@ class StateFile:
                 pass
             raise
 
-    def save_if_due(self, snapshot: Mapping[str, Any], progress: Any, now: float, force: bool = False) -> bool:
+    def save_if_due(self, snapshot: Mapping[str, Any] | Callable[[], Mapping[str, Any]], progress: Any, now: float,
+                    force: bool = False) -> bool:
         """Save when ``force``d, when the progress changed (active waypoint, phase, source, mission
         state of a :class:`~g500_onshore.records.Progress`, or None), every :data:`SAVE_PERIOD`
         seconds otherwise, and when the clock went back. True when it saved; a failed save
-        raises and is tried again next time."""
+        raises and is tried again next time. ``snapshot`` may be a function that makes it:
+        then called only when a save is due (the bridge calls this every 10 Hz cycle)."""
         key = (None if progress is None else
                (progress.active_waypoint, progress.phase, progress.source, progress.mission_state))
         if not (force or key != self._last_key or now - self._last_save >= SAVE_PERIOD or now < self._last_save):
             return False
-        self.save(snapshot, now)
+        self.save(snapshot() if callable(snapshot) else snapshot, now)
         self._last_key, self._last_save = key, now
         return True
 

@@ -766,11 +766,13 @@ class OnshoreNode:
     def _persist(self, now: float, force: bool = False) -> None:
         if not self.state.path:
             return
-        try:
+        def snapshot() -> dict:
             with self._lock:
-                snap = self.cycle.snapshot()
+                return self.cycle.snapshot()
+
+        try:
             prog = self._last_result.progress if self._last_result is not None else None
-            self.state.save_if_due(snap, prog, now, force)
+            self.state.save_if_due(snapshot, prog, now, force)      # the snapshot only when a save is due
         except Exception as exc:  # noqa: BLE001 - persistence is best effort, never fatal
             self.rospy.logwarn_throttle(30.0, f"onshore: could not save state to {self.state.path}: {exc!r}")
 

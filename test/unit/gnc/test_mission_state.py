@@ -104,3 +104,17 @@ def test_saved_at_is_read_back(tmp_path) -> None:
     f.save({"guidance": {"phase": "tracking"}}, 42.5)
     g = StateFile(str(tmp_path / "s.json"), "k")
     assert g.load()[0] is not None and g.saved_at == 42.5
+
+
+def test_a_snapshot_function_is_called_only_when_a_save_is_due(tmp_path) -> None:
+    """The bridge hands its snapshot as a function every cycle: it is made only for a save."""
+    sf = StateFile(str(tmp_path / "s.json"), "k")
+    made = []
+
+    def snap() -> dict:
+        made.append(1)
+        return {"k": len(made)}
+
+    assert sf.save_if_due(snap, _progress(0), 0.0)
+    assert not sf.save_if_due(snap, _progress(0), 0.1) and not sf.save_if_due(snap, _progress(0), 0.2)
+    assert len(made) == 1 and sf.load()[0] == {"k": 1}
