@@ -51,7 +51,9 @@ $(NUMBA_STAMP): $(STAMP) $(NUMBA_SRC)
 	$(PY) -c "from g500_onshore.sim.kernels import compile_all; compile_all()"   # numba's disk cache: never compiled in a mission
 	touch $@
 
-# Both parts run on 2 processes (pytest-xdist). The unit part deals tests out one by one (a
+# The unit part runs on 2 processes (pytest-xdist), the ROS part on 3: its longest test, the
+# crash rostest, runs free at 2x for ~95 s and mostly waits, so two others run beside it
+# (test/conftest.py deals the longest first). The unit part deals tests out one by one (a
 # module-scoped fixture may be built once per process). The ROS part deals them out too: each
 # rostest, ROS-tool and catkin test starts its own master on its own port; the RViz test and the
 # netns missions share one process (xdist_group "desktop_and_netns") so that they never overlap.
@@ -59,7 +61,7 @@ $(NUMBA_STAMP): $(STAMP) $(NUMBA_SRC)
 # (test/unit/conftest.py checks). `make test` runs both parts and fails if either fails.
 UNIT_TESTS := -m "not rostest" -n 2
 # (the ROS part does not collect test/unit/ nor the doctests: ~6 s of CPU less)
-ROS_TESTS  := -m rostest -n 2 --dist loadgroup test --ignore=test/unit
+ROS_TESTS  := -m rostest -n 3 --dist loadgroup test --ignore=test/unit
 
 test: setup
 	@$(PY) -m pytest $(UNIT_TESTS); unit=$$?; $(PY) -m pytest $(ROS_TESTS); ros=$$?; \

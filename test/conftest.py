@@ -2,15 +2,18 @@
 so that no long one starts last and leaves the other process idle (longest-first scheduling)."""
 from __future__ import annotations
 
-#: node-id fragments of the longest ROS tests, longest first (durations of a quiet run, s)
+#: node-id fragments of the longest ROS tests, longest first (wall durations of a quiet run, s;
+#: the crash rostest runs free at 2x, so it is mostly waiting: the others run beside it)
 LONGEST_FIRST = (
-    "mission_harsh",       # 25
+    "[crash]",             # 95
+    "[cola2_vehicle]",     # 29
+    "test_netns.py",       # 27 (one group with the RViz test: they run one after the other)
+    "cola2_body_force_mission",  # 26
     "robust_plant",        # 24
-    "test_netns.py",       # 22 (one group with the RViz test: they run one after the other)
+    "[rate]",              # 22
+    "mission_harsh",       # 17
     "test_rviz.py",        # 17
-    "[rate]",              # 16
-    "mission_paper",       # 15
-    "[restart]",           # 15
+    "[restart]",           # 17
 )
 
 

@@ -4,6 +4,7 @@ losses, currents, seeds), outages that latch the bridge's safety, a start off th
 waypoint, a pure descent leg; the scope function and the fallback to the readable loop."""
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import replace
 
@@ -20,7 +21,14 @@ from g500_onshore.sim.loop import simulate_mission                          # no
 
 KW = dict(vehicle=load_vehicle(), controller=load_controller(), bridge=load_bridge())
 GRID = load_campaign("config/campaigns/robustness.yaml")
-RUNS = expand(GRID)
+
+
+@functools.lru_cache(maxsize=None)
+def _runs() -> list:
+    """The grid's 5184 runs, expanded on first use (2 s: not at collection, in every worker)."""
+    return expand(GRID)
+
+
 #: a deterministic sample of the 5184 cells: all six plants, lag 0 / 0.2 s, thrust 1 / 0.85,
 #: delay 0 / 0.15 / 0.3 / 0.5 s, loss 5 / 30 %, currents of 0 / 0.2 / 0.4 m/s, seeds 1-3
 CELLS = (0, 777, 1555, 2333, 3111, 3889, 4667, 5183)
@@ -45,7 +53,7 @@ def _both(mission, scenario) -> tuple[dict, dict]:
 
 @pytest.mark.parametrize("index", CELLS)
 def test_a_robustness_grid_cell_flies_identically(index: int) -> None:
-    run = RUNS[index]
+    run = _runs()[index]
     # the cell as the grid flies it, but for the time limit: 200 s (the harbour mission takes
     # 181 s; a cell that fails it would fly on to 600 s, which the test need not wait for)
     fast, readable = _both(GRID.mission, parse_scenario({**run.scenario, "max_time": 200.0}))
@@ -102,7 +110,7 @@ def test_what_the_kernel_does_not_implement_falls_back_to_the_readable_loop() ->
 
 
 def test_a_campaign_run_gives_the_same_row_on_both_engines() -> None:
-    run = RUNS[CELLS[3]]
+    run = _runs()[CELLS[3]]
     _, fast = fly(RunTask(run.index, GRID.mission, run.scenario, engine="fast"))
     _, readable = fly(RunTask(run.index, GRID.mission, run.scenario, engine="readable"))
     assert {k: v for k, v in fast.items() if k != "wall_time"} == \

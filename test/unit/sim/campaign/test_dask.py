@@ -28,13 +28,21 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-def _stop(procs: list[subprocess.Popen]) -> None:
+def _stop(procs: list[subprocess.Popen], grace: float) -> None:
+    """Lets the processes end by themselves for ``grace`` seconds, then terminates what is left
+    (a SIGTERM during a worker's own close hangs it: 20 s each, seen under the full unit part)."""
+    end = time.monotonic() + grace
+    for p in procs:
+        try:
+            p.wait(timeout=max(0.0, end - time.monotonic()))
+        except subprocess.TimeoutExpired:
+            pass
     for p in reversed(procs):
         if p.poll() is None:
             p.terminate()
     for p in reversed(procs):
         try:
-            p.wait(timeout=20)
+            p.wait(timeout=5)
         except subprocess.TimeoutExpired:
             p.kill()
             p.wait(timeout=10)
@@ -61,13 +69,15 @@ def cluster(tmp_path: Path):
         with Client(address, timeout=60) as c:
             c.wait_for_workers(2, timeout=120)
         yield address
+        grace = 0.0
         try:   # as a cluster's users stop it: the scheduler closes its workers (SIGTERM takes ~20 s)
             with Client(address, timeout=10) as c:
                 c.shutdown()
+            grace = 15.0
         except OSError:
             pass
     finally:
-        _stop(procs)
+        _stop(procs, grace)
         log.close()
 
 
