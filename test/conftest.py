@@ -1,4 +1,4 @@
-"""The ROS part (``make test-ros``) is dealt out to two processes: its longest tests go first,
+"""The ROS part (``make test-ros``) is dealt out to three processes: its longest tests go first,
 so that no long one starts last and leaves the other process idle (longest-first scheduling)."""
 from __future__ import annotations
 
@@ -6,9 +6,9 @@ from __future__ import annotations
 #: the crash rostest runs free at 2x, so it is mostly waiting: the others run beside it)
 LONGEST_FIRST = (
     "[crash]",             # 95
+    "cola2_body_force_mission",  # 47 (5x)
     "[cola2_vehicle]",     # 29
     "test_netns.py",       # 27 (one group with the RViz test: they run one after the other)
-    "cola2_body_force_mission",  # 26
     "robust_plant",        # 24
     "[rate]",              # 22
     "mission_harsh",       # 17
