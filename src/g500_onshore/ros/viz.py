@@ -17,7 +17,9 @@ names come from ``config/bridge.yaml`` (``viz.frames``).
 * :func:`mission_markers` — ``visualization_msgs/MarkerArray``: the coverage rectangle, the
   legs, each waypoint's sphere of acceptance (Eq. 17) with its number, the active target and
   leg highlighted;
-* :func:`track_path` — ``nav_msgs/Path`` of the decimated track (``gnc/track.py``).
+* :func:`track_path` — ``nav_msgs/Path`` of the decimated track (``gnc/track.py``);
+  :func:`track_path_serialized` the same bytes, serialized by numpy (what the bridge sends:
+  the readable builder cost its control cycle 40 % on the p99 once the track was full).
 """
 from __future__ import annotations
 
@@ -27,8 +29,8 @@ from typing import Any, Sequence
 from ..params import VizSettings
 from .convert import to_stamp
 
-__all__ = ["odometry", "transform", "mission_markers", "track_path", "yaw_quaternion", "UNKNOWN_VARIANCE",
-           "VizPublisher"]
+__all__ = ["odometry", "transform", "mission_markers", "track_path", "track_path_serialized", "decoded",
+           "yaw_quaternion", "UNKNOWN_VARIANCE", "VizPublisher"]
 
 #: variance reported for what the 4-DOF filter does not estimate (roll, pitch, p, q) [rad^2]
 UNKNOWN_VARIANCE = 1.0e6
@@ -175,6 +177,93 @@ def track_path(points: Sequence[Sequence[float]], stamp: float, frame_id: str) -
     return path
 
 
+def track_path_serialized(points: Sequence[Sequence[float]], stamp: float, frame_id: str) -> Any:
+    """:func:`track_path`'s message with its poses serialized at once by numpy: the same bytes
+    on the wire, without 2000 ``PoseStamped`` objects built, serialized and dropped every
+    second. Built that way, the track cost the bridge's next control cycles 40 % on their p99
+    CPU time once it held its 2000 points (``make soak``: 0.24 ms in the first tenth, 0.33 ms in
+    the last; headless, 153-174 us without it, 215-242 us with it). The message is a
+    ``nav_msgs/Path`` whose ``poses`` stay empty in this process (a subscriber receives them);
+    :func:`decoded` gives the message a subscriber gets."""
+    import numpy as np
+
+    fid = frame_id.encode("utf-8")
+    pts = np.array(points, dtype=np.float64).reshape(len(points), -1)[:, :4] if len(points) else np.zeros((0, 4))
+    t = np.where(pts[:, 0] > 0.0, pts[:, 0], 0.0)         # max(0.0, t) of track_path (NaN too)
+    fields = [("seq", "<u4"), ("secs", "<u4"), ("nsecs", "<u4"), ("frame_len", "<u4")]
+    if fid:
+        fields.append(("frame", f"S{len(fid)}"))
+    rec = np.zeros(len(pts), dtype=np.dtype(fields + [("pose", "<f8", (7,))]))
+    if len(pts):
+        if not np.isfinite(t).all() or t.max() >= 2.0 ** 32:
+            to_stamp(float(t[~(np.isfinite(t) & (t < 2.0 ** 32))][0]))   # ConversionError, as track_path
+        secs = np.floor(t)
+        nsecs = np.round((t - secs) * 1e9)                 # records.split_stamp, elementwise
+        carry = nsecs >= 1e9
+        secs, nsecs = np.where(carry, secs + 1.0, secs), np.where(carry, nsecs - 1e9, nsecs)
+        rec["secs"], rec["nsecs"] = secs, nsecs
+    rec["frame_len"] = len(fid)
+    if fid:
+        rec["frame"] = fid
+    rec["pose"][:, 0:3] = pts[:, 1:4]
+    rec["pose"][:, 6] = 1.0
+    msg = _serialized_path_class()(rec.tobytes(), len(pts))
+    msg.header.stamp = to_stamp(stamp)
+    msg.header.frame_id = frame_id
+    return msg
+
+
+_SERIALIZED_PATH: Any = None
+
+
+def _serialized_path_class() -> Any:
+    """``nav_msgs/Path`` whose ``serialize`` writes its header and then poses serialized
+    beforehand (rospy sets ``header.seq`` and then calls ``serialize``)."""
+    global _SERIALIZED_PATH
+    if _SERIALIZED_PATH is None:
+        import struct
+
+        from nav_msgs.msg import Path
+
+        head, count = struct.Struct("<3I"), struct.Struct("<I")
+
+        class SerializedPath(Path):
+            __slots__ = ("_poses_bytes", "_n_poses")
+
+            def __init__(self, poses_bytes: bytes = b"", n_poses: int = 0) -> None:
+                super().__init__()
+                self._poses_bytes, self._n_poses = poses_bytes, n_poses
+
+            @property
+            def n_poses(self) -> int:
+                return self._n_poses
+
+            def serialize(self, buff: Any) -> None:
+                h = self.header
+                fid = h.frame_id.encode("utf-8")
+                buff.write(head.pack(h.seq, h.stamp.secs, h.stamp.nsecs))
+                buff.write(count.pack(len(fid)))
+                buff.write(fid)
+                buff.write(count.pack(self._n_poses))
+                buff.write(self._poses_bytes)
+
+        _SERIALIZED_PATH = SerializedPath
+    return _SERIALIZED_PATH
+
+
+def decoded(msg: Any) -> Any:
+    """The message a subscriber receives for ``msg`` (serialized, then deserialized into its
+    ROS type: a :func:`track_path_serialized` message's poses become visible)."""
+    import io
+
+    buf = io.BytesIO()
+    msg.serialize(buf)
+    cls = type(msg)
+    while cls.__name__ == "SerializedPath":
+        cls = cls.__mro__[1]
+    return cls().deserialize(buf.getvalue())
+
+
 # --------------------------------------------------------------------------- the node's part
 
 class VizPublisher:
@@ -246,4 +335,4 @@ class VizPublisher:
         n = len(self.track.points)
         if n != self._track_len_sent and (now - self._track_sent_at >= self.s.track_period or now < self._track_sent_at):
             self._track_sent_at, self._track_len_sent = now, n
-            self.pub_track.publish(track_path(self.track.points, now, self.s.world_frame))
+            self.pub_track.publish(track_path_serialized(self.track.points, now, self.s.world_frame))

@@ -101,8 +101,47 @@ def test_publisher_resends_markers_on_change_and_throttles_track() -> None:
     assert len(pubs["/m"].sent) == 2                   # changed once, then unchanged
     assert len(pubs["/o"].sent) == 100 and len(pubs["/tf"].sent) == 100
     assert 8 <= len(pubs["/t"].sent) <= 11             # at most one per second
-    lens = [len(m.poses) for m in pubs["/t"].sent]
+    lens = [len(viz.decoded(m).poses) for m in pubs["/t"].sent]
     assert lens == sorted(lens) and lens[-1] >= 3
+    assert [m.n_poses for m in pubs["/t"].sent] == lens
+
+
+def _wire(msg, seq=7):
+    """The bytes rospy sends for ``msg`` (it sets the top-level header's seq, then serializes)."""
+    import io
+
+    msg.header.seq = seq
+    buf = io.BytesIO()
+    msg.serialize(buf)
+    return buf.getvalue()
+
+
+@pytest.mark.parametrize("frame", [WORLD, "", "m\u00f3n_ned"])
+def test_serialized_track_is_the_readable_track_byte_for_byte(frame) -> None:
+    import random
+
+    rng = random.Random(3)
+    for n in (0, 1, 5, 2000):
+        pts = [(rng.choice([rng.uniform(-5.0, 9000.0), 0.9999999999, 12.0000000004, 2.5e9, -1.0, -0.0, math.nan]),
+                rng.uniform(-500, 500), rng.uniform(-500, 500), rng.uniform(0, 100)) for _ in range(n)]
+        assert _wire(viz.track_path_serialized(pts, 123.4567, frame)) == _wire(viz.track_path(pts, 123.4567, frame))
+    back = viz.decoded(viz.track_path_serialized([(1.5, 2.0, -3.0, 4.0)], 2.0, frame))
+    assert type(back).__name__ == "Path" and back.header.frame_id == frame
+    (ps,) = back.poses
+    assert (ps.header.stamp.secs, ps.header.stamp.nsecs, ps.header.frame_id) == (1, 500_000_000, frame)
+    assert (ps.pose.position.x, ps.pose.position.y, ps.pose.position.z, ps.pose.orientation.w) == (2.0, -3.0, 4.0, 1.0)
+
+
+@pytest.mark.parametrize("t", [math.inf, 2.0 ** 32])
+def test_serialized_track_refuses_what_the_readable_one_refuses(t) -> None:
+    from g500_onshore.ros.convert import ConversionError
+
+    pts = [(1.0, 0.0, 0.0, 4.0), (t, 1.0, 0.0, 4.0)]
+    with pytest.raises(ConversionError) as readable:
+        viz.track_path(pts, 2.0, WORLD)
+    with pytest.raises(ConversionError) as fast:
+        viz.track_path_serialized(pts, 2.0, WORLD)
+    assert str(fast.value) == str(readable.value)
 
 
 @pytest.mark.parametrize("key,value,text", [
