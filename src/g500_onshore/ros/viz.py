@@ -19,7 +19,7 @@ names come from ``config/bridge.yaml`` (``viz.frames``).
   leg highlighted;
 * :func:`track_path` — ``nav_msgs/Path`` of the decimated track (``gnc/track.py``);
   :func:`track_path_serialized` the same bytes, serialized by numpy (what the bridge sends:
-  the readable builder cost its control cycle 40 % on the p99 once the track was full).
+  building 2000 ``PoseStamped`` a second raised the control cycle's p99 by about 40 %).
 """
 from __future__ import annotations
 
@@ -180,9 +180,10 @@ def track_path(points: Sequence[Sequence[float]], stamp: float, frame_id: str) -
 def track_path_serialized(points: Sequence[Sequence[float]], stamp: float, frame_id: str) -> Any:
     """:func:`track_path`'s message with its poses serialized at once by numpy: the same bytes
     on the wire, without 2000 ``PoseStamped`` objects built, serialized and dropped every
-    second. Built that way, the track cost the bridge's next control cycles 40 % on their p99
-    CPU time once it held its 2000 points (``make soak``: 0.24 ms in the first tenth, 0.33 ms in
-    the last; headless, 153-174 us without it, 215-242 us with it). The message is a
+    second (0.6 ms instead of 13 ms a message of 2000 poses). Built that way, a full track
+    raised the p99 CPU time of the control cycles around it by about 40 % (headless, the
+    harbour mission twice: 117-174 us without it, 214-269 us with it, 121-157 us with this
+    one; ``make soak`` ran 13x -> 16x in lockstep). The message is a
     ``nav_msgs/Path`` whose ``poses`` stay empty in this process (a subscriber receives them);
     :func:`decoded` gives the message a subscriber gets."""
     import numpy as np
