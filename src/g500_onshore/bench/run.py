@@ -17,7 +17,7 @@ from .figure import Figure
 
 #: Areas in the order the table shows them: ``g500_onshore.bench.<area>.figures()``.
 AREAS = ("vehicle", "guidance", "navigation", "arbiter", "simulate", "startup", "robustness", "bags", "analysis",
-         "ident", "latency", "campaign", "profile", "grid", "cola2")
+         "ident", "latency", "campaign", "profile", "grid", "cola2", "viz")
 
 
 def _fmt(v: Any) -> str:
