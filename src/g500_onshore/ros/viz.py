@@ -259,9 +259,7 @@ def decoded(msg: Any) -> Any:
 
     buf = io.BytesIO()
     msg.serialize(buf)
-    cls = type(msg)
-    while cls.__name__ == "SerializedPath":
-        cls = cls.__mro__[1]
+    cls = type(msg).__mro__[1] if type(msg) is _SERIALIZED_PATH else type(msg)
     return cls().deserialize(buf.getvalue())
 
 
