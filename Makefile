@@ -8,6 +8,7 @@ SHELL := /bin/bash
 
 VENV     := $(CURDIR)/.venv
 PY       := $(VENV)/bin/python
+UV       := $(VENV)/bin/uv
 STAMP    := $(VENV)/.g500-setup
 # numba's disk cache of the compiled loop (sim/kernels.py, sim/fastloop.py): rebuilt when their sources change
 NUMBA_STAMP := $(VENV)/.g500-numba
@@ -35,12 +36,17 @@ help:
 
 setup: $(STAMP) $(NUMBA_STAMP)
 
-$(STAMP): requirements.txt setup.py tools/debian-packages.txt tools/install-debian-packages.sh
+$(STAMP): requirements.txt tools/setup-requirements.txt setup.py tools/debian-packages.txt tools/install-debian-packages.sh
 	tools/install-debian-packages.sh
 	[ -x $(PY) ] || /usr/bin/python3 -m venv --system-site-packages $(VENV)
-	$(PY) -m pip install -q --disable-pip-version-check -r requirements.txt
-	$(PY) -m pip install -q --disable-pip-version-check --no-build-isolation --no-deps -e .
+	@# the pins are installed by uv (itself pinned, tools/setup-requirements.txt): ~3 s where pip
+	@# took ~35 s, half of it compiling the bytecode of every installed module; the modules the
+	@# product imports are compiled below instead, by importing them
+	$(PY) -m pip install -q --disable-pip-version-check -r tools/setup-requirements.txt
+	$(UV) pip install -q --python $(PY) -r requirements.txt
+	$(UV) pip install -q --python $(PY) --no-build-isolation --no-deps -e .
 	$(PY) -m compileall -q -j 0 src test scripts   # the bytecode every test process would compile
+	$(PY) tools/warm_imports.py   # and that of the libraries they import
 	@mkdir -p $(ROS_HOME)
 	@# the operator's rostopic/rosmsg/rqt_plot on the COLA2 topics: a cola2_msgs package built
 	@# from the shipped definitions, only where no real cola2_msgs is installed

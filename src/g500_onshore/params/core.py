@@ -44,6 +44,12 @@ __all__ = [
 
 T = TypeVar("T")
 
+#: libyaml's safe loader where PyYAML was built with it (the wheels and Debian's package are):
+#: the same documents as ``yaml.SafeLoader``, ~10x faster. Every config file a process reads
+#: goes through it (a bridge reads several at start-up, a test builds parameters by the
+#: hundred: the pure-Python scanner was 3/4 of the arbiter's fuzz test).
+SAFE_LOADER: type = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 
 def _config_dir() -> Path:
     env = os.environ.get("G500_CONFIG_DIR")
@@ -107,7 +113,7 @@ def load_yaml(path: str | os.PathLike[str], what: str = "file") -> dict[str, Any
     except OSError as exc:
         raise ParameterError(what, f"cannot read {p}: {exc.strerror or exc}") from exc
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=SAFE_LOADER)
     except yaml.YAMLError as exc:
         raise YAMLSyntaxError(what, p, exc) from None
     if data is None:

@@ -5,7 +5,7 @@ import math
 
 import pytest
 
-from g500_onshore.params.core import (ParameterError, UnknownKeyError, apply_overrides, boolean, check_keys,
+from g500_onshore.params.core import (CONFIG_DIR, ParameterError, UnknownKeyError, apply_overrides, boolean, check_keys,
                                       flatten, index, integer, load_yaml, mapping, number, optional_number,
                                       parse_with_overrides, required, vector)
 
@@ -89,6 +89,21 @@ def test_load_yaml_errors_name_the_file_kind(tmp_path) -> None:
     with pytest.raises(ParameterError) as e:             # a syntax error: one line FILE:LINE:COL: ...
         load_yaml(p, "scenario")
     assert e.value.name == "scenario" and "\n" not in str(e.value)
-    assert str(e.value).startswith(f"{p}:3:1: scenario is not valid YAML: expected ',' or ']'")
+    # libyaml says "did not find expected ...", PyYAML's own scanner "expected ..."
+    assert str(e.value).startswith(f"{p}:3:1: scenario is not valid YAML: ")
+    assert "expected ',' or ']'" in str(e.value)
     p.write_text("")
     assert load_yaml(p) == {}
+
+
+def test_the_fast_loader_reads_every_config_file_as_pyyamls_own_safe_loader() -> None:
+    import yaml
+
+    from g500_onshore.params.core import SAFE_LOADER
+
+    assert SAFE_LOADER is getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    files = sorted(CONFIG_DIR.rglob("*.yaml"))
+    assert len(files) >= 5
+    for f in files:
+        text = f.read_text(encoding="utf-8")
+        assert yaml.load(text, Loader=SAFE_LOADER) == yaml.load(text, Loader=yaml.SafeLoader), f
