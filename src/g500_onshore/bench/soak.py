@@ -9,8 +9,12 @@ through ROS and collects the samples; this module turns them into :class:`Figure
   ``/diagnostics``, over its newest 1000 cycles) in the first and the last tenth of the
   mission: the median of the values published there, and their ratio. The bar (last / first
   <= 1.2) is on the control thread's CPU time, which a long mission would stretch if anything
-  grew with it, and which the neighbours on a shared machine do not (its wall-clock p99 is
-  printed beside it as a reference: it follows the machine's load);
+  grew with it, divided by the same ratio of a peer measured in the same run
+  (:mod:`.soak_reference`: the same ``ControlCycle.step`` timed the same way in a fresh process
+  beside the soak, flying short missions that leave nothing behind). A fixed workload's CPU
+  time drifts by tens of percent over minutes on a shared machine; the peer's ratio is that
+  drift, and the quotient is what grew in the bridge. The undivided ratio, the peer's and the
+  wall-clock p99's (it follows the machine's load) are printed beside it;
 * the bag's size per simulated hour; the track's points (the decimated ``nav_msgs/Path``,
   bounded) and the markers' count and serialised size, at the end.
 
@@ -41,6 +45,7 @@ class SoakSamples:
     rss: list[tuple[float, float]] = field(default_factory=list)
     p99: list[tuple[float, float]] = field(default_factory=list)
     cpu_p99: list[tuple[float, float]] = field(default_factory=list)
+    reference_p99: list[tuple[float, float]] = field(default_factory=list)   # the peer's, by simulated time
     track_points: list[tuple[float, int]] = field(default_factory=list)
     t_start: float = math.nan
     t_end: float = math.nan
@@ -75,7 +80,9 @@ def soak_figures(s: SoakSamples) -> list[Figure]:
         return a, b, (b / a if a > 0 else math.nan)
 
     p_first, p_last, ratio = tenths(s.cpu_p99)
+    r_first, r_last, r_ratio = tenths(s.reference_p99)
     w_first, w_last, w_ratio = tenths(s.p99)
+    relative = ratio / r_ratio if r_ratio > 0 else math.nan
     track_max = max((n for _, n in s.track_points), default=0)
     ok = s.completed
     return [
@@ -86,7 +93,11 @@ def soak_figures(s: SoakSamples) -> list[Figure]:
                     f"{len(s.rss)} samples"),
         Figure("soak: cycle p99 (CPU), first tenth", p_first, "ms"),
         Figure("soak: cycle p99 (CPU), last tenth", p_last, "ms"),
-        Figure("soak: cycle p99 (CPU) last / first tenth", ratio, "", Bar("<=", P99_RATIO_BAR), ok),
+        Figure("soak: cycle p99 (CPU) last / first tenth", ratio, "", note="the machine's drift included"),
+        Figure("soak: peer's cycle p99 (CPU) last / first tenth", r_ratio, "",
+               note=f"{r_first:.3f} / {r_last:.3f} ms: the same cycle in a fresh process beside (the machine's drift)"),
+        Figure("soak: cycle p99 (CPU) last / first tenth, relative to the peer's", relative, "",
+               Bar("<=", P99_RATIO_BAR), ok),
         Figure("soak: cycle p99 (wall) last / first tenth", w_ratio, "",
                note=f"{w_first:.3f} / {w_last:.3f} ms: follows the machine's load"),
         Figure("soak: bag size per simulated hour", s.bag_bytes / 1e6 / hours if hours > 0 else math.nan, "MB/h"),

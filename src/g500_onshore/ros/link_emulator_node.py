@@ -58,6 +58,7 @@ from .. import params as P
 from ..params.core import boolean
 from ..vehicle.link import LinkModel
 from . import params as RP
+from .pubsub import synchronous_publisher
 
 __all__ = ["LinkEmulatorNode", "Relay", "DEFAULT_RELAYS", "relay_class", "main"]
 
@@ -220,15 +221,16 @@ class LinkEmulatorNode:
 
         self._last_report = None
         self._clock_t = -math.inf
-        self.pub_ledger = rospy.Publisher(RP.get_str(get, "ledger_topic", LEDGER_TOPIC), Float64MultiArray,
-                                          queue_size=100, tcp_nodelay=True)
+        # the lockstep's bookkeeping, local to the simulation: written in this thread (ros/pubsub.py)
+        self.pub_ledger = synchronous_publisher(rospy, RP.get_str(get, "ledger_topic", LEDGER_TOPIC),
+                                                Float64MultiArray, tcp_nodelay=True)
         self._ledger_msg = Float64MultiArray
         from std_msgs.msg import Float64
 
-        self.pub_nav_ledger = rospy.Publisher(RP.get_str(get, "nav_ledger_topic", NAV_LEDGER_TOPIC),
-                                              Float64MultiArray, queue_size=200, tcp_nodelay=True)
-        self.pub_delivered = rospy.Publisher(RP.get_str(get, "delivered_topic", DELIVERED_TOPIC), Float64,
-                                             queue_size=200, tcp_nodelay=True)
+        self.pub_nav_ledger = synchronous_publisher(rospy, RP.get_str(get, "nav_ledger_topic", NAV_LEDGER_TOPIC),
+                                                    Float64MultiArray, tcp_nodelay=True)
+        self.pub_delivered = synchronous_publisher(rospy, RP.get_str(get, "delivered_topic", DELIVERED_TOPIC),
+                                                   Float64, tcp_nodelay=True)
         self._delivered_msg = Float64
         if bool(get("/use_sim_time", False)):
             from rosgraph_msgs.msg import Clock

@@ -123,6 +123,7 @@ from . import params as RP
 from .convert import ConversionError, safely, sample_to_navsts, setpoints_to_values, to_sec, to_stamp
 from .link_emulator_node import DELIVERED_TOPIC, LEDGER_TOPIC, NAV_LEDGER_TOPIC, header_stamp
 from .lockstep import BRIDGE_RECEIVED_TOPIC, LockstepGate, progress_answer
+from .pubsub import synchronous_publisher
 
 __all__ = ["SimVehicleNode", "main"]
 
@@ -226,16 +227,17 @@ class SimVehicleNode:
         NavSts = rospy_class("NavSts")
         Setpoints = rospy_class("Setpoints")
         self._clock_msg = Clock
-        self.pub_nav = rospy.Publisher(self.topics["navigation"], NavSts, queue_size=20, tcp_nodelay=True)
-        self.pub_truth = rospy.Publisher(self.topics["ground_truth"], NavSts, queue_size=20)
-        self.pub_clock = rospy.Publisher("/clock", Clock, queue_size=20) if self.publish_clock else None
+        # written in this thread (ros/pubsub.py): every node receives /clock at each clock step
+        self.pub_nav = synchronous_publisher(rospy, self.topics["navigation"], NavSts, tcp_nodelay=True)
+        self.pub_truth = synchronous_publisher(rospy, self.topics["ground_truth"], NavSts)
+        self.pub_clock = synchronous_publisher(rospy, "/clock", Clock) if self.publish_clock else None
         # what the thrusters apply (issue 21: the crash test watches the vehicle stop following a
         # dead bridge): [t, s1..s5] at the navigation rate, on ~applied_topic
         from std_msgs.msg import Float64MultiArray
 
         self._applied_msg = Float64MultiArray
-        self.pub_applied = rospy.Publisher(RP.get_str(get, "applied_topic", APPLIED_TOPIC), Float64MultiArray,
-                                           queue_size=20)
+        self.pub_applied = synchronous_publisher(rospy, RP.get_str(get, "applied_topic", APPLIED_TOPIC),
+                                                 Float64MultiArray)
         self.sub = rospy.Subscriber(self.topics["thruster_setpoints"], Setpoints, self._on_setpoints,
                                     queue_size=20, tcp_nodelay=True)
         self._me = rospy.get_name()

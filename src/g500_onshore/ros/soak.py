@@ -6,7 +6,8 @@ about 4 500 m of path, some 2.2 hours of simulated time), flies it with
 record``) on a private master with ``time_factor`` as high as asked (lockstep slows it to what
 the graph keeps up with), and samples meanwhile: the bridge's resident memory (``VmRSS`` of
 its process), its ``cycle_ms_p99`` and navigation rejections on ``/diagnostics``, the track's
-points and the markers. Prints the figures of :mod:`g500_onshore.bench.soak` against their
+points and the markers, and beside them the cycle p99 of a peer process
+(:mod:`g500_onshore.bench.soak_reference`: the machine's own drift, divided out of the bar). Prints the figures of :mod:`g500_onshore.bench.soak` against their
 bars and writes them to ``<out>/soak.json``; exit status 0 when every bar holds.
 
     g500 soak [--out DIR] [--lanes-length 240] [--width -180] [--scenario harsh] [--time-factor 200]
@@ -110,6 +111,18 @@ class _Collector:
         with self.lock:
             self.s.markers, self.s.marker_bytes = len(msg.markers), _size(msg)
 
+    def read_reference(self, stream: Any) -> None:
+        """The peer's p99 lines (:mod:`g500_onshore.bench.soak_reference`), each filed under the
+        mission's simulated time when it arrives (until the stream ends)."""
+        for line in stream:
+            try:
+                v = float(line)
+            except ValueError:
+                continue
+            with self.lock:
+                if self.t > 0.0 and math.isfinite(v):
+                    self.s.reference_p99.append((self.t, v))
+
 
 def soak_mission(lanes_length: float, width: float) -> dict[str, Any]:
     """The soak's survey as a mission mapping: lanes of ``lanes_length`` [m] northwards over the
@@ -144,6 +157,10 @@ def run_soak(out: str | None = None, lanes_length: float = 240.0, width: float =
         os.environ[k] = env[k]
     os.environ.pop("ROS_HOSTNAME", None)
     c = _Collector()
+    # the peer beside the bridge: its cycle p99 divides the machine's drift out of the bar
+    ref = subprocess.Popen([sys.executable, "-m", "g500_onshore.bench.soak_reference"], stdout=subprocess.PIPE,
+                           stderr=subprocess.DEVNULL, text=True, start_new_session=True)
+    threading.Thread(target=c.read_reference, args=(ref.stdout,), name="soak_reference", daemon=True).start()
     w0 = time.monotonic()
     try:
         import rosgraph
@@ -178,6 +195,7 @@ def run_soak(out: str | None = None, lanes_length: float = 240.0, width: float =
                 print(f"  wall {now_w - w0:6.0f} s  simulated {t:7.0f} s (x{t / max(1e-9, now_w - w0):.0f})  "
                       f"bridge RSS {rss:.1f} MB  {c.phase}", flush=True)
     finally:
+        stop_group(ref, grace=5.0)
         if proc.poll() is None:
             stop_group(proc, grace=30.0)
         log.close()
@@ -195,6 +213,7 @@ def run_soak(out: str | None = None, lanes_length: float = 240.0, width: float =
         bar = f" (bar {f.bar})" if f.bar else ""
         print(f"  {f.name}: {f.value:.4g} {f.unit}{bar}{mark}" + (f"  [{f.note}]" if f.note else ""))
     (run_dir / "soak.json").write_text(json.dumps({"figures": [f.as_dict() for f in figs], "wall_s": wall,
-                                                   "rss": s.rss, "p99": s.p99, "cpu_p99": s.cpu_p99}, default=str) + "\n")
+                                                   "rss": s.rss, "p99": s.p99, "cpu_p99": s.cpu_p99,
+                                                   "reference_p99": s.reference_p99}, default=str) + "\n")
     return 0 if all(f.holds is not False for f in figs) else 1
 

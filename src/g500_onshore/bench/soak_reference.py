@@ -1,0 +1,89 @@
+"""The soak's peer: the bridge's control cycle timed the same way, in a fresh process beside it.
+
+On this shared machine a fixed workload's CPU time drifts by tens of percent over minutes,
+whatever the process does: a loop of the same 0.15 ms of arithmetic, timed on its thread's CPU
+clock every 20 ms beside a soak and for six minutes after it (24 Dec), had its median per 30 s
+between 0.110 and 0.194 ms. The soak's bar (the bridge's cycle p99 in the last tenth of the
+mission within 20 % of the first tenth) cannot tell such drift from a bridge that slows down.
+So the soak runs this peer beside the bridge, as the project states every speed figure (a ratio
+against a peer measured in the same run), and divides it out.
+
+The peer flies the harbour mission headless (``sim.loop.simulate_mission``, the harsh
+scenario) again and again, each mission new, so nothing in it grows. It times every
+``ControlCycle.step`` on the thread's CPU clock, as the bridge times its own cycle
+(``cycle_cpu_ms_p99``), and prints the p99 of its newest ``window`` cycles [ms], one line every
+``every`` cycles. After each cycle it sleeps ``pause`` wall seconds, so that it takes a few
+percent of one core (and, like the bridge's cycle, runs after a wait).
+
+    python -m g500_onshore.bench.soak_reference [--pause 0.004] [--window 1000] [--every 100]
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from collections import deque
+from typing import Callable, TextIO
+
+from .figure import percentile
+
+__all__ = ["run", "main"]
+
+
+def run(out: TextIO, pause: float = 0.004, window: int = 1000, every: int = 100,
+        missions: int | None = None, sleep: Callable[[float], None] = time.sleep) -> int:
+    """Fly ``missions`` harbour missions (None: until killed), printing the cycle p99 [ms] of the
+    newest ``window`` cycles to ``out`` every ``every`` cycles; returns the cycles timed."""
+    from ..gnc.cycle import ControlCycle
+    from ..params import load_mission, load_scenario
+    from ..sim.loop import simulate_mission
+
+    if not (window >= 1 and every >= 1 and pause >= 0.0):
+        raise ValueError(f"window and every must be >= 1 and pause >= 0, got {window}, {every}, {pause}")
+    mission, scenario = load_mission(), load_scenario("harsh")
+    times: deque[float] = deque(maxlen=window)
+    count = 0
+    orig = ControlCycle.step
+
+    def timed(self, now):  # type: ignore[no-untyped-def]
+        nonlocal count
+        c0 = time.thread_time()
+        r = orig(self, now)
+        times.append(time.thread_time() - c0)
+        count += 1
+        if count % every == 0 and len(times) == window:
+            out.write(f"{percentile(times, 99) * 1e3:.6f}\n")
+            out.flush()
+        sleep(pause)
+        return r
+
+    ControlCycle.step = timed
+    try:
+        n = 0
+        while missions is None or n < missions:
+            simulate_mission(mission, scenario)
+            n += 1
+    finally:
+        ControlCycle.step = orig
+    return count
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m g500_onshore.bench.soak_reference", description=__doc__.split("\n")[0])
+    ap.add_argument("--pause", type=float, default=0.004, help="wall seconds slept after each cycle (default 0.004)")
+    ap.add_argument("--window", type=int, default=1000, help="cycles in each p99 (default 1000, as the bridge's)")
+    ap.add_argument("--every", type=int, default=100, help="cycles between two lines (default 100)")
+    ap.add_argument("--missions", type=int, default=None, help="missions to fly (default: until killed)")
+    a = ap.parse_args(argv)
+    try:
+        run(sys.stdout, a.pause, a.window, a.every, a.missions)
+    except (KeyboardInterrupt, BrokenPipeError):
+        pass
+    except ValueError as exc:
+        print(f"soak_reference: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
