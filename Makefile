@@ -39,14 +39,12 @@ setup: $(STAMP) $(NUMBA_STAMP)
 $(STAMP): requirements.txt tools/setup-requirements.txt setup.py tools/debian-packages.txt tools/install-debian-packages.sh
 	tools/install-debian-packages.sh
 	[ -x $(PY) ] || /usr/bin/python3 -m venv --system-site-packages $(VENV)
-	@# the pins are installed by uv (itself pinned, tools/setup-requirements.txt): ~3 s where pip
-	@# took ~35 s, half of it compiling the bytecode of every installed module; the modules the
-	@# product imports are compiled below instead, by importing them
+	@# the pins are installed by uv (itself pinned, tools/setup-requirements.txt), bytecode
+	@# included: ~9 s where pip took ~35 s (it compiles the bytecode on one core)
 	$(PY) -m pip install -q --disable-pip-version-check -r tools/setup-requirements.txt
-	$(UV) pip install -q --python $(PY) -r requirements.txt
+	$(UV) pip install -q --python $(PY) --compile-bytecode -r requirements.txt
 	$(UV) pip install -q --python $(PY) --no-build-isolation --no-deps -e .
 	$(PY) -m compileall -q -j 0 src test scripts   # the bytecode every test process would compile
-	$(PY) tools/warm_imports.py   # and that of the libraries they import
 	@mkdir -p $(ROS_HOME)
 	@# the operator's rostopic/rosmsg/rqt_plot on the COLA2 topics: a cola2_msgs package built
 	@# from the shipped definitions, only where no real cola2_msgs is installed
@@ -57,7 +55,7 @@ $(NUMBA_STAMP): $(STAMP) $(NUMBA_SRC)
 	$(PY) -c "from g500_onshore.sim.kernels import compile_all; compile_all()"   # numba's disk cache: never compiled in a mission
 	touch $@
 
-# The unit part runs on 2 processes (pytest-xdist), the ROS part on 3: its longest test, the
+# The unit part runs on 2 processes (pytest-xdist), the ROS part on 3 (beside each other, below): its longest test, the
 # crash rostest, runs free at 2x for ~95 s and mostly waits, so two others run beside it
 # (test/conftest.py deals the longest first). The unit part deals tests out one by one (a
 # module-scoped fixture may be built once per process). The ROS part deals them out too: each
@@ -68,9 +66,21 @@ $(NUMBA_STAMP): $(STAMP) $(NUMBA_SRC)
 UNIT_TESTS := -m "not rostest" -n 2
 # (the ROS part does not collect test/unit/ nor the doctests: ~6 s of CPU less)
 ROS_TESTS  := -m rostest -n 3 --dist loadgroup test --ignore=test/unit
+UNIT_LOG   := $(CURDIR)/build/test-unit.log
 
-test: setup
-	@$(PY) -m pytest $(UNIT_TESTS); unit=$$?; $(PY) -m pytest $(ROS_TESTS); ros=$$?; \
+# `make test` runs the two parts side by side: the ROS part leaves about a third of the two
+# cores idle (its graphs wait on one another and the crash test on its vehicle's timeouts),
+# which the unit part takes, at nice 10 so that the graphs keep the CPU they ask for (the
+# rostests keep their bars under two busy processes: they were measured so). The fast engine's
+# numba cache, which only the unit part uses, is compiled first in the unit part's shadow.
+# The unit part's output goes to build/test-unit.log and is shown when both parts are done.
+# 24 Dec: 212 s side by side against 73 s + 185 s one after the other.
+test: $(STAMP)
+	@mkdir -p $(dir $(UNIT_LOG)); echo "make test: the unit part runs beside the ROS part; its output: $(UNIT_LOG)"; \
+	  ( nice -n 10 $(MAKE) --no-print-directory $(NUMBA_STAMP) && nice -n 10 $(PY) -m pytest $(UNIT_TESTS) ) \
+	    > $(UNIT_LOG) 2>&1 & unit_pid=$$!; \
+	  $(PY) -m pytest $(ROS_TESTS); ros=$$?; wait $$unit_pid; unit=$$?; \
+	  echo "---- the unit part ($(UNIT_LOG))"; cat $(UNIT_LOG); \
 	  echo "make test: unit part exit $$unit, ROS part exit $$ros"; [ $$unit -eq 0 ] && [ $$ros -eq 0 ]
 
 test-unit: setup

@@ -15,11 +15,10 @@ scenario) again and again, each mission new, so nothing in it grows. It times ev
 ``every`` cycles. After each cycle it sleeps ``pause`` wall seconds, so that it takes a few
 percent of one core (and, like the bridge's cycle, runs after a wait).
 
-    python -m g500_onshore.bench.soak_reference [--pause 0.004] [--window 1000] [--every 100]
+    python -m g500_onshore.bench.soak_reference      # until killed; run() takes the options
 """
 from __future__ import annotations
 
-import argparse
 import sys
 import time
 from collections import deque
@@ -68,20 +67,12 @@ def run(out: TextIO, pause: float = 0.004, window: int = 1000, every: int = 100,
     return count
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m g500_onshore.bench.soak_reference", description=__doc__.split("\n")[0])
-    ap.add_argument("--pause", type=float, default=0.004, help="wall seconds slept after each cycle (default 0.004)")
-    ap.add_argument("--window", type=int, default=1000, help="cycles in each p99 (default 1000, as the bridge's)")
-    ap.add_argument("--every", type=int, default=100, help="cycles between two lines (default 100)")
-    ap.add_argument("--missions", type=int, default=None, help="missions to fly (default: until killed)")
-    a = ap.parse_args(argv)
+def main() -> int:
+    """Run with the defaults until killed (``ros/soak.py`` starts it so; it has no options)."""
     try:
-        run(sys.stdout, a.pause, a.window, a.every, a.missions)
+        run(sys.stdout)
     except (KeyboardInterrupt, BrokenPipeError):
         pass
-    except ValueError as exc:
-        print(f"soak_reference: {exc}", file=sys.stderr)
-        return 2
     return 0
 
 

@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from g500_onshore.bench.soak_reference import main, run
+from g500_onshore.bench.soak_reference import run
 from g500_onshore.gnc.cycle import ControlCycle
 
 
@@ -22,8 +22,7 @@ def test_one_mission_prints_the_p99_of_the_newest_cycles_and_restores_the_cycle(
     assert all(math.isfinite(v) and 0.0 < v < 50.0 for v in lines)
 
 
-def test_bad_arguments_are_one_line_and_exit_2(capsys) -> None:
-    with pytest.raises(ValueError):
-        run(io.StringIO(), window=0, missions=1)
-    assert main(["--window", "0", "--missions", "1"]) == 2
-    assert "window and every must be >= 1" in capsys.readouterr().err
+def test_bad_arguments_are_refused_before_anything_flies() -> None:
+    for bad in ({"window": 0}, {"every": 0}, {"pause": -1.0}):
+        with pytest.raises(ValueError, match="window and every must be >= 1"):
+            run(io.StringIO(), missions=1, **bad)
