@@ -61,6 +61,38 @@ def _tenth(series: Sequence[tuple[float, float]], lo: float, hi: float) -> list[
     return [v for t, v in series if lo <= t <= hi and math.isfinite(v)]
 
 
+def _relative_trend(bridge: Sequence[tuple[float, float]], peer: Sequence[tuple[float, float]],
+                    t_start: float, span: float, parts: int = 20) -> float:
+    """The bridge's p99 relative to the peer's, as a trend over the whole run: the ratio of the
+    two medians in each of ``parts`` equal parts of the mission, a least-squares line through
+    their logarithms, and that line's value at the last tenth's centre over the first's.
+
+    Two tenths hold about eight independent 1000-cycle windows each, and the bridge / peer ratio
+    of one twentieth scatters by about 15 % on this machine; the line uses every part.
+
+    >>> flat = [(float(t), 0.1) for t in range(100)]
+    >>> round(_relative_trend(flat, [(t, 0.05) for t, _ in flat], 0.0, 100.0), 6)
+    1.0
+    >>> grows = [(t, 0.1 * (1.0 + t / 100.0)) for t, _ in flat]
+    >>> round(_relative_trend(grows, [(t, 0.05) for t, _ in flat], 0.0, 100.0), 2)
+    1.85
+    """
+    if not (math.isfinite(span) and span > 0.0):
+        return math.nan
+    centres, logs = [], []
+    for k in range(parts):
+        lo, hi = t_start + k * span / parts, t_start + (k + 1) * span / parts
+        a = [v for t, v in bridge if lo <= t < hi and math.isfinite(v) and v > 0.0]
+        b = [v for t, v in peer if lo <= t < hi and math.isfinite(v) and v > 0.0]
+        if a and b:
+            centres.append((lo + hi) / 2.0 - t_start)
+            logs.append(math.log(float(np.median(a)) / float(np.median(b))))
+    if len(centres) < 4:
+        return math.nan
+    slope = float(np.polyfit(np.array(centres), np.array(logs), 1)[0])
+    return math.exp(slope * 0.9 * span)
+
+
 def soak_figures(s: SoakSamples) -> list[Figure]:
     hours = (s.t_end - s.t_start) / 3600.0 if math.isfinite(s.t_end - s.t_start) else math.nan
     span = s.t_end - s.t_start
@@ -83,6 +115,7 @@ def soak_figures(s: SoakSamples) -> list[Figure]:
     r_first, r_last, r_ratio = tenths(s.reference_p99)
     w_first, w_last, w_ratio = tenths(s.p99)
     relative = ratio / r_ratio if r_ratio > 0 else math.nan
+    trend = _relative_trend(s.cpu_p99, s.reference_p99, s.t_start, span)
     track_max = max((n for _, n in s.track_points), default=0)
     ok = s.completed
     return [
@@ -98,6 +131,8 @@ def soak_figures(s: SoakSamples) -> list[Figure]:
                note=f"{r_first:.3f} / {r_last:.3f} ms: the same cycle in a fresh process beside (the machine's drift)"),
         Figure("soak: cycle p99 (CPU) last / first tenth, relative to the peer's", relative, "",
                Bar("<=", P99_RATIO_BAR), ok),
+        Figure("soak: cycle p99 (CPU) relative to the peer's, the trend's last / first tenth", trend, "",
+               note="a line through the twentieths' bridge / peer ratios: all the run, not two tenths"),
         Figure("soak: cycle p99 (wall) last / first tenth", w_ratio, "",
                note=f"{w_first:.3f} / {w_last:.3f} ms: follows the machine's load"),
         Figure("soak: bag size per simulated hour", s.bag_bytes / 1e6 / hours if hours > 0 else math.nan, "MB/h"),

@@ -55,3 +55,17 @@ def test_a_slower_machine_is_divided_out_and_only_the_bridges_own_growth_is_left
     s.cpu_p99 = [(t, 0.3 * m * (1.0 + 0.3 * (t > 6000))) for t, m in machine]   # and the bridge 30 %
     rel = _by_name(soak_figures(s))["cycle p99 (CPU) last / first tenth, relative to the peer's"]
     assert rel.value == pytest.approx(1.3) and rel.holds is False
+
+
+def test_the_trend_uses_the_whole_run_and_an_outlying_tenth_barely_moves_it() -> None:
+    s = SoakSamples(t_start=0.0, t_end=7200.0, completed=True)
+    s.reference_p99 = [(t, 0.2) for t in range(0, 7201, 10)]
+    s.cpu_p99 = [(t, 0.3 * (1.3 if t > 6480 else 1.0)) for t in range(0, 7201, 10)]   # only the last tenth
+    f = _by_name(soak_figures(s))
+    name = "cycle p99 (CPU) relative to the peer's, the trend's last / first tenth"
+    assert f["cycle p99 (CPU) last / first tenth, relative to the peer's"].value == pytest.approx(1.3)
+    assert 1.0 < f[name].value < 1.15 and f[name].holds is None        # reported beside, no bar
+    s.cpu_p99 = [(t, 0.3 * (1.0 + 0.5 * t / 7200.0)) for t in range(0, 7201, 10)]   # steady growth
+    assert _by_name(soak_figures(s))[name].value == pytest.approx(1.425 / 1.025, rel=0.05)
+    s.reference_p99 = []
+    assert _by_name(soak_figures(s))[name].value != _by_name(soak_figures(s))[name].value   # nan: no peer
