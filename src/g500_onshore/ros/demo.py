@@ -27,12 +27,11 @@ from ..params import CONFIG_DIR, load_mission, load_topics
 from ..records import Progress, waypoint_number
 from ..trials.indicators import ARTICLE_TABLE4
 from ..trials.monitor import mission_clock
-from .processes import free_port, ros_env, stop_group
+from .processes import PACKAGE_ROOT, free_port, ros_env, stop_group
 
 __all__ = ["run_demo"]
 
-PACKAGE_DIR = CONFIG_DIR.parent
-LAUNCH = PACKAGE_DIR / "launch_xml" / "demo.launch"
+LAUNCH = PACKAGE_ROOT / "launch_xml" / "demo.launch"   # the package's, whatever G500_CONFIG_DIR says
 
 
 class _Monitor:

@@ -20,6 +20,7 @@ import io
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import threading
@@ -32,12 +33,14 @@ from typing import Any
 import yaml
 
 from ..bench.soak import SoakSamples, soak_figures
-from ..params import CONFIG_DIR, load_topics
-from .processes import free_port, ros_env, stop_group
+from ..params import load_topics
+from .processes import PACKAGE_ROOT, free_port, ros_env, stop_group
 
 __all__ = ["run_soak"]
 
-LAUNCH = CONFIG_DIR.parent / "launch_xml" / "demo.launch"
+LAUNCH = PACKAGE_ROOT / "launch_xml" / "demo.launch"   # the package's, whatever G500_CONFIG_DIR says
+#: wall seconds for roslaunch's master to come up
+MASTER_TIMEOUT = 30.0
 
 
 def _rss_mb(pid: int) -> float:
@@ -132,6 +135,18 @@ def soak_mission(lanes_length: float, width: float) -> dict[str, Any]:
             "acceptance_radius": 1.0, "yaw_tolerance_deg": 1.0}
 
 
+def _failed(why: str, run_dir: Path) -> int:
+    """Say why the soak could not start, with the end of roslaunch's log; exit status 2."""
+    log = run_dir / "roslaunch.log"
+    try:
+        tail = [re.sub(r"\x1b\[[0-9;]*m", "", line)     # roslaunch's colours
+                for line in log.read_text(errors="replace").strip().splitlines()[-8:]]
+    except OSError:
+        tail = []
+    print(f"g500 soak: error: {why} (see {log})" + "".join(f"\n  {line}" for line in tail), file=sys.stderr)
+    return 2
+
+
 def run_soak(out: str | None = None, lanes_length: float = 240.0, width: float = -180.0, scenario: str = "harsh",
              time_factor: float = 200.0, wall_timeout: float = 3 * 3600.0) -> int:
     """Fly the soak; print and write its figures; 0 when every bar holds."""
@@ -170,8 +185,12 @@ def run_soak(out: str | None = None, lanes_length: float = 240.0, width: float =
         from std_msgs.msg import String
         from visualization_msgs.msg import MarkerArray
 
-        while not rosgraph.is_master_online() and proc.poll() is None:
+        while not rosgraph.is_master_online() and proc.poll() is None and time.monotonic() - w0 < MASTER_TIMEOUT:
             time.sleep(0.2)
+        if proc.poll() is not None:      # roslaunch refused the launch: init_node would wait forever
+            return _failed(f"roslaunch exited with status {proc.returncode} before the mission started", run_dir)
+        if not rosgraph.is_master_online():
+            return _failed(f"the ROS master did not come up within {MASTER_TIMEOUT:.0f} s", run_dir)
         rospy.init_node("g500_soak", disable_signals=True)
         topics = load_topics()
         rospy.Subscriber(topics.mission_progress, String, c.on_progress, queue_size=100)
