@@ -12,6 +12,12 @@ flown on a pool of 1 worker and of 2 workers, alternated :data:`ROUNDS` times in
 The machine's 1-minute load average is printed beside them (the box is shared), and, as a
 peer, the same missions flown one after the other in this process: the share of the overhead
 that is each mission's own set-up outside its loop.
+
+The runs fly on the readable loop (``--engine readable``, 0.2-1 s a mission here), what
+these bars were set for: on the fast engine, campaigns' default since issue 23, a harbour
+mission takes about 10 ms and 40 of them measure the pool's start-up, not how runs are dealt
+out (1.1-1.2x, overhead 8.5-11.5 %; on the readable loop 1.98x and 2.0 %, 24 Dec). The fast
+engine's campaigns have their own figures (the robustness grid's wall time, ``bench/grid.py``).
 """
 from __future__ import annotations
 
@@ -26,6 +32,8 @@ from ..sim.campaign import LocalPool, expand, parse_campaign, run_campaign
 from ..sim.campaign.runs import RunTask, fly, warm_up
 from .figure import Bar, Figure
 
+#: the loop these figures are about (see the module docstring)
+ENGINE = "readable"
 #: 40 runs: with 16, the tail (one worker idle while the other flies the last mission, about
 #: half a mission per worker) was ~3 % of the figure, more than what a run's distribution costs
 RUNS = 40
@@ -39,7 +47,8 @@ def _campaign(workers: int, out: Path) -> tuple[float, float, int]:
     t0 = time.perf_counter()
     warm_up(fly_once=True)
     with LocalPool(workers, initializer=warm_up) as pool:
-        outcome = run_campaign(spec, pool, out, clock=time.perf_counter, progress=False, report=False)
+        outcome = run_campaign(spec, pool, out, clock=time.perf_counter, progress=False, report=False,
+                               engine=ENGINE)
     wall = time.perf_counter() - t0
     rows = outcome.ordered()
     loops = [r["wall_time"] for r in rows if math.isfinite(r["wall_time"])]
@@ -52,7 +61,7 @@ def _in_process() -> float:
     part of the overhead that is the mission's own set-up."""
     spec = parse_campaign({"name": "bench0", "mission": str(config_path("mission_harbour.yaml")),
                            "scenario": "harsh", "mode": "pathframe", "seeds": RUNS})
-    tasks = [RunTask(r.index, spec.mission, r.scenario) for r in expand(spec)]
+    tasks = [RunTask(r.index, spec.mission, r.scenario, engine=ENGINE) for r in expand(spec)]
     warm_up(fly_once=True)
     t0 = time.perf_counter()
     loops = [fly(t)[1]["wall_time"] for t in tasks]
