@@ -24,6 +24,7 @@ import time
 from collections import deque
 from typing import Callable, TextIO
 
+from .cycletime import timed_steps
 from .figure import percentile
 
 __all__ = ["run", "main"]
@@ -33,7 +34,6 @@ def run(out: TextIO, pause: float = 0.004, window: int = 1000, every: int = 100,
         missions: int | None = None, sleep: Callable[[float], None] = time.sleep) -> int:
     """Fly ``missions`` harbour missions (None: until killed), printing the cycle p99 [ms] of the
     newest ``window`` cycles to ``out`` every ``every`` cycles; returns the cycles timed."""
-    from ..gnc.cycle import ControlCycle
     from ..params import load_mission, load_scenario
     from ..sim.loop import simulate_mission
 
@@ -42,28 +42,21 @@ def run(out: TextIO, pause: float = 0.004, window: int = 1000, every: int = 100,
     mission, scenario = load_mission(), load_scenario("harsh")
     times: deque[float] = deque(maxlen=window)
     count = 0
-    orig = ControlCycle.step
 
-    def timed(self, now):  # type: ignore[no-untyped-def]
+    def after(seconds: float) -> None:
         nonlocal count
-        c0 = time.thread_time()
-        r = orig(self, now)
-        times.append(time.thread_time() - c0)
+        times.append(seconds)
         count += 1
         if count % every == 0 and len(times) == window:
             out.write(f"{percentile(times, 99) * 1e3:.6f}\n")
             out.flush()
         sleep(pause)
-        return r
 
-    ControlCycle.step = timed
-    try:
+    with timed_steps(after):
         n = 0
         while missions is None or n < missions:
             simulate_mission(mission, scenario)
             n += 1
-    finally:
-        ControlCycle.step = orig
     return count
 
 

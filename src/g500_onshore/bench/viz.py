@@ -15,6 +15,7 @@ import io
 import time
 from typing import Callable, Sequence
 
+from .cycletime import timed_steps
 from .figure import Bar, Figure, percentile
 
 __all__ = ["figures", "message_ms", "cycle_p99_us"]
@@ -45,27 +46,19 @@ def message_ms(build: Callable, n: int = N_POINTS, repeat: int = 20) -> float:
 def cycle_p99_us(build: Callable | None, n: int = N_POINTS) -> float:
     """p99 CPU time [us] of ``ControlCycle.step`` over the harbour mission (harsh scenario),
     with ``build``'s track message sent after every tenth cycle (None: no track)."""
-    from g500_onshore.gnc.cycle import ControlCycle
     from g500_onshore.params import load_mission, load_scenario
     from g500_onshore.sim.loop import simulate_mission
 
     pts = _points(n)
     times: list[float] = []
-    orig = ControlCycle.step
 
-    def timed(self, now):  # type: ignore[no-untyped-def]
-        c0 = time.thread_time()
-        r = orig(self, now)
-        times.append((time.thread_time() - c0) * 1e6)
+    def after(seconds: float) -> None:
+        times.append(seconds * 1e6)
         if build is not None and len(times) % 10 == 0:
             _send(build, pts)
-        return r
 
-    ControlCycle.step = timed
-    try:
+    with timed_steps(after):
         simulate_mission(load_mission(), load_scenario("harsh"))
-    finally:
-        ControlCycle.step = orig
     return percentile(times, 99)
 
 

@@ -23,6 +23,7 @@ names come from ``config/bridge.yaml`` (``viz.frames``).
 """
 from __future__ import annotations
 
+import functools
 import math
 from typing import Any, Sequence
 
@@ -214,42 +215,37 @@ def track_path_serialized(points: Sequence[Sequence[float]], stamp: float, frame
     return msg
 
 
-_SERIALIZED_PATH: Any = None
-
-
+@functools.lru_cache(maxsize=None)
 def _serialized_path_class() -> Any:
     """``nav_msgs/Path`` whose ``serialize`` writes its header and then poses serialized
-    beforehand (rospy sets ``header.seq`` and then calls ``serialize``)."""
-    global _SERIALIZED_PATH
-    if _SERIALIZED_PATH is None:
-        import struct
+    beforehand (rospy sets ``header.seq`` and then calls ``serialize``); made once."""
+    import struct
 
-        from nav_msgs.msg import Path
+    from nav_msgs.msg import Path
 
-        head, count = struct.Struct("<3I"), struct.Struct("<I")
+    head, count = struct.Struct("<3I"), struct.Struct("<I")
 
-        class SerializedPath(Path):
-            __slots__ = ("_poses_bytes", "_n_poses")
+    class SerializedPath(Path):
+        __slots__ = ("_poses_bytes", "_n_poses")
 
-            def __init__(self, poses_bytes: bytes = b"", n_poses: int = 0) -> None:
-                super().__init__()
-                self._poses_bytes, self._n_poses = poses_bytes, n_poses
+        def __init__(self, poses_bytes: bytes = b"", n_poses: int = 0) -> None:
+            super().__init__()
+            self._poses_bytes, self._n_poses = poses_bytes, n_poses
 
-            @property
-            def n_poses(self) -> int:
-                return self._n_poses
+        @property
+        def n_poses(self) -> int:
+            return self._n_poses
 
-            def serialize(self, buff: Any) -> None:
-                h = self.header
-                fid = h.frame_id.encode("utf-8")
-                buff.write(head.pack(h.seq, h.stamp.secs, h.stamp.nsecs))
-                buff.write(count.pack(len(fid)))
-                buff.write(fid)
-                buff.write(count.pack(self._n_poses))
-                buff.write(self._poses_bytes)
+        def serialize(self, buff: Any) -> None:
+            h = self.header
+            fid = h.frame_id.encode("utf-8")
+            buff.write(head.pack(h.seq, h.stamp.secs, h.stamp.nsecs))
+            buff.write(count.pack(len(fid)))
+            buff.write(fid)
+            buff.write(count.pack(self._n_poses))
+            buff.write(self._poses_bytes)
 
-        _SERIALIZED_PATH = SerializedPath
-    return _SERIALIZED_PATH
+    return SerializedPath
 
 
 def decoded(msg: Any) -> Any:
@@ -259,7 +255,7 @@ def decoded(msg: Any) -> Any:
 
     buf = io.BytesIO()
     msg.serialize(buf)
-    cls = type(msg).__mro__[1] if type(msg) is _SERIALIZED_PATH else type(msg)
+    cls = type(msg).__mro__[1] if type(msg) is _serialized_path_class() else type(msg)
     return cls().deserialize(buf.getvalue())
 
 
